@@ -1,0 +1,12 @@
+//! HipWear: a dynamic model of polyethylene wear and creep in metal-on-polyethylene hip
+//! implants, after Askari & Andersen, Multibody System Dynamics 45 (2019) 403-429.
+//!
+//! Data flows one way: [`gait`] inputs -> [`dynamics`] (state, [`contact`] law, integrator)
+//! -> samples -> [`surface`] accumulators -> [`summary`] -> the outside world.
+//! [`model::HipModel`] is the one object a driver steps.
+#![deny(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod contact;
+pub mod gait;
+pub mod params;
