@@ -10,3 +10,6 @@
 pub mod contact;
 pub mod gait;
 pub mod params;
+pub mod dynamics;
+pub mod model;
+pub mod surface;

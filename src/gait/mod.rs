@@ -4,10 +4,12 @@
 //! one place, [`conventions`].
 
 pub mod builtin;
+pub mod constant;
 pub mod conventions;
 pub mod kinematics;
 
 pub use builtin::BuiltinWalking;
+pub use constant::ConstantLoad;
 pub use conventions::{HipDrive, LoadSpec};
 
 use nalgebra::Vector3;
@@ -32,4 +34,9 @@ pub trait GaitSignal: Send + Sync {
     fn load_spec(&self) -> LoadSpec;
     /// The period of the signal if it is a repeating cycle, s.
     fn period(&self) -> Option<f64>;
+    /// Whether the signal changes only at communication points set by a host (then each
+    /// advance must land exactly on its target time). False for signals known ahead.
+    fn is_host_driven(&self) -> bool {
+        false
+    }
 }

@@ -1,0 +1,211 @@
+//! `HipModel`: the one object a driver (the CLI, the FMU, a Rust user) steps with
+//! [`HipModel::advance_to`] and reads outputs from. It knows nothing of FMI.
+
+pub mod clock;
+pub mod outputs;
+pub mod stats;
+
+pub use clock::{Sample, SampleClock};
+pub use outputs::Outputs;
+pub use stats::RunStats;
+
+use crate::dynamics::stepper::StepError;
+use crate::dynamics::{split_state, HeadBody, HeadDynamics};
+use crate::gait::conventions::resolve;
+use crate::gait::{BuiltinWalking, GaitSignal, LoadSpec};
+use crate::params::{InputSource, ParamError, Params};
+use crate::surface::{ContactSample, CupFrame};
+
+/// Why a model could not be built or advanced.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModelError {
+    /// A parameter is out of range.
+    Parameter(ParamError),
+    /// The integrator failed.
+    Integration(StepError),
+    /// A time before the model's current time was requested.
+    TimeBackwards {
+        /// The model's time, s.
+        now: f64,
+        /// The requested time, s.
+        requested: f64,
+    },
+    /// The requested time is not a finite number.
+    NonFiniteTime,
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModelError::Parameter(e) => e.fmt(f),
+            ModelError::Integration(e) => e.fmt(f),
+            ModelError::TimeBackwards { now, requested } => write!(
+                f,
+                "cannot advance the model from t = {now} s back to t = {requested} s"
+            ),
+            ModelError::NonFiniteTime => f.write_str("the requested time is not a finite number"),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+impl From<StepError> for ModelError {
+    fn from(e: StepError) -> Self {
+        ModelError::Integration(e)
+    }
+}
+
+/// Where and how a run starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunWindow {
+    /// Start time, s.
+    pub start: f64,
+    /// End time, if known ahead (shortens the last wear sample), s.
+    pub end: Option<f64>,
+}
+
+/// The hip model: parameters, input, head dynamics, and the figures gathered at the samples.
+pub struct HipModel {
+    params: Params,
+    signal: Box<dyn GaitSignal>,
+    spec: LoadSpec,
+    body: HeadBody,
+    cup: CupFrame,
+    dynamics: HeadDynamics,
+    clock: SampleClock,
+    stats: RunStats,
+    time: f64,
+}
+
+/// The input signal a parameter set asks for when it names a builtin one.
+pub fn builtin_signal(p: &Params) -> Option<Box<dyn GaitSignal>> {
+    match p.input_source {
+        InputSource::BuiltinWalking => Some(Box::new(BuiltinWalking {
+            body_weight: p.body_weight(),
+            side: p.side,
+        })),
+        InputSource::Host => None,
+    }
+}
+
+impl HipModel {
+    /// A model of `params` driven by `signal`, starting as `params.initial_state` says.
+    pub fn new(params: Params, signal: Box<dyn GaitSignal>, window: RunWindow) -> Result<HipModel, ModelError> {
+        params.validate().map_err(ModelError::Parameter)?;
+        if !window.start.is_finite() || window.end.is_some_and(|e| !e.is_finite()) {
+            return Err(ModelError::NonFiniteTime);
+        }
+        let spec = signal.load_spec();
+        let body = HeadBody::from_params(&params);
+        let dynamics = HeadDynamics::start(&params, &body, signal.as_ref(), spec, window.start);
+        Ok(HipModel {
+            cup: CupFrame::from_params(&params),
+            clock: SampleClock::new(window.start, params.wear_sample_interval, window.end),
+            stats: RunStats::default(),
+            time: window.start,
+            params,
+            signal,
+            spec,
+            body,
+            dynamics,
+        })
+    }
+
+    /// The builtin walking cycle with `params`, over `cycles` cycles from t = 0.
+    pub fn builtin_walking(mut params: Params, cycles: f64) -> Result<HipModel, ModelError> {
+        params.input_source = InputSource::BuiltinWalking;
+        let signal = builtin_signal(&params).expect("builtin source");
+        let end = cycles * signal.period().unwrap_or(params.cycle_period);
+        HipModel::new(params, signal, RunWindow { start: 0.0, end: Some(end) })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The model's current time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Figures gathered at the samples so far.
+    pub fn stats(&self) -> &RunStats {
+        &self.stats
+    }
+
+    /// The head dynamics (integrator state, impact speed).
+    pub fn dynamics(&self) -> &HeadDynamics {
+        &self.dynamics
+    }
+
+    /// The head body (mass, contact law).
+    pub fn body(&self) -> &HeadBody {
+        &self.body
+    }
+
+    /// The cup frame.
+    pub fn cup(&self) -> &CupFrame {
+        &self.cup
+    }
+
+    /// Advances the model to time `t`, s. With a signal known ahead the step sequence does not
+    /// depend on `t` (outputs come from the dense output); a host-driven signal makes the last
+    /// step land on `t`.
+    pub fn advance_to(&mut self, t: f64) -> Result<(), ModelError> {
+        if !t.is_finite() {
+            return Err(ModelError::NonFiniteTime);
+        }
+        if t < self.time {
+            return Err(ModelError::TimeBackwards { now: self.time, requested: t });
+        }
+        let limit = self.signal.is_host_driven().then_some(t);
+        loop {
+            let reach = self.dynamics.stepper.t.min(t);
+            while let Some(sample) = self.clock.next_until(reach) {
+                self.take_sample(sample);
+            }
+            if self.dynamics.stepper.t >= t {
+                break;
+            }
+            self.dynamics.step(&self.body, self.signal.as_ref(), self.spec, limit)?;
+        }
+        self.time = t;
+        Ok(())
+    }
+
+    /// The contact state at time `t` inside the last accepted step (or at its end).
+    fn contact_at(&self, t: f64, weight: f64) -> ContactSample {
+        let stepper = &self.dynamics.stepper;
+        let y = if t == stepper.t { stepper.y } else { stepper.last_step().eval(t) };
+        let (x, v) = split_state(&y);
+        let drive = resolve(&self.signal.sample(t), self.spec, self.body.side);
+        let forces = self.body.contact(&x, &v, Some(&drive.omega), self.dynamics.impact_speed);
+        ContactSample {
+            time: t,
+            weight,
+            position: x,
+            velocity: v,
+            omega: drive.omega,
+            penetration: forces.penetration,
+            normal: forces.normal,
+            normal_force: forces.normal_force,
+            slip_velocity: forces.slip_velocity,
+            drive: drive.force,
+            force: forces.force,
+            friction_moment: forces.friction_moment,
+        }
+    }
+
+    fn take_sample(&mut self, sample: Sample) {
+        let state = self.contact_at(sample.time, sample.weight);
+        self.stats.add(&state, &self.body.law, &self.cup, self.params.dislocation_force_threshold);
+    }
+
+    /// The outputs at the current time.
+    pub fn outputs(&self) -> Outputs {
+        let state = self.contact_at(self.time, 0.0);
+        Outputs::new(&state, &self.body, &self.stats)
+    }
+}

@@ -1,0 +1,118 @@
+//! The head's dynamics against closed forms: static equilibrium, the rebound ratio of the
+//! damping law, convergence in the tolerance, and the builtin walking cycle's figures.
+
+use hipwear::contact::rebound_ratio;
+use hipwear::dynamics::{split_state, HeadBody, HeadDynamics};
+use hipwear::gait::{ConstantLoad, LoadSpec};
+use hipwear::model::{HipModel, RunWindow};
+use hipwear::params::{InitialState, LoadConvention, LoadFrame, Params};
+use nalgebra::Vector3;
+
+const PELVIS_DRIVE: LoadSpec = LoadSpec { convention: LoadConvention::Drive, frame: LoadFrame::Pelvis };
+
+fn constant(load: Vector3<f64>) -> Box<ConstantLoad> {
+    Box::new(ConstantLoad { load, angles: [0.0; 3], spec: PELVIS_DRIVE })
+}
+
+fn settled_position(params: Params, load: Vector3<f64>, until: f64) -> Vector3<f64> {
+    let mut model = HipModel::new(params, constant(load), RunWindow { start: 0.0, end: None }).unwrap();
+    model.advance_to(until).unwrap();
+    model.outputs().eccentricity
+}
+
+#[test]
+fn centred_start_settles_at_the_static_equilibrium() {
+    let params = Params { gravity: 0.0, initial_state: InitialState::Centred, ..Params::default() };
+    let direction = Vector3::new(0.2, 0.9, -0.35).normalize();
+    let load = direction * 2000.0;
+    let x = settled_position(params.clone(), load, 0.05);
+    let body = HeadBody::from_params(&params);
+    let delta = x.norm() - params.radial_clearance;
+    let h = body.law.elastic_force(delta);
+    assert!((h - 2000.0).abs() < 2.0, "H(delta) = {h} N at the settled position");
+    assert!((x.normalize() - direction).norm() < 1e-6, "eccentricity {x} not along the load");
+
+    let from_equilibrium = settled_position(Params { initial_state: InitialState::Equilibrium, ..params }, load, 0.0);
+    assert!((from_equilibrium - x).norm() < 1e-4 * x.norm(), "{from_equilibrium} vs {x}");
+}
+
+/// Throws the head at the cup wall with no load and no gravity; returns (impact speed,
+/// rebound speed) along the normal, located on the dense output.
+fn impact(speed: f64) -> (f64, f64) {
+    let params = Params { gravity: 0.0, ..Params::default() };
+    let body = HeadBody::from_params(&params);
+    let signal = ConstantLoad { load: Vector3::zeros(), angles: [0.0; 3], spec: PELVIS_DRIVE };
+    let n = Vector3::new(0.3, 0.8, -0.4).normalize();
+    let y0 = [0.0, 0.0, 0.0, speed * n.x, speed * n.y, speed * n.z];
+    let mut head = HeadDynamics::from_state(&params, &body, &signal, PELVIS_DRIVE, 0.0, y0);
+    let penetration = |y: &[f64; 6]| split_state(y).0.norm() - params.radial_clearance;
+    let mut touched = false;
+    for _ in 0..1_000_000 {
+        head.step(&body, &signal, PELVIS_DRIVE, None).unwrap();
+        let delta = penetration(&head.stepper.y);
+        touched |= delta > 0.0;
+        if touched && delta <= 0.0 {
+            let dense = *head.stepper.last_step();
+            let (mut lo, mut hi) = (dense.t0, dense.t1());
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                if penetration(&dense.eval(mid)) > 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let (x, v) = split_state(&dense.eval(hi));
+            return (head.impact_speed, -v.dot(&x.normalize()));
+        }
+    }
+    panic!("the head never left the wall");
+}
+
+#[test]
+fn rebound_ratio_is_the_one_the_damping_law_implies() {
+    let d = hipwear::contact::damping_factor(0.7);
+    let expected = rebound_ratio(d);
+    for speed in [1.5, 3.0] {
+        let (v_in, v_out) = impact(speed);
+        assert!((v_in - speed).abs() < 1e-6 * speed, "captured {v_in} m/s for {speed} m/s");
+        let ratio = v_out / v_in;
+        assert!((ratio - expected).abs() < 1e-3, "rebound ratio {ratio}, the law implies {expected}");
+        assert!((ratio - 0.7).abs() > 0.02, "the ratio is not c_e itself");
+    }
+}
+
+fn walking(params: Params) -> HipModel {
+    let mut model = HipModel::builtin_walking(params, 1.0).unwrap();
+    model.advance_to(1.1).unwrap();
+    model
+}
+
+#[test]
+fn builtin_walking_figures() {
+    let model = walking(Params::default());
+    let s = model.stats();
+    assert!((s.peak_load - 1977.9).abs() < 0.001 * 1977.9, "peak load {} N", s.peak_load);
+    assert!(s.contact_radius_min > 7e-3 && s.contact_radius_max < 12.5e-3, "{s:?}");
+    assert!(!s.edge_loading);
+    assert!(s.rim_angle_max.to_degrees() < 90.0);
+    assert_eq!(s.samples, 11000);
+}
+
+#[test]
+fn peak_pressure_converges_in_the_tolerance() {
+    let coarse = walking(Params::default()).stats().peak_pressure;
+    let fine = walking(Params { relative_tolerance: 1e-8, ..Params::default() }).stats().peak_pressure;
+    let change = (coarse - fine).abs() / fine;
+    assert!(change < 1e-3, "peak pressure changed by {change:e}");
+}
+
+#[test]
+fn a_left_hip_mirrors_a_right_hip() {
+    let right = walking(Params::default());
+    let left = walking(Params { side: hipwear::params::Side::Left, ..Params::default() });
+    assert_eq!(right.stats(), left.stats());
+    let (r, l) = (right.outputs(), left.outputs());
+    assert_eq!(r.eccentricity.z, -l.eccentricity.z);
+    assert_eq!(r.contact_force.x, l.contact_force.x);
+}
