@@ -13,3 +13,4 @@ pub mod params;
 pub mod dynamics;
 pub mod model;
 pub mod surface;
+pub mod summary;

@@ -219,11 +219,15 @@ impl HeadDynamics {
                 }
             }
             // Integrate again from the step's start to the impact, so that no stage beyond
-            // it shapes the state there, then capture the approach speed.
+            // it shapes the state there, then capture the approach speed. One call stays one
+            // accepted step (the model samples each step's dense output): if the error
+            // control shortens this one, the crossing is found again in the next.
             let system = self.system(body, signal, spec);
             self.stepper.rewind(&system);
-            while self.stepper.t < hi {
-                self.stepper.step(&system, Some(hi))?;
+            self.stepper.step(&system, Some(hi))?;
+            if self.stepper.t < hi {
+                self.in_contact = false;
+                return Ok(());
             }
             let (x, v) = split_state(&self.stepper.y);
             self.impact_speed = v.dot(&x.normalize()).max(body.law.reference_impact_speed);

@@ -14,7 +14,9 @@ use crate::dynamics::{split_state, HeadBody, HeadDynamics};
 use crate::gait::conventions::resolve;
 use crate::gait::{BuiltinWalking, GaitSignal, LoadSpec};
 use crate::params::{InputSource, ParamError, Params};
-use crate::surface::{ContactSample, CupFrame};
+use crate::surface::accumulate::accumulate;
+use crate::surface::damage::damage_figures;
+use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh, DamageFigures, DamageSettings};
 
 /// Why a model could not be built or advanced.
 #[derive(Debug, Clone, PartialEq)]
@@ -73,6 +75,8 @@ pub struct HipModel {
     body: HeadBody,
     cup: CupFrame,
     dynamics: HeadDynamics,
+    mesh: CupMesh,
+    accumulators: Accumulators,
     clock: SampleClock,
     stats: RunStats,
     time: f64,
@@ -99,7 +103,10 @@ impl HipModel {
         let spec = signal.load_spec();
         let body = HeadBody::from_params(&params);
         let dynamics = HeadDynamics::start(&params, &body, signal.as_ref(), spec, window.start);
+        let mesh = CupMesh::new(params.mesh_resolution, params.cup_radius(), params.cup_opening_angle);
         Ok(HipModel {
+            accumulators: Accumulators::new(mesh.len()),
+            mesh,
             cup: CupFrame::from_params(&params),
             clock: SampleClock::new(window.start, params.wear_sample_interval, window.end),
             stats: RunStats::default(),
@@ -201,6 +208,37 @@ impl HipModel {
     fn take_sample(&mut self, sample: Sample) {
         let state = self.contact_at(sample.time, sample.weight);
         self.stats.add(&state, &self.body.law, &self.cup, self.params.dislocation_force_threshold);
+        accumulate(&mut self.accumulators, &self.mesh, &self.cup, &self.body.law, self.params.sliding_model, &state);
+    }
+
+    /// The cup mesh.
+    pub fn mesh(&self) -> &CupMesh {
+        &self.mesh
+    }
+
+    /// The per-element sums so far.
+    pub fn accumulators(&self) -> &Accumulators {
+        &self.accumulators
+    }
+
+    /// The settings that turn the sums into one year's damage (year factor of MODEL.md
+    /// section 7 from the time sampled so far).
+    pub fn damage_settings(&self) -> DamageSettings {
+        DamageSettings::new(&self.params, self.stats.sampled_time)
+    }
+
+    /// The surface figures after one year of service, from the samples so far.
+    pub fn damage(&self) -> DamageFigures {
+        damage_figures(&self.accumulators, &self.mesh, &self.damage_settings())
+    }
+
+    /// Changes `cycles_per_year` (a tunable parameter), 1/yr.
+    pub fn set_cycles_per_year(&mut self, cycles_per_year: f64) -> Result<(), ModelError> {
+        let mut p = self.params.clone();
+        p.cycles_per_year = cycles_per_year;
+        p.validate().map_err(ModelError::Parameter)?;
+        self.params = p;
+        Ok(())
     }
 
     /// The outputs at the current time.

@@ -1,9 +1,18 @@
 //! The cup's bearing surface: its frame and mesh, the contact patch, and the damage
 //! accumulators (MODEL.md sections 4-8).
 
+pub mod accumulate;
+pub mod cross_shear;
+pub mod damage;
 pub mod frame;
+pub mod mesh;
+pub mod patch;
+pub mod wear;
 
+pub use accumulate::Accumulators;
+pub use damage::{DamageFigures, DamageSettings, ElementDamage};
 pub use frame::CupFrame;
+pub use mesh::CupMesh;
 
 use nalgebra::Vector3;
 

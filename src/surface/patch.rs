@@ -1,0 +1,128 @@
+//! The contact-patch search (MODEL.md section 4): the rows the patch spans and, in each, the
+//! column span found directly from spherical trigonometry, so that only the elements inside
+//! the patch are touched. Never a scan of the whole mesh.
+
+use super::mesh::CupMesh;
+use nalgebra::Vector3;
+use std::ops::Range;
+
+/// A patch: its centre direction in the cup frame and its size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Patch {
+    /// Unit normal `n` in the cup frame `(e1, e2, p)`.
+    pub normal: Vector3<f64>,
+    /// Half-angle `psi_max`, rad.
+    pub half_angle: f64,
+    /// `|u - n|^2` bound of the patch, `2 (1 - cos psi_max)`, 1.
+    pub chord2_limit: f64,
+}
+
+/// Whether the unit direction `u` lies inside the patch: `|u - n|^2 < 2 (1 - cos psi_max)`.
+/// The one predicate of the patch search and of its brute-force check.
+pub fn inside(u: &Vector3<f64>, patch: &Patch) -> bool {
+    chord2(u, &patch.normal) < patch.chord2_limit
+}
+
+/// `|u - n|^2 = 2 (1 - u.n)` of two unit vectors, 1.
+pub fn chord2(u: &Vector3<f64>, n: &Vector3<f64>) -> f64 {
+    2.0 * (1.0 - u.dot(n))
+}
+
+impl CupMesh {
+    /// Calls `visit(row, columns)` for every run of candidate columns of the patch (at most
+    /// two per row, where it wraps past azimuth 0). Candidates are the exact span widened by
+    /// one column each side; test each with [`inside`].
+    pub fn patch_spans(&self, patch: &Patch, mut visit: impl FnMut(usize, Range<usize>)) {
+        let n = &patch.normal;
+        let theta_n = n.xy().norm().atan2(n.z);
+        let phi_n = n.y.atan2(n.x).rem_euclid(std::f64::consts::TAU);
+        let (sin_n, cos_n) = theta_n.sin_cos();
+        let step = self.polar_step;
+        let first = ((theta_n - patch.half_angle) / step).floor() - 1.0;
+        let last = ((theta_n + patch.half_angle) / step).ceil() + 1.0;
+        let rows = self.rows();
+        let first = first.max(0.0) as usize;
+        let last = (last.max(0.0) as usize).min(rows.saturating_sub(1));
+        let cols = self.cols();
+        let cos_limit = 1.0 - 0.5 * patch.chord2_limit;
+        for row in first..=last.min(rows - 1) {
+            let (sin_r, cos_r) = self.row_trig[row];
+            let denominator = sin_r * sin_n;
+            let half_width = if denominator < 1e-12 {
+                if cos_r * cos_n >= cos_limit - 1e-9 {
+                    std::f64::consts::PI
+                } else {
+                    continue;
+                }
+            } else {
+                let x = (cos_limit - cos_r * cos_n) / denominator;
+                if x > 1.0 + 1e-9 {
+                    continue;
+                }
+                x.clamp(-1.0, 1.0).acos()
+            };
+            // Columns whose centre azimuth (j + 1/2) step lies within half_width of phi_n.
+            let lo = ((phi_n - half_width) / self.azimuth_step - 0.5).floor() as i64 - 1;
+            let hi = ((phi_n + half_width) / self.azimuth_step - 0.5).ceil() as i64 + 1;
+            if hi - lo + 1 >= cols as i64 {
+                visit(row, 0..cols);
+                continue;
+            }
+            let start = lo.rem_euclid(cols as i64) as usize;
+            let count = (hi - lo + 1) as usize;
+            if start + count <= cols {
+                visit(row, start..start + count);
+            } else {
+                visit(row, start..cols);
+                visit(row, 0..start + count - cols);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn found(mesh: &CupMesh, patch: &Patch) -> Vec<usize> {
+        let mut hits = Vec::new();
+        mesh.patch_spans(patch, |row, cols| {
+            for col in cols {
+                if inside(&mesh.direction(row, col), patch) {
+                    hits.push(row * mesh.cols() + col);
+                }
+            }
+        });
+        hits.sort_unstable();
+        hits
+    }
+
+    fn brute_force(mesh: &CupMesh, patch: &Patch) -> Vec<usize> {
+        (0..mesh.rows())
+            .flat_map(|row| (0..mesh.cols()).map(move |col| (row, col)))
+            .filter(|&(row, col)| inside(&mesh.direction(row, col), patch))
+            .map(|(row, col)| row * mesh.cols() + col)
+            .collect()
+    }
+
+    #[test]
+    fn the_search_finds_exactly_what_a_brute_force_scan_finds() {
+        let mut seed = 7u64;
+        let mut rand = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for rho in [8, 36, 90, 180] {
+            let mesh = CupMesh::new(rho, 0.01408, 80f64.to_radians() + 0.3 * PI / f64::from(rho));
+            let mut cases: Vec<(f64, f64, f64)> = (0..40).map(|_| (rand() * 1.7, rand() * 2.0 * PI, 0.02 + rand() * 1.2)).collect();
+            // At the pole, on the rim, beyond the rim, across azimuth 0, tiny and huge patches.
+            cases.extend([(0.0, 0.0, 0.3), (1e-9, 1.0, 0.05), (80f64.to_radians(), 0.0, 0.4), (PI / 2.0, 6.28, 0.3), (1.6, 3.0, 0.2), (0.4, 0.001, 1e-3), (0.7, 2.0, 1.5)]);
+            for (theta, phi, half_angle) in cases {
+                let normal = Vector3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+                let patch = Patch { normal, half_angle, chord2_limit: 2.0 * (1.0 - half_angle.cos()) };
+                assert_eq!(found(&mesh, &patch), brute_force(&mesh, &patch), "rho {rho}, theta {theta}, phi {phi}, psi {half_angle}");
+            }
+        }
+    }
+}

@@ -1,0 +1,70 @@
+//! Wear factor laws (Eqs. 32, 33), Archard wear (Eq. 23) and Lee-Pienkowski creep
+//! (Eq. 34 as MODEL.md section 6 reads it).
+
+use crate::params::WearLaw;
+
+/// One mm^3/(N m) in m^3/(N m): the literature's wear factor unit, converted once here.
+pub const MM3_PER_NM: f64 = 1e-9;
+
+/// Eq. 32 (Kang et al. 2008): `k = 3.28e-7 ln(CS) + 1.62e-6` mm^3/(N m), clamped at 0;
+/// returned in m^3/(N m).
+pub fn kang2008(cross_shear: f64) -> f64 {
+    (3.28e-7 * cross_shear.ln() + 1.62e-6).max(0.0) * MM3_PER_NM
+}
+
+/// Eq. 33 (Kang et al. 2009): `k = exp(-13.1 + 0.19 ln(CS) - 0.29 p_mean)` mm^3/(N m) with
+/// `p_mean` in MPa; returned in m^3/(N m). `mean_pressure` in Pa.
+pub fn kang2009(cross_shear: f64, mean_pressure: f64) -> f64 {
+    (-13.1 + 0.19 * cross_shear.ln() - 0.29 * mean_pressure * 1e-6).exp() * MM3_PER_NM
+}
+
+/// The wear factor of `law` for a cross-shear ratio and a mean pressure (Pa), m^3/(N m).
+pub fn wear_factor(law: WearLaw, cross_shear: f64, mean_pressure: f64, constant: f64) -> f64 {
+    match law {
+        WearLaw::Kang2008 => kang2008(cross_shear),
+        WearLaw::Kang2009 => kang2009(cross_shear, mean_pressure),
+        WearLaw::Constant => constant,
+    }
+}
+
+/// Creep strain of Lee & Pienkowski (Eq. 34 read as in MODEL.md section 6):
+/// `[3.491e-3 + 7.996e-4 (log10(t / min) - 4)] * p_mean / MPa`, clamped at 0.
+/// `loaded_time` in s, `mean_pressure` in Pa; returns a strain, 1.
+pub fn creep_strain(loaded_time: f64, mean_pressure: f64) -> f64 {
+    if loaded_time <= 0.0 || mean_pressure <= 0.0 {
+        return 0.0;
+    }
+    let minutes = loaded_time / 60.0;
+    ((3.491e-3 + 7.996e-4 * (minutes.log10() - 4.0)) * mean_pressure * 1e-6).max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn creep_reproduces_the_papers_worked_example() {
+        // Mean pressure 5.4 MPa, 8 mm liner, 1e6 cycles with 0.97 s of contact each: 0.158 mm.
+        let creep = creep_strain(0.97 * 1e6, 5.4e6) * 0.008;
+        assert!((creep - 0.158e-3).abs() < 0.01 * 0.158e-3, "{creep}");
+    }
+
+    #[test]
+    fn wear_factors_match_the_papers_figures() {
+        // Eq. 32 gives about 1.15e-6 mm^3/(N m) at the CS where Eq. 33 gives 0.87e-6 at 2 MPa.
+        let cs = ((0.87e-6f64).ln() + 13.1 + 0.29 * 2.0) / 0.19;
+        let cs = cs.exp();
+        assert!((kang2009(cs, 2e6) / MM3_PER_NM - 0.87e-6).abs() < 1e-12);
+        assert!((kang2008(cs) / MM3_PER_NM - 1.15e-6).abs() < 0.01e-6, "{}", kang2008(cs) / MM3_PER_NM);
+        assert_eq!(kang2008(0.0), 0.0);
+        assert_eq!(kang2009(0.0, 1e6), 0.0);
+        assert_eq!(kang2008(1e-4), 0.0);
+    }
+
+    #[test]
+    fn creep_is_never_negative() {
+        assert_eq!(creep_strain(1e-3, 5e6), 0.0);
+        assert_eq!(creep_strain(0.0, 5e6), 0.0);
+        assert!(creep_strain(1e6, 5e6) > 0.0);
+    }
+}
