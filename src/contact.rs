@@ -6,10 +6,11 @@
 //! - `1 - cos psi_max = delta (2r - delta) / (2 R e)` (Eq. 10 solved for `1 - C`);
 //! - `S(psi) = [delta (2r - delta) - 4 R e sin^2(psi/2)] / [sqrt(r^2 - e^2 sin^2 psi) + R - e cos psi]`
 //!   (Eq. 11 multiplied by its conjugate);
+//!
 //! and Eq. 15, expanded in `eps = 1 - C` and `d = -delta (2c + delta)/(2R)` (the identity
 //! `R - e C = r + d` at the patch edge), becomes
 //! `I = delta^2 (3rc + 2r delta - c^2 - 2c delta - delta^2) / (2 R e^2) - e eps^2 + e eps^3/3
-//!      + d^2 (R/2 - r)/e^2 - d^3/(3 e^2)`, with `H = 2 pi (K/Gamma) R^2 I`:
+//! + d^2 (R/2 - r)/e^2 - d^3/(3 e^2)`, with `H = 2 pi (K/Gamma) R^2 I`:
 //! every term is of order `delta^2`, so the relative error stays near machine precision.
 
 use crate::params::Params;
@@ -77,8 +78,7 @@ impl ContactLaw {
             head_radius: p.head_radius(),
             cup_radius: p.cup_radius(),
             clearance: p.radial_clearance,
-            stiffness: foundation_modulus(p.liner_youngs_modulus, p.liner_poisson_ratio)
-                / p.liner_thickness,
+            stiffness: foundation_modulus(p.liner_youngs_modulus, p.liner_poisson_ratio) / p.liner_thickness,
             damping: damping_factor(p.restitution_coefficient),
             reference_impact_speed: p.reference_impact_speed,
         }
@@ -151,11 +151,9 @@ impl ContactLaw {
         let e2 = e * e;
         let eps = self.one_minus_cos_half_angle(delta);
         let d = -delta * (2.0 * c + delta) / (2.0 * big_r);
-        let leading = delta * delta
-            * (3.0 * r * c + 2.0 * r * delta - c * c - 2.0 * c * delta - delta * delta)
+        let leading = delta * delta * (3.0 * r * c + 2.0 * r * delta - c * c - 2.0 * c * delta - delta * delta)
             / (2.0 * big_r * e2);
-        let integral = leading - e * eps * eps + e * eps * eps * eps / 3.0
-            + d * d * (0.5 * big_r - r) / e2
+        let integral = leading - e * eps * eps + e * eps * eps * eps / 3.0 + d * d * (0.5 * big_r - r) / e2
             - d * d * d / (3.0 * e2);
         2.0 * std::f64::consts::PI * self.stiffness * big_r * big_r * integral
     }
@@ -242,9 +240,8 @@ mod tests {
         let delta = 2e-5;
         let e = l.clearance + delta;
         let psi = 0.5 * l.half_angle(delta);
-        let naive = e * psi.cos()
-            + l.head_radius * (1.0 - (e / l.head_radius * psi.sin()).powi(2)).sqrt()
-            - l.cup_radius;
+        let naive =
+            e * psi.cos() + l.head_radius * (1.0 - (e / l.head_radius * psi.sin()).powi(2)).sqrt() - l.cup_radius;
         assert!((l.compression(delta, psi) - naive).abs() < 1e-13);
     }
 

@@ -8,9 +8,9 @@
 #![warn(missing_docs)]
 
 pub mod contact;
-pub mod gait;
-pub mod params;
 pub mod dynamics;
+pub mod gait;
 pub mod model;
-pub mod surface;
+pub mod params;
 pub mod summary;
+pub mod surface;

@@ -66,19 +66,29 @@ impl Summary {
         let p = model.params();
         let stats = model.stats();
         let damage = model.damage();
-        let per_cycle = if stats.sampled_time > 0.0 { p.cycle_period / stats.sampled_time } else { 0.0 };
+        let per_cycle = if stats.sampled_time > 0.0 {
+            p.cycle_period / stats.sampled_time
+        } else {
+            0.0
+        };
         let mut laws = vec![WearLaw::Kang2008, WearLaw::Kang2009];
         if p.wear_law == WearLaw::Constant {
             laws.push(WearLaw::Constant);
         }
         let by_law = |values: [f64; 3], scale: f64| -> BTreeMap<String, f64> {
-            laws.iter().map(|l| (l.name().to_string(), values[law_index(*l)] * scale)).collect()
+            laws.iter()
+                .map(|l| (l.name().to_string(), values[law_index(*l)] * scale))
+                .collect()
         };
         Summary {
             peak_load_n: stats.peak_load,
             peak_contact_pressure_mpa: stats.peak_pressure * 1e-6,
             mean_pressure_max_mpa: damage.mean_pressure_max * 1e-6,
-            contact_radius_min_mm: if stats.contact_radius_min.is_finite() { stats.contact_radius_min * 1e3 } else { 0.0 },
+            contact_radius_min_mm: if stats.contact_radius_min.is_finite() {
+                stats.contact_radius_min * 1e3
+            } else {
+                0.0
+            },
             contact_radius_max_mm: stats.contact_radius_max * 1e3,
             max_sliding_distance_mm: damage.distance_max * per_cycle * 1e3,
             contact_path_length_mm: stats.contact_path_length * per_cycle * 1e3,

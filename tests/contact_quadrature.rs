@@ -62,8 +62,7 @@ fn naive_closed_form(law: &ContactLaw, delta: f64) -> f64 {
         * law.stiffness
         * big_r
         * big_r
-        * ((e / 3.0) * (1.0 - c * c * c)
-            + (r / 3.0) * (r / e).powi(2) * (1.0 - (1.0 - (e / r).powi(2) * s2).powf(1.5))
+        * ((e / 3.0) * (1.0 - c * c * c) + (r / 3.0) * (r / e).powi(2) * (1.0 - (1.0 - (e / r).powi(2) * s2).powf(1.5))
             - (big_r / 2.0) * s2)
 }
 

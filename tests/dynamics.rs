@@ -8,10 +8,17 @@ use hipwear::model::{HipModel, RunWindow};
 use hipwear::params::{InitialState, LoadConvention, LoadFrame, Params};
 use nalgebra::Vector3;
 
-const PELVIS_DRIVE: LoadSpec = LoadSpec { convention: LoadConvention::Drive, frame: LoadFrame::Pelvis };
+const PELVIS_DRIVE: LoadSpec = LoadSpec {
+    convention: LoadConvention::Drive,
+    frame: LoadFrame::Pelvis,
+};
 
 fn constant(load: Vector3<f64>) -> Box<ConstantLoad> {
-    Box::new(ConstantLoad { load, angles: [0.0; 3], spec: PELVIS_DRIVE })
+    Box::new(ConstantLoad {
+        load,
+        angles: [0.0; 3],
+        spec: PELVIS_DRIVE,
+    })
 }
 
 fn settled_position(params: Params, load: Vector3<f64>, until: f64) -> Vector3<f64> {
@@ -22,7 +29,11 @@ fn settled_position(params: Params, load: Vector3<f64>, until: f64) -> Vector3<f
 
 #[test]
 fn centred_start_settles_at_the_static_equilibrium() {
-    let params = Params { gravity: 0.0, initial_state: InitialState::Centred, ..Params::default() };
+    let params = Params {
+        gravity: 0.0,
+        initial_state: InitialState::Centred,
+        ..Params::default()
+    };
     let direction = Vector3::new(0.2, 0.9, -0.35).normalize();
     let load = direction * 2000.0;
     let x = settled_position(params.clone(), load, 0.05);
@@ -30,18 +41,38 @@ fn centred_start_settles_at_the_static_equilibrium() {
     let delta = x.norm() - params.radial_clearance;
     let h = body.law.elastic_force(delta);
     assert!((h - 2000.0).abs() < 2.0, "H(delta) = {h} N at the settled position");
-    assert!((x.normalize() - direction).norm() < 1e-6, "eccentricity {x} not along the load");
+    assert!(
+        (x.normalize() - direction).norm() < 1e-6,
+        "eccentricity {x} not along the load"
+    );
 
-    let from_equilibrium = settled_position(Params { initial_state: InitialState::Equilibrium, ..params }, load, 0.0);
-    assert!((from_equilibrium - x).norm() < 1e-4 * x.norm(), "{from_equilibrium} vs {x}");
+    let from_equilibrium = settled_position(
+        Params {
+            initial_state: InitialState::Equilibrium,
+            ..params
+        },
+        load,
+        0.0,
+    );
+    assert!(
+        (from_equilibrium - x).norm() < 1e-4 * x.norm(),
+        "{from_equilibrium} vs {x}"
+    );
 }
 
 /// Throws the head at the cup wall with no load and no gravity; returns (impact speed,
 /// rebound speed) along the normal, located on the dense output.
 fn impact(speed: f64) -> (f64, f64) {
-    let params = Params { gravity: 0.0, ..Params::default() };
+    let params = Params {
+        gravity: 0.0,
+        ..Params::default()
+    };
     let body = HeadBody::from_params(&params);
-    let signal = ConstantLoad { load: Vector3::zeros(), angles: [0.0; 3], spec: PELVIS_DRIVE };
+    let signal = ConstantLoad {
+        load: Vector3::zeros(),
+        angles: [0.0; 3],
+        spec: PELVIS_DRIVE,
+    };
     let n = Vector3::new(0.3, 0.8, -0.4).normalize();
     let y0 = [0.0, 0.0, 0.0, speed * n.x, speed * n.y, speed * n.z];
     let mut head = HeadDynamics::from_state(&params, &body, &signal, PELVIS_DRIVE, 0.0, y0);
@@ -75,15 +106,30 @@ fn rebound_ratio_is_the_one_the_damping_law_implies() {
     let expected = rebound_ratio(d);
     for speed in [1.5, 3.0] {
         let (v_in, v_out) = impact(speed);
-        assert!((v_in - speed).abs() < 1e-6 * speed, "captured {v_in} m/s for {speed} m/s");
+        assert!(
+            (v_in - speed).abs() < 1e-6 * speed,
+            "captured {v_in} m/s for {speed} m/s"
+        );
         let ratio = v_out / v_in;
-        assert!((ratio - expected).abs() < 1e-3, "rebound ratio {ratio}, the law implies {expected}");
+        eprintln!("impact at {v_in} m/s: rebound ratio {ratio:.6}, the law implies {expected:.6}");
+        assert!(
+            (ratio - expected).abs() < 1e-3,
+            "rebound ratio {ratio}, the law implies {expected}"
+        );
         assert!((ratio - 0.7).abs() > 0.02, "the ratio is not c_e itself");
     }
 }
 
+/// One walking cycle; the dynamics do not depend on the mesh, so a coarse one keeps it quick.
 fn walking(params: Params) -> HipModel {
-    let mut model = HipModel::builtin_walking(params, 1.0).unwrap();
+    let mut model = HipModel::builtin_walking(
+        Params {
+            mesh_resolution: 16,
+            ..params
+        },
+        1.0,
+    )
+    .unwrap();
     model.advance_to(1.1).unwrap();
     model
 }
@@ -92,7 +138,11 @@ fn walking(params: Params) -> HipModel {
 fn builtin_walking_figures() {
     let model = walking(Params::default());
     let s = model.stats();
-    assert!((s.peak_load - 1977.9).abs() < 0.001 * 1977.9, "peak load {} N", s.peak_load);
+    assert!(
+        (s.peak_load - 1977.9).abs() < 0.001 * 1977.9,
+        "peak load {} N",
+        s.peak_load
+    );
     assert!(s.contact_radius_min > 7e-3 && s.contact_radius_max < 12.5e-3, "{s:?}");
     assert!(!s.edge_loading);
     assert!(s.rim_angle_max.to_degrees() < 90.0);
@@ -102,7 +152,12 @@ fn builtin_walking_figures() {
 #[test]
 fn peak_pressure_converges_in_the_tolerance() {
     let coarse = walking(Params::default()).stats().peak_pressure;
-    let fine = walking(Params { relative_tolerance: 1e-8, ..Params::default() }).stats().peak_pressure;
+    let fine = walking(Params {
+        relative_tolerance: 1e-8,
+        ..Params::default()
+    })
+    .stats()
+    .peak_pressure;
     let change = (coarse - fine).abs() / fine;
     assert!(change < 1e-3, "peak pressure changed by {change:e}");
 }
@@ -110,7 +165,10 @@ fn peak_pressure_converges_in_the_tolerance() {
 #[test]
 fn a_left_hip_mirrors_a_right_hip() {
     let right = walking(Params::default());
-    let left = walking(Params { side: hipwear::params::Side::Left, ..Params::default() });
+    let left = walking(Params {
+        side: hipwear::params::Side::Left,
+        ..Params::default()
+    });
     assert_eq!(right.stats(), left.stats());
     let (r, l) = (right.outputs(), left.outputs());
     assert_eq!(r.eccentricity.z, -l.eccentricity.z);

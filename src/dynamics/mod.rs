@@ -75,21 +75,38 @@ impl HeadBody {
     /// Contact forces at head position `x` (m) and velocity `v` (m/s), angular velocity
     /// `omega` (rad/s; needed only for the slip and friction), captured impact speed
     /// `impact_speed` (m/s).
-    pub fn contact(&self, x: &Vector3<f64>, v: &Vector3<f64>, omega: Option<&Vector3<f64>>, impact_speed: f64) -> ContactForces {
+    pub fn contact(
+        &self,
+        x: &Vector3<f64>,
+        v: &Vector3<f64>,
+        omega: Option<&Vector3<f64>>,
+        impact_speed: f64,
+    ) -> ContactForces {
         let e = x.norm();
         let penetration = e - self.law.clearance;
         if penetration <= 0.0 || e == 0.0 {
-            return ContactForces { penetration, normal: if e > 0.0 { x / e } else { Vector3::zeros() }, ..Default::default() };
+            return ContactForces {
+                penetration,
+                normal: if e > 0.0 { x / e } else { Vector3::zeros() },
+                ..Default::default()
+            };
         }
         let n = x / e;
         let normal_force = self.law.normal_force(penetration, v.dot(&n), impact_speed);
-        let mut forces = ContactForces { penetration, normal: n, normal_force, force: -n * normal_force, ..Default::default() };
+        let mut forces = ContactForces {
+            penetration,
+            normal: n,
+            normal_force,
+            force: -n * normal_force,
+            ..Default::default()
+        };
         if let Some(omega) = omega {
             let q = n * self.law.cup_radius;
             forces.slip_velocity = slip_velocity(omega, x, v, &q);
             let speed = forces.slip_velocity.norm();
             if self.friction_coefficient > 0.0 && speed > 0.0 {
-                let magnitude = self.friction_coefficient * normal_force * (speed / FRICTION_REGULARISATION_SPEED).tanh();
+                let magnitude =
+                    self.friction_coefficient * normal_force * (speed / FRICTION_REGULARISATION_SPEED).tanh();
                 let friction = -forces.slip_velocity * (magnitude / speed);
                 forces.force += friction;
                 forces.friction_moment = (q - x).cross(&friction);
@@ -172,13 +189,32 @@ impl HeadDynamics {
     }
 
     /// A given state `y = (x, x')` (m, m/s) at `t0`, with the impact speed at its floor.
-    pub fn from_state(p: &Params, body: &HeadBody, signal: &dyn GaitSignal, spec: LoadSpec, t0: f64, y: [f64; 6]) -> HeadDynamics {
+    pub fn from_state(
+        p: &Params,
+        body: &HeadBody,
+        signal: &dyn GaitSignal,
+        spec: LoadSpec,
+        t0: f64,
+        y: [f64; 6],
+    ) -> HeadDynamics {
         let (x, _) = split_state(&y);
         let impact_speed = body.law.reference_impact_speed;
-        let system = HeadSystem { body, signal, spec, impact_speed };
+        let system = HeadSystem {
+            body,
+            signal,
+            spec,
+            impact_speed,
+        };
         let settings = StepperSettings {
             rtol: p.relative_tolerance,
-            atol: [POSITION_TOLERANCE, POSITION_TOLERANCE, POSITION_TOLERANCE, VELOCITY_TOLERANCE, VELOCITY_TOLERANCE, VELOCITY_TOLERANCE],
+            atol: [
+                POSITION_TOLERANCE,
+                POSITION_TOLERANCE,
+                POSITION_TOLERANCE,
+                VELOCITY_TOLERANCE,
+                VELOCITY_TOLERANCE,
+                VELOCITY_TOLERANCE,
+            ],
             min_step: p.min_step,
             max_step: p.max_step,
         };
@@ -192,13 +228,24 @@ impl HeadDynamics {
 
     /// The system for the current impact speed.
     pub fn system<'a>(&self, body: &'a HeadBody, signal: &'a dyn GaitSignal, spec: LoadSpec) -> HeadSystem<'a> {
-        HeadSystem { body, signal, spec, impact_speed: self.impact_speed }
+        HeadSystem {
+            body,
+            signal,
+            spec,
+            impact_speed: self.impact_speed,
+        }
     }
 
     /// Takes one accepted step (no further than `t_limit`). An impact inside the step (the
     /// penetration crossing 0 upwards, Eq. 20) is located on the dense output, the step is cut
     /// there and the impact speed captured.
-    pub fn step(&mut self, body: &HeadBody, signal: &dyn GaitSignal, spec: LoadSpec, t_limit: Option<f64>) -> Result<(), StepError> {
+    pub fn step(
+        &mut self,
+        body: &HeadBody,
+        signal: &dyn GaitSignal,
+        spec: LoadSpec,
+        t_limit: Option<f64>,
+    ) -> Result<(), StepError> {
         let system = self.system(body, signal, spec);
         self.stepper.step(&system, t_limit)?;
         let clearance = body.law.clearance;

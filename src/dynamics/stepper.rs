@@ -70,9 +70,7 @@ impl<const N: usize> DenseStep<N> {
         let theta = if self.h > 0.0 { (t - self.t0) / self.h } else { 0.0 };
         let theta1 = 1.0 - theta;
         let c = &self.coefficients;
-        std::array::from_fn(|i| {
-            c[0][i] + theta * (c[1][i] + theta1 * (c[2][i] + theta * (c[3][i] + theta1 * c[4][i])))
-        })
+        std::array::from_fn(|i| c[0][i] + theta * (c[1][i] + theta1 * (c[2][i] + theta * (c[3][i] + theta1 * c[4][i]))))
     }
 }
 
@@ -144,7 +142,11 @@ impl<const N: usize> Stepper<N> {
             k1,
             h_next: 0.0,
             settings,
-            last: DenseStep { t0: t, h: 0.0, coefficients: [y, [0.0; N], [0.0; N], [0.0; N], [0.0; N]] },
+            last: DenseStep {
+                t0: t,
+                h: 0.0,
+                coefficients: [y, [0.0; N], [0.0; N], [0.0; N], [0.0; N]],
+            },
             accepted: 0,
             rejected: 0,
         };
@@ -173,7 +175,11 @@ impl<const N: usize> Stepper<N> {
         let k = sys.derivative(self.t + h0, &y1);
         let diff: [f64; N] = std::array::from_fn(|i| k[i] - self.k1[i]);
         let d2 = norm(&diff) / h0;
-        let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
+        let h1 = if d1.max(d2) <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / d1.max(d2)).powf(0.2)
+        };
         (100.0 * h0).min(h1).min(self.settings.max_step)
     }
 
@@ -193,10 +199,22 @@ impl<const N: usize> Stepper<N> {
             }
             let (y1, k7, err, coefficients) = self.trial(sys, h);
             if err <= 1.0 {
-                let growth = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
+                let growth = if err == 0.0 {
+                    5.0
+                } else {
+                    (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+                };
                 let growth = if rejected_once { growth.min(1.0) } else { growth };
-                self.last = DenseStep { t0: self.t, h, coefficients };
-                self.t = if lands { t_limit.unwrap_or(self.t + h) } else { self.t + h };
+                self.last = DenseStep {
+                    t0: self.t,
+                    h,
+                    coefficients,
+                };
+                self.t = if lands {
+                    t_limit.unwrap_or(self.t + h)
+                } else {
+                    self.t + h
+                };
                 self.y = y1;
                 self.k1 = k7;
                 if !lands {
@@ -207,7 +225,11 @@ impl<const N: usize> Stepper<N> {
             }
             self.rejected += 1;
             rejected_once = true;
-            let shrink = if err.is_finite() { (0.9 * err.powf(-0.2)).clamp(0.2, 1.0) } else { 0.2 };
+            let shrink = if err.is_finite() {
+                (0.9 * err.powf(-0.2)).clamp(0.2, 1.0)
+            } else {
+                0.2
+            };
             h *= shrink;
             if h < self.settings.min_step {
                 return Err(StepError::StepTooSmall { t: self.t, h });
@@ -253,15 +275,17 @@ impl<const N: usize> Stepper<N> {
             sum += (e / scale).powi(2);
         }
         let err = (sum / N as f64).sqrt();
-        let err = if err.is_finite() && y1.iter().all(|v| v.is_finite()) { err } else { f64::INFINITY };
+        let err = if err.is_finite() && y1.iter().all(|v| v.is_finite()) {
+            err
+        } else {
+            f64::INFINITY
+        };
         let coefficients = [
             *y,
             std::array::from_fn(|i| y1[i] - y[i]),
             std::array::from_fn(|i| h * k1[i] - (y1[i] - y[i])),
             std::array::from_fn(|i| (y1[i] - y[i]) - h * k7[i] - (h * k1[i] - (y1[i] - y[i]))),
-            std::array::from_fn(|i| {
-                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i])
-            }),
+            std::array::from_fn(|i| h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i])),
         ];
         (y1, k7, err, coefficients)
     }
@@ -280,7 +304,12 @@ mod tests {
     }
 
     fn settings(rtol: f64) -> StepperSettings<2> {
-        StepperSettings { rtol, atol: [rtol; 2], min_step: 1e-12, max_step: 1.0 }
+        StepperSettings {
+            rtol,
+            atol: [rtol; 2],
+            min_step: 1e-12,
+            max_step: 1.0,
+        }
     }
 
     /// Fixed steps: the global error falls as h^5; the dense output's as h^5 too (local
@@ -299,7 +328,10 @@ mod tests {
                     let mid = s.last_step().t0 + 0.37 * s.last_step().h;
                     dense_err = dense_err.max((s.last_step().eval(mid)[0] - mid.cos()).abs());
                 }
-                (((s.y[0] - 2f64.cos()).powi(2) + (s.y[1] + 2f64.sin()).powi(2)).sqrt(), dense_err)
+                (
+                    ((s.y[0] - 2f64.cos()).powi(2) + (s.y[1] + 2f64.sin()).powi(2)).sqrt(),
+                    dense_err,
+                )
             })
             .collect();
         for w in errors.windows(2) {
@@ -338,7 +370,12 @@ mod tests {
             &Blowup,
             0.0,
             [1.0],
-            StepperSettings { rtol: 1e-8, atol: [1e-8], min_step: 1e-6, max_step: 0.1 },
+            StepperSettings {
+                rtol: 1e-8,
+                atol: [1e-8],
+                min_step: 1e-6,
+                max_step: 0.1,
+            },
         );
         let result = (0..100_000).try_for_each(|_| s.step(&Blowup, None));
         assert!(matches!(result, Err(StepError::StepTooSmall { .. })), "{result:?}");

@@ -108,7 +108,10 @@ mod tests {
 
     #[test]
     fn cycle_is_periodic_and_smooth_across_the_seam() {
-        let walk = BuiltinWalking { body_weight: BW, side: Side::Right };
+        let walk = BuiltinWalking {
+            body_weight: BW,
+            side: Side::Right,
+        };
         let a = walk.sample(1e-9);
         let b = walk.sample(WALKING_PERIOD - 1e-9);
         assert!((a.load - b.load).norm() < 1e-5);
@@ -119,7 +122,10 @@ mod tests {
 
     #[test]
     fn angle_ranges_and_rates_match_the_analytic_derivative() {
-        let walk = BuiltinWalking { body_weight: BW, side: Side::Right };
+        let walk = BuiltinWalking {
+            body_weight: BW,
+            side: Side::Right,
+        };
         let deg = std::f64::consts::PI / 180.0;
         let (mut lo, mut hi) = ([f64::MAX; 3], [f64::MIN; 3]);
         for i in 0..1100 {
@@ -143,10 +149,17 @@ mod tests {
 
     #[test]
     fn drive_points_superior_and_medial() {
-        let walk = BuiltinWalking { body_weight: BW, side: Side::Right };
+        let walk = BuiltinWalking {
+            body_weight: BW,
+            side: Side::Right,
+        };
         let g = walk.sample(0.15 * WALKING_PERIOD);
         assert!(g.load.y > 0.0 && g.load.z < 0.0 && g.load.x > 0.0);
-        let left = BuiltinWalking { body_weight: BW, side: Side::Left }.sample(0.3);
+        let left = BuiltinWalking {
+            body_weight: BW,
+            side: Side::Left,
+        }
+        .sample(0.3);
         let right = walk.sample(0.3);
         assert_eq!(left.load.z, -right.load.z);
         assert_eq!(left.angles, right.angles);

@@ -16,7 +16,11 @@ pub struct ConstantLoad {
 
 impl GaitSignal for ConstantLoad {
     fn sample(&self, _t: f64) -> GaitSample {
-        GaitSample { load: self.load, angles: self.angles, rates: [0.0; 3] }
+        GaitSample {
+            load: self.load,
+            angles: self.angles,
+            rates: [0.0; 3],
+        }
     }
 
     fn load_spec(&self) -> LoadSpec {

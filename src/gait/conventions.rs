@@ -70,15 +70,27 @@ mod tests {
 
     #[test]
     fn joint_reaction_is_the_negated_drive() {
-        let drive = LoadSpec { convention: LoadConvention::Drive, frame: LoadFrame::Pelvis };
-        let reaction = LoadSpec { convention: LoadConvention::JointReaction, ..drive };
+        let drive = LoadSpec {
+            convention: LoadConvention::Drive,
+            frame: LoadFrame::Pelvis,
+        };
+        let reaction = LoadSpec {
+            convention: LoadConvention::JointReaction,
+            ..drive
+        };
         let s = sample();
-        assert_eq!(drive_force(&s, drive, Side::Right), -drive_force(&s, reaction, Side::Right));
+        assert_eq!(
+            drive_force(&s, drive, Side::Right),
+            -drive_force(&s, reaction, Side::Right)
+        );
     }
 
     #[test]
     fn femur_frame_is_rotated_into_the_pelvis() {
-        let spec = LoadSpec { convention: LoadConvention::Drive, frame: LoadFrame::Femur };
+        let spec = LoadSpec {
+            convention: LoadConvention::Drive,
+            frame: LoadFrame::Femur,
+        };
         let s = sample();
         let f = drive_force(&s, spec, Side::Right);
         assert!((f - femur_rotation(s.angles) * s.load).norm() < 1e-9);
@@ -87,7 +99,10 @@ mod tests {
 
     #[test]
     fn a_left_hip_is_mirrored_before_rotation() {
-        let spec = LoadSpec { convention: LoadConvention::Drive, frame: LoadFrame::Femur };
+        let spec = LoadSpec {
+            convention: LoadConvention::Drive,
+            frame: LoadFrame::Femur,
+        };
         let mut left = sample();
         left.load.z = -left.load.z;
         let right = drive_force(&sample(), spec, Side::Right);

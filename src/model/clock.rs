@@ -22,7 +22,12 @@ pub struct SampleClock {
 impl SampleClock {
     /// Samples of `interval` s from `start` s, up to `end` s if known.
     pub fn new(start: f64, interval: f64, end: Option<f64>) -> SampleClock {
-        SampleClock { start, interval, end, next: 0 }
+        SampleClock {
+            start,
+            interval,
+            end,
+            next: 0,
+        }
     }
 
     /// The next sample, if its midpoint is at or before `reach` (s); advances the clock.
@@ -38,7 +43,10 @@ impl SampleClock {
                 hi = end;
             }
         }
-        let sample = Sample { time: 0.5 * (lo + hi), weight: hi - lo };
+        let sample = Sample {
+            time: 0.5 * (lo + hi),
+            weight: hi - lo,
+        };
         if sample.time > reach {
             return None;
         }

@@ -41,10 +41,9 @@ impl std::fmt::Display for ModelError {
         match self {
             ModelError::Parameter(e) => e.fmt(f),
             ModelError::Integration(e) => e.fmt(f),
-            ModelError::TimeBackwards { now, requested } => write!(
-                f,
-                "cannot advance the model from t = {now} s back to t = {requested} s"
-            ),
+            ModelError::TimeBackwards { now, requested } => {
+                write!(f, "cannot advance the model from t = {now} s back to t = {requested} s")
+            }
             ModelError::NonFiniteTime => f.write_str("the requested time is not a finite number"),
         }
     }
@@ -80,6 +79,7 @@ pub struct HipModel {
     clock: SampleClock,
     stats: RunStats,
     time: f64,
+    surface_enabled: bool,
 }
 
 /// The input signal a parameter set asks for when it names a builtin one.
@@ -111,6 +111,7 @@ impl HipModel {
             clock: SampleClock::new(window.start, params.wear_sample_interval, window.end),
             stats: RunStats::default(),
             time: window.start,
+            surface_enabled: true,
             params,
             signal,
             spec,
@@ -124,7 +125,14 @@ impl HipModel {
         params.input_source = InputSource::BuiltinWalking;
         let signal = builtin_signal(&params).expect("builtin source");
         let end = cycles * signal.period().unwrap_or(params.cycle_period);
-        HipModel::new(params, signal, RunWindow { start: 0.0, end: Some(end) })
+        HipModel::new(
+            params,
+            signal,
+            RunWindow {
+                start: 0.0,
+                end: Some(end),
+            },
+        )
     }
 
     /// The parameters.
@@ -165,7 +173,10 @@ impl HipModel {
             return Err(ModelError::NonFiniteTime);
         }
         if t < self.time {
-            return Err(ModelError::TimeBackwards { now: self.time, requested: t });
+            return Err(ModelError::TimeBackwards {
+                now: self.time,
+                requested: t,
+            });
         }
         let limit = self.signal.is_host_driven().then_some(t);
         loop {
@@ -185,10 +196,16 @@ impl HipModel {
     /// The contact state at time `t` inside the last accepted step (or at its end).
     fn contact_at(&self, t: f64, weight: f64) -> ContactSample {
         let stepper = &self.dynamics.stepper;
-        let y = if t == stepper.t { stepper.y } else { stepper.last_step().eval(t) };
+        let y = if t == stepper.t {
+            stepper.y
+        } else {
+            stepper.last_step().eval(t)
+        };
         let (x, v) = split_state(&y);
         let drive = resolve(&self.signal.sample(t), self.spec, self.body.side);
-        let forces = self.body.contact(&x, &v, Some(&drive.omega), self.dynamics.impact_speed);
+        let forces = self
+            .body
+            .contact(&x, &v, Some(&drive.omega), self.dynamics.impact_speed);
         ContactSample {
             time: t,
             weight,
@@ -207,8 +224,29 @@ impl HipModel {
 
     fn take_sample(&mut self, sample: Sample) {
         let state = self.contact_at(sample.time, sample.weight);
-        self.stats.add(&state, &self.body.law, &self.cup, self.params.dislocation_force_threshold);
-        accumulate(&mut self.accumulators, &self.mesh, &self.cup, &self.body.law, self.params.sliding_model, &state);
+        self.stats.add(
+            &state,
+            &self.body.law,
+            &self.cup,
+            self.params.dislocation_force_threshold,
+        );
+        if self.surface_enabled {
+            accumulate(
+                &mut self.accumulators,
+                &self.mesh,
+                &self.cup,
+                &self.body.law,
+                self.params.sliding_model,
+                &state,
+            );
+        }
+    }
+
+    /// The same model without the surface: dynamics and run figures only (wear and creep
+    /// stay zero). For studies of the dynamics and its benchmark.
+    pub fn without_surface(mut self) -> HipModel {
+        self.surface_enabled = false;
+        self
     }
 
     /// The cup mesh.

@@ -33,11 +33,7 @@ pub trait Choice: Sized + Copy + PartialEq + 'static {
 
     /// The item names joined by ", ", for error messages.
     fn names() -> String {
-        Self::ALL
-            .iter()
-            .map(|c| c.name())
-            .collect::<Vec<_>>()
-            .join(", ")
+        Self::ALL.iter().map(|c| c.name()).collect::<Vec<_>>().join(", ")
     }
 }
 

@@ -6,8 +6,7 @@ mod table;
 mod validate;
 
 pub use choices::{
-    Choice, CrossShearModel, InitialState, InputSource, LoadConvention, LoadFrame, SlidingModel,
-    Side, WearLaw,
+    Choice, CrossShearModel, InitialState, InputSource, LoadConvention, LoadFrame, Side, SlidingModel, WearLaw,
 };
 pub use table::{ParamKind, ParamSpec, ParamValue, PARAMETERS};
 pub use validate::ParamError;
@@ -205,10 +204,12 @@ mod tests {
 
     #[test]
     fn toml_and_json_round_trip() {
-        let mut p = Params::default();
-        p.side = Side::Left;
-        p.wear_law = WearLaw::Kang2009;
-        p.mesh_resolution = 90;
+        let p = Params {
+            side: Side::Left,
+            wear_law: WearLaw::Kang2009,
+            mesh_resolution: 90,
+            ..Params::default()
+        };
         let toml_text = toml::to_string(&p).unwrap();
         assert_eq!(Params::from_toml_str(&toml_text).unwrap(), p);
         let json_text = serde_json::to_string(&p).unwrap();

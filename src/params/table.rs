@@ -98,7 +98,10 @@ macro_rules! integer {
             set: |p, v| match v {
                 ParamValue::Integer(x) => {
                     p.$field = u32::try_from(x).map_err(|_| {
-                        format!("parameter `{}` = {x} does not fit an unsigned 32-bit integer", stringify!($field))
+                        format!(
+                            "parameter `{}` = {x} does not fit an unsigned 32-bit integer",
+                            stringify!($field)
+                        )
                     })?;
                     Ok(())
                 }
@@ -123,9 +126,8 @@ macro_rules! choice {
             get: |p| ParamValue::Enum(p.$field.index()),
             set: |p, v| match v {
                 ParamValue::Enum(i) => {
-                    p.$field = <$ty as Choice>::from_index(i).ok_or_else(|| {
-                        format!("parameter `{}` has no item number {}", stringify!($field), i + 1)
-                    })?;
+                    p.$field = <$ty as Choice>::from_index(i)
+                        .ok_or_else(|| format!("parameter `{}` has no item number {}", stringify!($field), i + 1))?;
                     Ok(())
                 }
                 _ => Err(wrong_kind(stringify!($field))),
@@ -142,40 +144,156 @@ const MPA: Option<&str> = Some("MPa");
 pub const PARAMETERS: &[ParamSpec] = &[
     real!(head_diameter, "m", MM, false, "femoral head diameter 2 R_h"),
     real!(radial_clearance, "m", MM, false, "radial clearance c = R_c - R_h"),
-    real!(liner_thickness, "m", MM, false, "polyethylene liner thickness Gamma (Eq. 8)"),
-    real!(liner_youngs_modulus, "Pa", MPA, false, "Young's modulus E of the liner (Eq. 8)"),
-    real!(liner_poisson_ratio, "", None, false, "Poisson ratio nu of the liner (Eq. 8)"),
-    real!(head_density, "kg/m3", None, false, "density of the femoral head (its mass in Eq. 35)"),
-    real!(restitution_coefficient, "", None, false, "coefficient of restitution c_e (Eq. 17)"),
-    real!(reference_impact_speed, "m/s", None, false, "floor of the captured impact speed v_imp (Eq. 20)"),
-    real!(friction_coefficient, "", None, false, "Coulomb friction coefficient mu (0 in the paper)"),
+    real!(
+        liner_thickness,
+        "m",
+        MM,
+        false,
+        "polyethylene liner thickness Gamma (Eq. 8)"
+    ),
+    real!(
+        liner_youngs_modulus,
+        "Pa",
+        MPA,
+        false,
+        "Young's modulus E of the liner (Eq. 8)"
+    ),
+    real!(
+        liner_poisson_ratio,
+        "",
+        None,
+        false,
+        "Poisson ratio nu of the liner (Eq. 8)"
+    ),
+    real!(
+        head_density,
+        "kg/m3",
+        None,
+        false,
+        "density of the femoral head (its mass in Eq. 35)"
+    ),
+    real!(
+        restitution_coefficient,
+        "",
+        None,
+        false,
+        "coefficient of restitution c_e (Eq. 17)"
+    ),
+    real!(
+        reference_impact_speed,
+        "m/s",
+        None,
+        false,
+        "floor of the captured impact speed v_imp (Eq. 20)"
+    ),
+    real!(
+        friction_coefficient,
+        "",
+        None,
+        false,
+        "Coulomb friction coefficient mu (0 in the paper)"
+    ),
     real!(cup_inclination, "rad", DEG, false, "radiographic cup inclination RI"),
     real!(cup_anteversion, "rad", DEG, false, "radiographic cup anteversion RA"),
-    real!(cup_opening_angle, "rad", DEG, false, "polar extent of the bearing surface about the cup pole"),
+    real!(
+        cup_opening_angle,
+        "rad",
+        DEG,
+        false,
+        "polar extent of the bearing surface about the cup pole"
+    ),
     choice!(side, Side, "which hip: a left hip is mirrored Z -> -Z"),
-    real!(gravity, "m/s2", None, false, "gravitational acceleration along -Y (0: off)"),
+    real!(
+        gravity,
+        "m/s2",
+        None,
+        false,
+        "gravitational acceleration along -Y (0: off)"
+    ),
     choice!(load_convention, LoadConvention, "sign convention of the load input"),
     choice!(load_frame, LoadFrame, "frame of the load input"),
-    real!(body_mass, "kg", None, false, "body mass (BW = body_mass * 9.81 N for %BW loads)"),
+    real!(
+        body_mass,
+        "kg",
+        None,
+        false,
+        "body mass (BW = body_mass * 9.81 N for %BW loads)"
+    ),
     choice!(input_source, InputSource, "where loads and angles come from"),
-    integer!(mesh_resolution, "mesh resolution rho: polar and azimuthal steps of pi/rho"),
-    real!(wear_sample_interval, "s", None, false, "interval between wear samples dt_w"),
-    real!(relative_tolerance, "", None, false, "relative tolerance of the RK 4(5) error control"),
+    integer!(
+        mesh_resolution,
+        "mesh resolution rho: polar and azimuthal steps of pi/rho"
+    ),
+    real!(
+        wear_sample_interval,
+        "s",
+        None,
+        false,
+        "interval between wear samples dt_w"
+    ),
+    real!(
+        relative_tolerance,
+        "",
+        None,
+        false,
+        "relative tolerance of the RK 4(5) error control"
+    ),
     real!(min_step, "s", None, false, "failure threshold of the integration step"),
     real!(max_step, "s", None, false, "largest integration step"),
     choice!(initial_state, InitialState, "how the head starts"),
     choice!(wear_law, WearLaw, "the selected wear factor law"),
-    real!(constant_wear_factor, "m3/(N.m)", None, false, "wear factor of the constant law"),
-    choice!(sliding_model, SlidingModel, "how sliding distance is attributed to elements"),
-    choice!(cross_shear_model, CrossShearModel, "where the cross-shear ratio is evaluated"),
+    real!(
+        constant_wear_factor,
+        "m3/(N.m)",
+        None,
+        false,
+        "wear factor of the constant law"
+    ),
+    choice!(
+        sliding_model,
+        SlidingModel,
+        "how sliding distance is attributed to elements"
+    ),
+    choice!(
+        cross_shear_model,
+        CrossShearModel,
+        "where the cross-shear ratio is evaluated"
+    ),
     real!(cycles_per_year, "1/yr", None, true, "gait cycles per year of service"),
     real!(cycle_period, "s", None, true, "period of one gait cycle"),
     integer!(service_years, "years of service to predict"),
-    integer!(geometry_update_cycles, "cycles between updates of the cup surface (0: never)"),
-    real!(contact_pressure_warning, "Pa", MPA, false, "peak pressure above which a warning is logged once per episode"),
-    real!(contact_pressure_limit, "Pa", MPA, false, "peak pressure above which a step is discarded"),
-    real!(max_penetration_fraction, "", None, false, "largest penetration as a share of the liner thickness"),
-    real!(dislocation_force_threshold, "N", None, false, "contact force below which leaving the cup is no dislocation"),
+    integer!(
+        geometry_update_cycles,
+        "cycles between updates of the cup surface (0: never)"
+    ),
+    real!(
+        contact_pressure_warning,
+        "Pa",
+        MPA,
+        false,
+        "peak pressure above which a warning is logged once per episode"
+    ),
+    real!(
+        contact_pressure_limit,
+        "Pa",
+        MPA,
+        false,
+        "peak pressure above which a step is discarded"
+    ),
+    real!(
+        max_penetration_fraction,
+        "",
+        None,
+        false,
+        "largest penetration as a share of the liner thickness"
+    ),
+    real!(
+        dislocation_force_threshold,
+        "N",
+        None,
+        false,
+        "contact force below which leaving the cup is no dislocation"
+    ),
     ParamSpec {
         name: "results_dir",
         unit: "",
@@ -244,9 +362,10 @@ impl ParamSpec {
         let text = text.trim();
         match self.kind {
             ParamKind::Real => parse_real(self.name, self.unit, text).map(ParamValue::Real),
-            ParamKind::Integer => text.parse::<i64>().map(ParamValue::Integer).map_err(|_| {
-                format!("parameter `{}` needs an integer, not `{text}`", self.name)
-            }),
+            ParamKind::Integer => text
+                .parse::<i64>()
+                .map(ParamValue::Integer)
+                .map_err(|_| format!("parameter `{}` needs an integer, not `{text}`", self.name)),
             ParamKind::Enumeration { items, .. } => {
                 let list = items();
                 list.iter()

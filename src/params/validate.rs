@@ -41,15 +41,33 @@ fn check(name: &'static str, value: f64, unit: &str, ok: bool, allowed: String) 
 }
 
 fn positive(name: &'static str, value: f64, unit: &str) -> Result<(), ParamError> {
-    check(name, value, unit, value > 0.0, format!("a finite number > 0 {unit}").trim_end().to_string())
+    check(
+        name,
+        value,
+        unit,
+        value > 0.0,
+        format!("a finite number > 0 {unit}").trim_end().to_string(),
+    )
 }
 
 fn non_negative(name: &'static str, value: f64, unit: &str) -> Result<(), ParamError> {
-    check(name, value, unit, value >= 0.0, format!("a finite number >= 0 {unit}").trim_end().to_string())
+    check(
+        name,
+        value,
+        unit,
+        value >= 0.0,
+        format!("a finite number >= 0 {unit}").trim_end().to_string(),
+    )
 }
 
 fn within(name: &'static str, value: f64, unit: &str, lo: f64, hi: f64) -> Result<(), ParamError> {
-    check(name, value, unit, (lo..=hi).contains(&value), format!("between {lo:e} and {hi:e} {unit}").trim_end().to_string())
+    check(
+        name,
+        value,
+        unit,
+        (lo..=hi).contains(&value),
+        format!("between {lo:e} and {hi:e} {unit}").trim_end().to_string(),
+    )
 }
 
 fn degrees(name: &'static str, value: f64, ok: bool, allowed: &str) -> Result<(), ParamError> {

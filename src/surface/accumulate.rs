@@ -51,7 +51,11 @@ impl Accumulators {
 
     /// The orientation tensor of element `j`, in (e1, e2).
     pub fn tensor(&self, j: usize) -> OrientationTensor {
-        OrientationTensor { xx: self.tensor_xx[j], xy: self.tensor_xy[j], yy: self.tensor_yy[j] }
+        OrientationTensor {
+            xx: self.tensor_xx[j],
+            xy: self.tensor_xy[j],
+            yy: self.tensor_yy[j],
+        }
     }
 }
 
@@ -117,14 +121,26 @@ fn accumulate_span(acc: &mut Accumulators, mesh: &CupMesh, row: usize, cols: std
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn accumulate_span_avx2(acc: &mut Accumulators, mesh: &CupMesh, row: usize, cols: std::ops::Range<usize>, t: &SampleTerms) {
+fn accumulate_span_avx2(
+    acc: &mut Accumulators,
+    mesh: &CupMesh,
+    row: usize,
+    cols: std::ops::Range<usize>,
+    t: &SampleTerms,
+) {
     accumulate_span_portable(acc, mesh, row, cols, t)
 }
 
 /// One row's span `cols` of the kernel: pressure from Eq. 11 in its chord form, slip of the
 /// head surface, and the sums.
 #[inline(always)]
-fn accumulate_span_portable(acc: &mut Accumulators, mesh: &CupMesh, row: usize, cols: std::ops::Range<usize>, t: &SampleTerms) {
+fn accumulate_span_portable(
+    acc: &mut Accumulators,
+    mesh: &CupMesh,
+    row: usize,
+    cols: std::ops::Range<usize>,
+    t: &SampleTerms,
+) {
     let (st, ct) = mesh.row_trig[row];
     let base = row * mesh.cols();
     let range = base + cols.start..base + cols.end;
@@ -147,7 +163,11 @@ fn accumulate_span_portable(acc: &mut Accumulators, mesh: &CupMesh, row: usize, 
         let cos_psi = 1.0 - 0.5 * chord2;
         let denominator = (t.head2 - t.ecc2 * sin2).max(0.0).sqrt() + t.cup - t.ecc * cos_psi;
         let inside = numerator > 0.0;
-        let pressure = if inside { t.stiffness * numerator / denominator } else { 0.0 };
+        let pressure = if inside {
+            t.stiffness * numerator / denominator
+        } else {
+            0.0
+        };
         let (speed, gx, gy) = match t.path {
             Some(path) => path,
             None => {
@@ -176,7 +196,14 @@ fn accumulate_span_portable(acc: &mut Accumulators, mesh: &CupMesh, row: usize, 
 }
 
 /// Adds one sample to the accumulators: the elements of its patch, and the contact path.
-pub fn accumulate(acc: &mut Accumulators, mesh: &CupMesh, cup: &CupFrame, law: &ContactLaw, sliding: SlidingModel, s: &ContactSample) {
+pub fn accumulate(
+    acc: &mut Accumulators,
+    mesh: &CupMesh,
+    cup: &CupFrame,
+    law: &ContactLaw,
+    sliding: SlidingModel,
+    s: &ContactSample,
+) {
     let delta = s.penetration;
     if delta <= 0.0 {
         return;
@@ -211,6 +238,10 @@ pub fn accumulate(acc: &mut Accumulators, mesh: &CupMesh, cup: &CupFrame, law: &
         stiffness: law.stiffness,
         dt: s.weight,
     };
-    let patch = Patch { normal: n, half_angle: law.half_angle(delta), chord2_limit: 2.0 * law.one_minus_cos_half_angle(delta) };
+    let patch = Patch {
+        normal: n,
+        half_angle: law.half_angle(delta),
+        chord2_limit: 2.0 * law.one_minus_cos_half_angle(delta),
+    };
     mesh.patch_spans(&patch, |row, cols| accumulate_span(acc, mesh, row, cols, &terms));
 }

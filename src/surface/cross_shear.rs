@@ -89,7 +89,9 @@ mod tests {
 
     #[test]
     fn reciprocating_slide_has_no_cross_shear() {
-        let samples: Vec<(f64, f64)> = (0..100).map(|i| (1.0, if i % 2 == 0 { 0.3 } else { 0.3 + PI })).collect();
+        let samples: Vec<(f64, f64)> = (0..100)
+            .map(|i| (1.0, if i % 2 == 0 { 0.3 } else { 0.3 + PI }))
+            .collect();
         let t = tensor(&samples);
         assert!(t.cross_shear() < 1e-15);
         assert!((t.pmo_angle() - 0.3).abs() < 1e-12);

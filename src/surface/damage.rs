@@ -27,7 +27,11 @@ impl DamageSettings {
     /// The settings of a parameter set for a run that simulated `simulated_time` s.
     pub fn new(p: &Params, simulated_time: f64) -> DamageSettings {
         DamageSettings {
-            year_factor: if simulated_time > 0.0 { p.cycles_per_year * p.cycle_period / simulated_time } else { 0.0 },
+            year_factor: if simulated_time > 0.0 {
+                p.cycles_per_year * p.cycle_period / simulated_time
+            } else {
+                0.0
+            },
             wear_law: p.wear_law,
             constant_wear_factor: p.constant_wear_factor,
             cross_shear_model: p.cross_shear_model,
@@ -150,7 +154,11 @@ pub fn global_cross_shear(acc: &Accumulators, mesh: &CupMesh, model: CrossShearM
 pub fn damage_figures(acc: &Accumulators, mesh: &CupMesh, s: &DamageSettings) -> DamageFigures {
     let (cross_shear, pmo_angle) = global_cross_shear(acc, mesh, s.cross_shear_model);
     let global_cs = acc.path_tensor.cross_shear();
-    let mut f = DamageFigures { cross_shear, pmo_angle, ..Default::default() };
+    let mut f = DamageFigures {
+        cross_shear,
+        pmo_angle,
+        ..Default::default()
+    };
     let mut work = 0.0;
     for j in 0..mesh.len() {
         f.distance_max = f.distance_max.max(acc.distance[j]);
@@ -159,7 +167,10 @@ pub fn damage_figures(acc: &Accumulators, mesh: &CupMesh, s: &DamageSettings) ->
         }
         let d = element_damage(acc, j, global_cs, s);
         let area = mesh.area(j);
-        for (k, h) in [d.wear_kang2008, d.wear_kang2009, d.wear_constant].into_iter().enumerate() {
+        for (k, h) in [d.wear_kang2008, d.wear_kang2009, d.wear_constant]
+            .into_iter()
+            .enumerate()
+        {
             f.linear_wear[k] = f.linear_wear[k].max(h);
             f.volumetric_wear[k] += h * area;
         }
@@ -168,6 +179,10 @@ pub fn damage_figures(acc: &Accumulators, mesh: &CupMesh, s: &DamageSettings) ->
         f.mean_pressure_max = f.mean_pressure_max.max(d.mean_pressure);
         work += area * acc.pressure_distance[j] * s.year_factor;
     }
-    f.wear_factor = if work > 0.0 { f.volumetric_wear[law_index(s.wear_law)] / work } else { 0.0 };
+    f.wear_factor = if work > 0.0 {
+        f.volumetric_wear[law_index(s.wear_law)] / work
+    } else {
+        0.0
+    };
     f
 }

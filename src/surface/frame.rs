@@ -33,7 +33,12 @@ impl CupFrame {
             e1 = y - pole * y.dot(&pole);
         }
         let e1 = e1.normalize();
-        CupFrame { pole, e1, e2: pole.cross(&e1), opening_angle }
+        CupFrame {
+            pole,
+            e1,
+            e2: pole.cross(&e1),
+            opening_angle,
+        }
     }
 
     /// The frame of a parameter set.

@@ -115,13 +115,31 @@ mod tests {
         };
         for rho in [8, 36, 90, 180] {
             let mesh = CupMesh::new(rho, 0.01408, 80f64.to_radians() + 0.3 * PI / f64::from(rho));
-            let mut cases: Vec<(f64, f64, f64)> = (0..40).map(|_| (rand() * 1.7, rand() * 2.0 * PI, 0.02 + rand() * 1.2)).collect();
+            let mut cases: Vec<(f64, f64, f64)> = (0..40)
+                .map(|_| (rand() * 1.7, rand() * 2.0 * PI, 0.02 + rand() * 1.2))
+                .collect();
             // At the pole, on the rim, beyond the rim, across azimuth 0, tiny and huge patches.
-            cases.extend([(0.0, 0.0, 0.3), (1e-9, 1.0, 0.05), (80f64.to_radians(), 0.0, 0.4), (PI / 2.0, 6.28, 0.3), (1.6, 3.0, 0.2), (0.4, 0.001, 1e-3), (0.7, 2.0, 1.5)]);
+            cases.extend([
+                (0.0, 0.0, 0.3),
+                (1e-9, 1.0, 0.05),
+                (80f64.to_radians(), 0.0, 0.4),
+                (PI / 2.0, 2.0 * PI - 1e-3, 0.3),
+                (1.6, 3.0, 0.2),
+                (0.4, 0.001, 1e-3),
+                (0.7, 2.0, 1.5),
+            ]);
             for (theta, phi, half_angle) in cases {
                 let normal = Vector3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
-                let patch = Patch { normal, half_angle, chord2_limit: 2.0 * (1.0 - half_angle.cos()) };
-                assert_eq!(found(&mesh, &patch), brute_force(&mesh, &patch), "rho {rho}, theta {theta}, phi {phi}, psi {half_angle}");
+                let patch = Patch {
+                    normal,
+                    half_angle,
+                    chord2_limit: 2.0 * (1.0 - half_angle.cos()),
+                };
+                assert_eq!(
+                    found(&mesh, &patch),
+                    brute_force(&mesh, &patch),
+                    "rho {rho}, theta {theta}, phi {phi}, psi {half_angle}"
+                );
             }
         }
     }

@@ -55,7 +55,11 @@ mod tests {
         let cs = ((0.87e-6f64).ln() + 13.1 + 0.29 * 2.0) / 0.19;
         let cs = cs.exp();
         assert!((kang2009(cs, 2e6) / MM3_PER_NM - 0.87e-6).abs() < 1e-12);
-        assert!((kang2008(cs) / MM3_PER_NM - 1.15e-6).abs() < 0.01e-6, "{}", kang2008(cs) / MM3_PER_NM);
+        assert!(
+            (kang2008(cs) / MM3_PER_NM - 1.15e-6).abs() < 0.01e-6,
+            "{}",
+            kang2008(cs) / MM3_PER_NM
+        );
         assert_eq!(kang2008(0.0), 0.0);
         assert_eq!(kang2009(0.0, 1e6), 0.0);
         assert_eq!(kang2008(1e-4), 0.0);

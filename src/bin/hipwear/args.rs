@@ -29,7 +29,7 @@ pub enum Command {
     /// `hipwear describe`.
     Describe,
     /// `hipwear simulate ...`.
-    Simulate(SimulateArgs),
+    Simulate(Box<SimulateArgs>),
 }
 
 /// Options of `hipwear simulate`.
@@ -68,8 +68,10 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
             }
             Ok(Command::Describe)
         }
-        "simulate" => parse_simulate(rest).map(Command::Simulate),
-        other => Err(format!("unknown command `{other}`; the commands are simulate, describe, help")),
+        "simulate" => parse_simulate(rest).map(|a| Command::Simulate(Box::new(a))),
+        other => Err(format!(
+            "unknown command `{other}`; the commands are simulate, describe, help"
+        )),
     }
 }
 
@@ -107,7 +109,9 @@ fn parse_simulate(rest: &[String]) -> Result<SimulateArgs, String> {
         None => Params::default(),
     };
     for (name, v) in &sets {
-        params.set_from_str(name, v).map_err(|e| format!("--set {name}={v}: {e}"))?;
+        params
+            .set_from_str(name, v)
+            .map_err(|e| format!("--set {name}={v}: {e}"))?;
     }
     params.validate().map_err(|e| e.to_string())?;
     Ok(SimulateArgs { json, cycles, params })

@@ -33,36 +33,105 @@ pub fn table(s: &Summary, cycles: f64) -> String {
         let _ = writeln!(out, "{:<44}{:>14}{:>14}", format!("{name} [{unit}]"), ours, theirs);
     };
     row("peak load", "N", format!("{:.1}", s.peak_load_n), "-".into());
-    row("peak contact pressure", "MPa", format!("{:.2}", s.peak_contact_pressure_mpa), "-".into());
-    row("max element mean pressure", "MPa", format!("{:.2}", s.mean_pressure_max_mpa), paper(fig.mean_pressure_max_mpa, 1));
+    row(
+        "peak contact pressure",
+        "MPa",
+        format!("{:.2}", s.peak_contact_pressure_mpa),
+        "-".into(),
+    );
+    row(
+        "max element mean pressure",
+        "MPa",
+        format!("{:.2}", s.mean_pressure_max_mpa),
+        paper(fig.mean_pressure_max_mpa, 1),
+    );
     row(
         "contact radius over the cycle",
         "mm",
         format!("{:.1}-{:.1}", s.contact_radius_min_mm, s.contact_radius_max_mm),
         paper_range(fig.contact_radius_mm, 1),
     );
-    row("contact-path length per cycle", "mm", format!("{:.2}", s.contact_path_length_mm), paper(fig.contact_path_length_mm, 1));
-    row("max element sliding distance per cycle", "mm", format!("{:.2}", s.max_sliding_distance_mm), "-".into());
-    row("cross-shear ratio", "1", format!("{:.4}", s.cross_shear_ratio), "-".into());
+    row(
+        "contact-path length per cycle",
+        "mm",
+        format!("{:.2}", s.contact_path_length_mm),
+        paper(fig.contact_path_length_mm, 1),
+    );
+    row(
+        "max element sliding distance per cycle",
+        "mm",
+        format!("{:.2}", s.max_sliding_distance_mm),
+        "-".into(),
+    );
+    row(
+        "cross-shear ratio",
+        "1",
+        format!("{:.4}", s.cross_shear_ratio),
+        "-".into(),
+    );
     row("PMO angle", "deg", format!("{:.1}", s.pmo_angle_deg), "-".into());
-    row("wear factor (selected law)", "mm3/Nm", format!("{:.3e}", s.wear_factor_mm3_per_nm), paper(fig.wear_factor_mm3_per_nm.map(|v| v * 1e6), 2) + "e-6");
-    row("linear wear, Eq. 32 (kang2008)", "mm/yr", format!("{:.4}", law(&s.linear_wear_mm_per_year, "kang2008")), paper(fig.linear_wear_mm_per_year, 3));
-    row("linear wear, Eq. 33 (kang2009)", "mm/yr", format!("{:.4}", law(&s.linear_wear_mm_per_year, "kang2009")), "-".into());
+    row(
+        "wear factor (selected law)",
+        "mm3/Nm",
+        format!("{:.3e}", s.wear_factor_mm3_per_nm),
+        paper(fig.wear_factor_mm3_per_nm.map(|v| v * 1e6), 2) + "e-6",
+    );
+    row(
+        "linear wear, Eq. 32 (kang2008)",
+        "mm/yr",
+        format!("{:.4}", law(&s.linear_wear_mm_per_year, "kang2008")),
+        paper(fig.linear_wear_mm_per_year, 3),
+    );
+    row(
+        "linear wear, Eq. 33 (kang2009)",
+        "mm/yr",
+        format!("{:.4}", law(&s.linear_wear_mm_per_year, "kang2009")),
+        "-".into(),
+    );
     row(
         "volumetric wear, Eq. 32 (kang2008)",
         "mm3/yr",
         format!("{:.2}", law(&s.volumetric_wear_mm3_per_year, "kang2008")),
         paper(fig.volumetric_wear_mm3_per_year, 1),
     );
-    row("volumetric wear, Eq. 33 (kang2009)", "mm3/yr", format!("{:.2}", law(&s.volumetric_wear_mm3_per_year, "kang2009")), "-".into());
+    row(
+        "volumetric wear, Eq. 33 (kang2009)",
+        "mm3/yr",
+        format!("{:.2}", law(&s.volumetric_wear_mm3_per_year, "kang2009")),
+        "-".into(),
+    );
     if let Some(v) = s.linear_wear_mm_per_year.get("constant") {
         row("linear wear, constant factor", "mm/yr", format!("{v:.4}"), "-".into());
-        row("volumetric wear, constant factor", "mm3/yr", format!("{:.2}", law(&s.volumetric_wear_mm3_per_year, "constant")), "-".into());
+        row(
+            "volumetric wear, constant factor",
+            "mm3/yr",
+            format!("{:.2}", law(&s.volumetric_wear_mm3_per_year, "constant")),
+            "-".into(),
+        );
     }
-    row("creep after one year", "mm", format!("{:.4}", s.creep_mm), paper_range(fig.creep_mm, 3));
-    row("total penetration after one year", "mm", format!("{:.4}", s.total_penetration_mm), "-".into());
-    row("edge loading", "", if s.edge_loading { "yes" } else { "no" }.into(), "-".into());
-    let _ = writeln!(out, "cycles per year {:.3e}; run time {:.3} s", s.cycles_per_year, s.run_time_s);
+    row(
+        "creep after one year",
+        "mm",
+        format!("{:.4}", s.creep_mm),
+        paper_range(fig.creep_mm, 3),
+    );
+    row(
+        "total penetration after one year",
+        "mm",
+        format!("{:.4}", s.total_penetration_mm),
+        "-".into(),
+    );
+    row(
+        "edge loading",
+        "",
+        if s.edge_loading { "yes" } else { "no" }.into(),
+        "-".into(),
+    );
+    let _ = writeln!(
+        out,
+        "cycles per year {:.3e}; run time {:.3} s",
+        s.cycles_per_year, s.run_time_s
+    );
     if fig.linear_wear_mm_per_year.is_some() {
         let _ = writeln!(out, "paper: Askari & Andersen 2019, in vivo loads (Bergmann 2001); HipWear's builtin cycle is a stand-in, so compare magnitude and trend.");
     }

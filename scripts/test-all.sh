@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The whole test suite: formatting, lints, and every test (unit, integration, CLI), in release
+# mode (the physics tests simulate full walking cycles). Run from anywhere:
+#   bash scripts/test-all.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+echo "== cargo fmt --check"
+cargo fmt --all -- --check
+echo "== cargo clippy -D warnings"
+cargo clippy --release --all-targets -- -D warnings
+echo "== cargo test --release"
+cargo test --release
+echo "== benchmarks compile"
+cargo bench --no-run --bench core >/dev/null
+echo "all tests passed"

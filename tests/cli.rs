@@ -1,0 +1,103 @@
+//! The command line: the JSON summary's keys, the table, and clear errors with exit codes.
+
+use std::process::Command;
+
+fn hipwear(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hipwear")).args(args).output().expect("runs")
+}
+
+const KEYS: &[&str] = &[
+    "peak_load_N",
+    "peak_contact_pressure_MPa",
+    "mean_pressure_max_MPa",
+    "contact_radius_min_mm",
+    "contact_radius_max_mm",
+    "max_sliding_distance_mm",
+    "contact_path_length_mm",
+    "cross_shear_ratio",
+    "pmo_angle_deg",
+    "wear_factor_mm3_per_Nm",
+    "linear_wear_mm_per_year",
+    "volumetric_wear_mm3_per_year",
+    "creep_mm",
+    "total_penetration_mm",
+    "edge_loading",
+    "cycles_per_year",
+    "wear_law",
+    "run_time_s",
+    "parameters",
+];
+
+#[test]
+fn json_summary_has_every_key_and_nothing_else_on_stdout() {
+    let out = hipwear(&["simulate", "--json", "--set", "mesh_resolution=45"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout is one JSON object");
+    for key in KEYS {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    assert!(v["linear_wear_mm_per_year"]["kang2008"].as_f64().unwrap() > 0.0);
+    assert!(v["volumetric_wear_mm3_per_year"]["kang2009"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["parameters"]["mesh_resolution"], 45);
+    assert_eq!(v["parameters"]["wear_law"], "kang2008");
+    let peak = v["peak_load_N"].as_f64().unwrap();
+    assert!((peak - 1977.9).abs() < 2.0, "{peak}");
+}
+
+#[test]
+fn the_table_shows_the_papers_figures_for_the_papers_design() {
+    let out = hipwear(&["simulate", "--set", "mesh_resolution=45"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("linear wear, Eq. 32 (kang2008)") && text.contains("0.135"), "{text}");
+    assert!(text.contains("28.3") && text.contains("23.5"));
+    let out = hipwear(&["simulate", "--set", "mesh_resolution=45", "--set", "head_diameter=32mm"]);
+    assert!(!String::from_utf8(out.stdout).unwrap().contains("0.135"));
+}
+
+#[test]
+fn bad_input_gets_one_sentence_and_exit_status_2() {
+    for (args, needle) in [
+        (vec!["simulate", "--set", "radial_clearance=-5um"], "radial_clearance"),
+        (vec!["simulate", "--set", "head_diamter=28mm"], "did you mean head_diameter"),
+        (vec!["simulate", "--set", "wear_law=archard"], "kang2008, kang2009, constant"),
+        (vec!["simulate", "--cycles", "zero"], "--cycles"),
+        (vec!["simulate", "--params", "/nonexistent/p.toml"], "/nonexistent/p.toml"),
+        (vec!["simulate", "--frobnicate"], "--frobnicate"),
+        (vec!["explode"], "explode"),
+    ] {
+        let out = hipwear(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(out.stdout.is_empty());
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn parameter_files_are_read() {
+    let dir = std::env::temp_dir().join(format!("hipwear-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let toml = dir.join("p.toml");
+    std::fs::write(&toml, "mesh_resolution = 45\nwear_law = \"kang2009\"\n").unwrap();
+    let out = hipwear(&["simulate", "--json", "--params", toml.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["wear_law"], "kang2009");
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, "{\"liner_poisson_ratio\": 0.5}").unwrap();
+    let out = hipwear(&["simulate", "--params", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8(out.stderr).unwrap().contains("liner_poisson_ratio"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn describe_lists_every_parameter() {
+    let out = hipwear(&["describe"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    for spec in hipwear::params::PARAMETERS {
+        assert!(text.contains(spec.name), "{}", spec.name);
+    }
+}
