@@ -9,8 +9,10 @@
 
 pub mod contact;
 pub mod dynamics;
+pub mod fmi2;
 pub mod gait;
 pub mod model;
 pub mod params;
+pub mod report;
 pub mod summary;
 pub mod surface;

@@ -3,7 +3,10 @@
 use std::process::Command;
 
 fn hipwear(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hipwear")).args(args).output().expect("runs")
+    Command::new(env!("CARGO_BIN_EXE_hipwear"))
+        .args(args)
+        .output()
+        .expect("runs")
 }
 
 const KEYS: &[&str] = &[
@@ -49,7 +52,10 @@ fn the_table_shows_the_papers_figures_for_the_papers_design() {
     let out = hipwear(&["simulate", "--set", "mesh_resolution=45"]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("linear wear, Eq. 32 (kang2008)") && text.contains("0.135"), "{text}");
+    assert!(
+        text.contains("linear wear, Eq. 32 (kang2008)") && text.contains("0.135"),
+        "{text}"
+    );
     assert!(text.contains("28.3") && text.contains("23.5"));
     let out = hipwear(&["simulate", "--set", "mesh_resolution=45", "--set", "head_diameter=32mm"]);
     assert!(!String::from_utf8(out.stdout).unwrap().contains("0.135"));
@@ -59,10 +65,19 @@ fn the_table_shows_the_papers_figures_for_the_papers_design() {
 fn bad_input_gets_one_sentence_and_exit_status_2() {
     for (args, needle) in [
         (vec!["simulate", "--set", "radial_clearance=-5um"], "radial_clearance"),
-        (vec!["simulate", "--set", "head_diamter=28mm"], "did you mean head_diameter"),
-        (vec!["simulate", "--set", "wear_law=archard"], "kang2008, kang2009, constant"),
+        (
+            vec!["simulate", "--set", "head_diamter=28mm"],
+            "did you mean head_diameter",
+        ),
+        (
+            vec!["simulate", "--set", "wear_law=archard"],
+            "kang2008, kang2009, constant",
+        ),
         (vec!["simulate", "--cycles", "zero"], "--cycles"),
-        (vec!["simulate", "--params", "/nonexistent/p.toml"], "/nonexistent/p.toml"),
+        (
+            vec!["simulate", "--params", "/nonexistent/p.toml"],
+            "/nonexistent/p.toml",
+        ),
         (vec!["simulate", "--frobnicate"], "--frobnicate"),
         (vec!["explode"], "explode"),
     ] {

@@ -8,6 +8,7 @@ use crate::gait::conventions::{drive_force, resolve};
 use crate::gait::{GaitSignal, LoadSpec};
 use crate::params::{InitialState, Params, Side};
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 use stepper::{OdeSystem, StepError, Stepper, StepperSettings};
 
 /// Speed scale of the regularised Coulomb friction `mu f_n tanh(|v_c| / v_0)`, m/s.
@@ -157,7 +158,7 @@ impl OdeSystem<6> for HeadSystem<'_> {
 
 /// The head's state in time: the stepper, the captured impact speed and the contact flag used
 /// to detect impacts.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct HeadDynamics {
     /// The integrator, holding time, state and the last step's dense output.
     pub stepper: Stepper<6>,

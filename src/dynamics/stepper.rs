@@ -5,6 +5,8 @@
 //! Error control (MODEL.md section 3): the scaled RMS of `err_i / (atol_i + rtol max|y_i|)`;
 //! a step is accepted when it is at most 1. `min_step` is a failure threshold, not a floor.
 
+use serde::{Deserialize, Serialize};
+
 /// A first-order system `y' = f(t, y)` of dimension `N`.
 pub trait OdeSystem<const N: usize> {
     /// The derivative `f(t, y)`.
@@ -12,7 +14,8 @@ pub trait OdeSystem<const N: usize> {
 }
 
 /// Settings of the error control.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(bound(serialize = "[f64; N]: Serialize", deserialize = "[f64; N]: Deserialize<'de>"))]
 pub struct StepperSettings<const N: usize> {
     /// Relative tolerance, 1.
     pub rtol: f64,
@@ -50,7 +53,11 @@ impl std::fmt::Display for StepError {
 impl std::error::Error for StepError {}
 
 /// The last accepted step and its dense-output coefficients.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(bound(
+    serialize = "[[f64; N]; 5]: Serialize",
+    deserialize = "[[f64; N]; 5]: Deserialize<'de>"
+))]
 pub struct DenseStep<const N: usize> {
     /// Start of the step, s.
     pub t0: f64,
@@ -114,7 +121,11 @@ const D7: f64 = 69997945.0 / 29380423.0;
 
 /// The integrator state: time, state vector, the derivative there (FSAL), the proposed next
 /// step and the last accepted step.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(bound(
+    serialize = "[f64; N]: Serialize, [[f64; N]; 5]: Serialize",
+    deserialize = "[f64; N]: Deserialize<'de>, [[f64; N]; 5]: Deserialize<'de>"
+))]
 pub struct Stepper<const N: usize> {
     /// Current time, s.
     pub t: f64,

@@ -82,6 +82,10 @@ impl GaitSignal for BuiltinWalking {
         }
     }
 
+    fn clone_box(&self) -> Box<dyn GaitSignal> {
+        Box::new(*self)
+    }
+
     fn period(&self) -> Option<f64> {
         Some(WALKING_PERIOD)
     }

@@ -27,6 +27,10 @@ impl GaitSignal for ConstantLoad {
         self.spec
     }
 
+    fn clone_box(&self) -> Box<dyn GaitSignal> {
+        Box::new(*self)
+    }
+
     fn period(&self) -> Option<f64> {
         None
     }

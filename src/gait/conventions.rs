@@ -8,7 +8,7 @@ use crate::params::{LoadConvention, LoadFrame, Side};
 use nalgebra::Vector3;
 
 /// How a source's load vector is to be read.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct LoadSpec {
     /// Sign convention.
     pub convention: LoadConvention,

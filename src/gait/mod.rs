@@ -6,11 +6,13 @@
 pub mod builtin;
 pub mod constant;
 pub mod conventions;
+pub mod host;
 pub mod kinematics;
 
 pub use builtin::BuiltinWalking;
 pub use constant::ConstantLoad;
 pub use conventions::{HipDrive, LoadSpec};
+pub use host::HostInput;
 
 use nalgebra::Vector3;
 
@@ -27,7 +29,7 @@ pub struct GaitSample {
 }
 
 /// A source of hip loads and angles over time.
-pub trait GaitSignal: Send + Sync {
+pub trait GaitSignal: Send + Sync + std::any::Any {
     /// The input at time `t`, s.
     fn sample(&self, t: f64) -> GaitSample;
     /// Frame and sign convention of [`GaitSample::load`].
@@ -39,4 +41,6 @@ pub trait GaitSignal: Send + Sync {
     fn is_host_driven(&self) -> bool {
         false
     }
+    /// A boxed copy (models are cloned for FMU state snapshots).
+    fn clone_box(&self) -> Box<dyn GaitSignal>;
 }

@@ -11,7 +11,7 @@ pub struct Sample {
 }
 
 /// Hands out the samples in order; the end of the run, when known, shortens the last one.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SampleClock {
     start: f64,
     interval: f64,

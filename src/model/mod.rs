@@ -12,7 +12,7 @@ pub use stats::RunStats;
 use crate::dynamics::stepper::StepError;
 use crate::dynamics::{split_state, HeadBody, HeadDynamics};
 use crate::gait::conventions::resolve;
-use crate::gait::{BuiltinWalking, GaitSignal, LoadSpec};
+use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
 use crate::params::{InputSource, ParamError, Params};
 use crate::surface::accumulate::accumulate;
 use crate::surface::damage::damage_figures;
@@ -34,6 +34,10 @@ pub enum ModelError {
     },
     /// The requested time is not a finite number.
     NonFiniteTime,
+    /// A saved state could not be read back.
+    BadSnapshot(String),
+    /// Host inputs were given to a model not driven by a host.
+    NotHostDriven,
 }
 
 impl std::fmt::Display for ModelError {
@@ -45,6 +49,10 @@ impl std::fmt::Display for ModelError {
                 write!(f, "cannot advance the model from t = {now} s back to t = {requested} s")
             }
             ModelError::NonFiniteTime => f.write_str("the requested time is not a finite number"),
+            ModelError::BadSnapshot(why) => write!(f, "the saved model state cannot be read: {why}"),
+            ModelError::NotHostDriven => {
+                f.write_str("the model's input is not set by a host (input_source is not host)")
+            }
         }
     }
 }
@@ -67,6 +75,7 @@ pub struct RunWindow {
 }
 
 /// The hip model: parameters, input, head dynamics, and the figures gathered at the samples.
+/// Cloning copies the whole state (an FMU state snapshot).
 pub struct HipModel {
     params: Params,
     signal: Box<dyn GaitSignal>,
@@ -187,7 +196,11 @@ impl HipModel {
             if self.dynamics.stepper.t >= t {
                 break;
             }
-            self.dynamics.step(&self.body, self.signal.as_ref(), self.spec, limit)?;
+            if let Err(e) = self.dynamics.step(&self.body, self.signal.as_ref(), self.spec, limit) {
+                // The run is valid up to the last accepted step: outputs are read there.
+                self.time = self.dynamics.stepper.t.clamp(self.time, t);
+                return Err(e.into());
+            }
         }
         self.time = t;
         Ok(())
@@ -283,5 +296,131 @@ impl HipModel {
     pub fn outputs(&self) -> Outputs {
         let state = self.contact_at(self.time, 0.0);
         Outputs::new(&state, &self.body, &self.stats)
+    }
+}
+
+impl Clone for HipModel {
+    fn clone(&self) -> HipModel {
+        HipModel {
+            params: self.params.clone(),
+            signal: self.signal.clone_box(),
+            spec: self.spec,
+            body: self.body,
+            cup: self.cup,
+            dynamics: self.dynamics,
+            mesh: self.mesh.clone(),
+            accumulators: self.accumulators.clone(),
+            clock: self.clock,
+            stats: self.stats,
+            time: self.time,
+            surface_enabled: self.surface_enabled,
+        }
+    }
+}
+
+/// The serialisable part of a model: everything but what is rebuilt from the parameters.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Snapshot {
+    params: Params,
+    host: Option<HostInput>,
+    dynamics: HeadDynamics,
+    accumulators: Accumulators,
+    clock: SampleClock,
+    stats: RunStats,
+    time: f64,
+    surface_enabled: bool,
+}
+
+/// Magic bytes and format version at the head of a serialized model.
+const SNAPSHOT_MAGIC: &[u8; 8] = b"HIPWEAR1";
+
+impl HipModel {
+    /// The host input, if the model is driven by a host.
+    pub fn host_input(&self) -> Option<&HostInput> {
+        (self.signal.as_ref() as &dyn std::any::Any).downcast_ref::<HostInput>()
+    }
+
+    /// Sets the host's inputs at the current time (a communication point): the values, and
+    /// optionally their first derivatives (`angle_rates_given` when those of the angles were
+    /// given). The integrator's derivative is re-evaluated with them.
+    pub fn set_host_input(
+        &mut self,
+        values: [f64; 6],
+        slopes: Option<[f64; 6]>,
+        angle_rates_given: bool,
+    ) -> Result<(), ModelError> {
+        let time = self.time;
+        let host = (self.signal.as_mut() as &mut dyn std::any::Any)
+            .downcast_mut::<HostInput>()
+            .ok_or(ModelError::NotHostDriven)?;
+        host.advance(time, values, slopes, angle_rates_given);
+        let system = self.dynamics.system(&self.body, self.signal.as_ref(), self.spec);
+        self.dynamics.stepper.refresh(&system);
+        Ok(())
+    }
+
+    /// Changes `cycle_period` (a tunable parameter), s.
+    pub fn set_cycle_period(&mut self, cycle_period: f64) -> Result<(), ModelError> {
+        let mut p = self.params.clone();
+        p.cycle_period = cycle_period;
+        p.validate().map_err(ModelError::Parameter)?;
+        self.params = p;
+        Ok(())
+    }
+
+    /// The whole state as bytes (a versioned binary format).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let snapshot = Snapshot {
+            params: self.params.clone(),
+            host: self.host_input().copied(),
+            dynamics: self.dynamics,
+            accumulators: self.accumulators.clone(),
+            clock: self.clock,
+            stats: self.stats,
+            time: self.time,
+            surface_enabled: self.surface_enabled,
+        };
+        let mut bytes = SNAPSHOT_MAGIC.to_vec();
+        bincode::serialize_into(&mut bytes, &snapshot).expect("serialising to memory cannot fail");
+        bytes
+    }
+
+    /// A model from bytes written by [`HipModel::to_bytes`].
+    pub fn from_bytes(bytes: &[u8]) -> Result<HipModel, ModelError> {
+        let body = bytes
+            .strip_prefix(SNAPSHOT_MAGIC.as_slice())
+            .ok_or_else(|| ModelError::BadSnapshot("it does not start with the HipWear state header".into()))?;
+        let s: Snapshot = bincode::deserialize(body).map_err(|e| ModelError::BadSnapshot(e.to_string()))?;
+        s.params.validate().map_err(ModelError::Parameter)?;
+        let signal: Box<dyn GaitSignal> = match s.host {
+            Some(host) => Box::new(host),
+            None => {
+                builtin_signal(&s.params).ok_or_else(|| ModelError::BadSnapshot("it names no input signal".into()))?
+            }
+        };
+        let mesh = CupMesh::new(
+            s.params.mesh_resolution,
+            s.params.cup_radius(),
+            s.params.cup_opening_angle,
+        );
+        if s.accumulators.pressure_distance.len() != mesh.len() {
+            return Err(ModelError::BadSnapshot(
+                "its surface does not match its mesh resolution".into(),
+            ));
+        }
+        Ok(HipModel {
+            spec: signal.load_spec(),
+            body: HeadBody::from_params(&s.params),
+            cup: CupFrame::from_params(&s.params),
+            mesh,
+            signal,
+            params: s.params,
+            dynamics: s.dynamics,
+            accumulators: s.accumulators,
+            clock: s.clock,
+            stats: s.stats,
+            time: s.time,
+            surface_enabled: s.surface_enabled,
+        })
     }
 }

@@ -8,7 +8,7 @@ hipwear: polyethylene wear and creep of a metal-on-polyethylene hip (Askari & An
 
 USAGE:
     hipwear simulate [--json] [--cycles N] [--params FILE] [--set NAME=VALUE]...
-    hipwear describe
+    hipwear describe [--xml]
     hipwear help
 
 simulate   runs the builtin walking cycle (MODEL.md section 9) with the paper's implant and
@@ -20,14 +20,19 @@ simulate   runs the builtin walking cycle (MODEL.md section 9) with the paper's 
                    0.5GPa), or an item name for enumerations (wear_law=kang2009); applied
                    after --params; repeatable
 describe   lists every parameter with its unit and default
+  --xml            print the FMU's modelDescription.xml instead (generated from the
+                   variable table; see modelDescription/README.md)
 ";
 
 /// What to run.
 pub enum Command {
     /// `hipwear help`.
     Help,
-    /// `hipwear describe`.
-    Describe,
+    /// `hipwear describe` (with `--xml`: the FMU's model description).
+    Describe {
+        /// Print `modelDescription.xml` instead of the table.
+        xml: bool,
+    },
     /// `hipwear simulate ...`.
     Simulate(Box<SimulateArgs>),
 }
@@ -62,12 +67,11 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
     let rest = &argv[1..];
     match command.as_str() {
         "help" | "--help" | "-h" => Ok(Command::Help),
-        "describe" => {
-            if let Some(extra) = rest.first() {
-                return Err(format!("`describe` takes no argument, but got `{extra}`"));
-            }
-            Ok(Command::Describe)
-        }
+        "describe" => match rest {
+            [] => Ok(Command::Describe { xml: false }),
+            [flag] if flag == "--xml" => Ok(Command::Describe { xml: true }),
+            [extra, ..] => Err(format!("`describe` takes only `--xml`, but got `{extra}`")),
+        },
         "simulate" => parse_simulate(rest).map(|a| Command::Simulate(Box::new(a))),
         other => Err(format!(
             "unknown command `{other}`; the commands are simulate, describe, help"

@@ -28,8 +28,12 @@ fn main() -> ExitCode {
             print!("{}", args::USAGE);
             ExitCode::SUCCESS
         }
-        Command::Describe => {
-            print!("{}", report::describe());
+        Command::Describe { xml } => {
+            if xml {
+                print!("{}", hipwear::fmi2::xml::model_description());
+            } else {
+                print!("{}", report::describe());
+            }
             ExitCode::SUCCESS
         }
         Command::Simulate(a) => simulate(&a),

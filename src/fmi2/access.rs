@@ -1,0 +1,469 @@
+//! Value access by reference (`fmi2GetXXX`, `fmi2SetXXX`), input derivatives, status queries
+//! and the serialized FMU state, in safe Rust on [`Instance`].
+
+use super::instance::{allowed, FmiState, Instance, Snapshot, Status};
+use super::variables::{by_reference, Output, Role, VarType, Variable};
+use crate::model::HipModel;
+use crate::params::{ParamValue, WearLaw};
+use crate::surface::damage::law_index;
+use crate::surface::DamageFigures;
+
+/// `fmi2StatusKind`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StatusKind {
+    /// `fmi2DoStepStatus`.
+    DoStep,
+    /// `fmi2PendingStatus`.
+    Pending,
+    /// `fmi2LastSuccessfulTime`.
+    LastSuccessfulTime,
+    /// `fmi2Terminated`.
+    Terminated,
+}
+
+impl StatusKind {
+    /// The kind of a C `fmi2StatusKind` value.
+    pub fn from_raw(raw: i32) -> Option<StatusKind> {
+        match raw {
+            0 => Some(StatusKind::DoStep),
+            1 => Some(StatusKind::Pending),
+            2 => Some(StatusKind::LastSuccessfulTime),
+            3 => Some(StatusKind::Terminated),
+            _ => None,
+        }
+    }
+}
+
+/// A value read from the instance.
+enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    Text(String),
+}
+
+fn type_name(ty: VarType) -> &'static str {
+    match ty {
+        VarType::Real => "Real",
+        VarType::Integer => "Integer",
+        VarType::Boolean => "Boolean",
+        VarType::String => "String",
+        VarType::Enumeration(_) => "Enumeration",
+    }
+}
+
+/// Whether `ty` is accessed through the functions of `access` ("Real", "Integer", ...).
+fn accessed_as(ty: VarType, access: &str) -> bool {
+    match ty {
+        VarType::Enumeration(_) => access == "Integer",
+        other => type_name(other) == access,
+    }
+}
+
+impl Instance {
+    fn lookup(&mut self, function: &str, access: &str, vr: u32) -> Result<&'static Variable, Status> {
+        match by_reference(vr) {
+            Some(var) if accessed_as(var.ty, access) => Ok(var),
+            Some(var) => Err(self.fail(
+                Status::Error,
+                &format!(
+                    "{function}: value reference {vr} is `{}`, a {} variable, not {access}",
+                    var.name,
+                    type_name(var.ty)
+                ),
+            )),
+            None => Err(self.fail(Status::Error, &format!("{function}: unknown value reference {vr}"))),
+        }
+    }
+
+    /// The model, built from the current settings if initialization mode changed them.
+    fn ensure_model(&mut self, function: &str) -> Result<&HipModel, Status> {
+        if self.current.model.is_none() {
+            if let Err(text) = self.build_model() {
+                return Err(self.fail(Status::Error, &format!("{function}: {text}")));
+            }
+        }
+        Ok(self.current.model.as_ref().expect("built above"))
+    }
+
+    fn damage(&mut self) -> DamageFigures {
+        let model = self.current.model.as_ref().expect("outputs need a model");
+        let key = (model.time(), model.stats().samples);
+        match self.damage_cache {
+            Some((t, n, d)) if (t, n) == key => d,
+            _ => {
+                let d = model.damage();
+                self.damage_cache = Some((key.0, key.1, d));
+                d
+            }
+        }
+    }
+
+    fn output(&mut self, function: &str, output: Output) -> Result<Value, Status> {
+        let model = self.ensure_model(function)?;
+        let o = model.outputs();
+        let law = law_index(model.params().wear_law);
+        let year_factor = model.damage_settings().year_factor;
+        let real = |x: f64| Ok(Value::Real(x));
+        match output {
+            Output::ContactForceX => real(o.contact_force.x),
+            Output::ContactForceY => real(o.contact_force.y),
+            Output::ContactForceZ => real(o.contact_force.z),
+            Output::ContactForce => real(o.contact_force_magnitude),
+            Output::Penetration => real(o.penetration),
+            Output::EccentricityX => real(o.eccentricity.x),
+            Output::EccentricityY => real(o.eccentricity.y),
+            Output::EccentricityZ => real(o.eccentricity.z),
+            Output::ContactPressureMax => real(o.contact_pressure_max),
+            Output::ContactRadius => real(o.contact_radius),
+            Output::ContactHalfAngle => real(o.contact_half_angle),
+            Output::SlidingSpeed => real(o.sliding_speed),
+            Output::FrictionMomentX => real(o.friction_moment.x),
+            Output::FrictionMomentY => real(o.friction_moment.y),
+            Output::FrictionMomentZ => real(o.friction_moment.z),
+            Output::SlidingDistance => real(o.sliding_distance),
+            Output::InContact => Ok(Value::Boolean(o.in_contact)),
+            Output::EdgeLoading => Ok(Value::Boolean(o.edge_loading)),
+            damage_output => {
+                let d = self.damage();
+                let per_run = |annual: f64| if year_factor > 0.0 { annual / year_factor } else { 0.0 };
+                real(match damage_output {
+                    Output::WearDepthMax => per_run(d.linear_wear[law]),
+                    Output::WearVolume => per_run(d.volumetric_wear[law]),
+                    Output::AnnualWearDepth => d.linear_wear[law],
+                    Output::AnnualWearVolume => d.volumetric_wear[law],
+                    Output::AnnualCreepDepth => d.creep_max,
+                    Output::AnnualTotalPenetration => d.total_penetration_max,
+                    Output::CrossShearRatio => d.cross_shear,
+                    Output::PmoAngle => d.pmo_angle,
+                    Output::WearFactor => d.wear_factor,
+                    _ => d.mean_pressure_max,
+                })
+            }
+        }
+    }
+
+    fn read(&mut self, function: &str, access: &str, vr: u32) -> Result<Value, Status> {
+        let var = self.lookup(function, access, vr)?;
+        match var.role {
+            Role::Input(k) => Ok(Value::Real(self.current.inputs[k])),
+            Role::Output(o) => self.output(function, o),
+            Role::Parameter(spec) => Ok(match (spec.get)(&self.current.params) {
+                ParamValue::Real(x) => Value::Real(x),
+                ParamValue::Integer(i) => Value::Integer(i32::try_from(i).unwrap_or(i32::MAX)),
+                ParamValue::Enum(i) => Value::Integer(i as i32 + 1),
+                ParamValue::Text(s) => Value::Text(s),
+            }),
+        }
+    }
+
+    /// `fmi2GetReal`, `fmi2GetInteger`, `fmi2GetBoolean`: reads each reference with `store`.
+    fn get_each(&mut self, function: &str, access: &str, vrs: &[u32], mut store: impl FnMut(usize, Value)) -> Status {
+        if let Err(s) = self.check_state(function, allowed::GET) {
+            return s;
+        }
+        self.maybe_panic();
+        for (k, vr) in vrs.iter().enumerate() {
+            match self.read(function, access, *vr) {
+                Ok(v) => store(k, v),
+                Err(s) => return s,
+            }
+        }
+        Status::Ok
+    }
+
+    /// `fmi2GetReal`.
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
+        self.get_each("fmi2GetReal", "Real", vrs, |k, v| {
+            if let Value::Real(x) = v {
+                values[k] = x;
+            }
+        })
+    }
+
+    /// `fmi2GetInteger` (integers and enumerations, items numbered from 1).
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Status {
+        self.get_each("fmi2GetInteger", "Integer", vrs, |k, v| {
+            if let Value::Integer(x) = v {
+                values[k] = x;
+            }
+        })
+    }
+
+    /// `fmi2GetBoolean`.
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Status {
+        self.get_each("fmi2GetBoolean", "Boolean", vrs, |k, v| {
+            if let Value::Boolean(x) = v {
+                values[k] = x;
+            }
+        })
+    }
+
+    /// `fmi2GetString`: the texts stay valid until the next call on this instance.
+    pub fn get_string(&mut self, vrs: &[u32]) -> Result<&[std::ffi::CString], Status> {
+        let mut texts = Vec::with_capacity(vrs.len());
+        let status = self.get_each("fmi2GetString", "String", vrs, |_, v| {
+            if let Value::Text(s) = v {
+                texts.push(std::ffi::CString::new(s.replace('\0', "")).unwrap_or_default());
+            }
+        });
+        if status != Status::Ok {
+            return Err(status);
+        }
+        self.strings = texts;
+        Ok(&self.strings)
+    }
+
+    fn write(&mut self, function: &str, access: &str, vr: u32, value: ParamValue) -> Result<(), Status> {
+        let var = self.lookup(function, access, vr)?;
+        let state = self.current.state;
+        if let ParamValue::Real(x) = value {
+            if !x.is_finite() {
+                return Err(self.fail(
+                    Status::Error,
+                    &format!("{function}: `{}` = {x} is not a finite number", var.name),
+                ));
+            }
+        }
+        match var.role {
+            Role::Output(_) => Err(self.fail(
+                Status::Error,
+                &format!("{function}: `{}` is an output and cannot be set", var.name),
+            )),
+            Role::Input(k) => {
+                if let ParamValue::Real(x) = value {
+                    self.current.inputs[k] = x;
+                }
+                if state == FmiState::InitializationMode {
+                    self.current.model = None;
+                }
+                Ok(())
+            }
+            Role::Parameter(spec) if state == FmiState::StepComplete => {
+                if !spec.tunable {
+                    let text = format!(
+                        "{function}: `{}` is a fixed parameter and cannot be changed after initialization",
+                        spec.name
+                    );
+                    return Err(self.fail(Status::Error, &text));
+                }
+                let mut params = self.current.params.clone();
+                spec.set(&mut params, value)
+                    .map_err(|e| self.fail(Status::Error, &format!("{function}: {e}")))?;
+                let model = self.current.model.as_mut().expect("stepping has a model");
+                let applied = match spec.name {
+                    "cycles_per_year" => model.set_cycles_per_year(params.cycles_per_year),
+                    _ => model.set_cycle_period(params.cycle_period),
+                };
+                applied.map_err(|e| self.fail(Status::Error, &format!("{function}: {e}")))?;
+                self.current.params = params;
+                self.damage_cache = None;
+                Ok(())
+            }
+            Role::Parameter(spec) => {
+                let value = match (value, spec.kind) {
+                    (ParamValue::Integer(i), crate::params::ParamKind::Enumeration { items, .. }) => {
+                        let n = items().len() as i64;
+                        if !(1..=n).contains(&i) {
+                            let text = format!(
+                                "{function}: `{}` = {i} is no item of its enumeration (1 to {n})",
+                                spec.name
+                            );
+                            return Err(self.fail(Status::Error, &text));
+                        }
+                        ParamValue::Enum((i - 1) as usize)
+                    }
+                    (v, _) => v,
+                };
+                let mut params = self.current.params.clone();
+                spec.set(&mut params, value)
+                    .map_err(|e| self.fail(Status::Error, &format!("{function}: {e}")))?;
+                self.current.params = params;
+                self.current.model = None;
+                Ok(())
+            }
+        }
+    }
+
+    fn set_each(&mut self, function: &str, access: &str, vrs: &[u32], value: impl Fn(usize) -> ParamValue) -> Status {
+        if let Err(s) = self.check_state(function, allowed::SET) {
+            return s;
+        }
+        self.maybe_panic();
+        for (k, vr) in vrs.iter().enumerate() {
+            if let Err(s) = self.write(function, access, *vr, value(k)) {
+                return s;
+            }
+        }
+        Status::Ok
+    }
+
+    /// `fmi2SetReal`.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        self.set_each("fmi2SetReal", "Real", vrs, |k| ParamValue::Real(values[k]))
+    }
+
+    /// `fmi2SetInteger`.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        self.set_each("fmi2SetInteger", "Integer", vrs, |k| {
+            ParamValue::Integer(i64::from(values[k]))
+        })
+    }
+
+    /// `fmi2SetBoolean`: the FMU has no Boolean inputs or parameters.
+    pub fn set_boolean(&mut self, vrs: &[u32], _values: &[bool]) -> Status {
+        self.set_each("fmi2SetBoolean", "Boolean", vrs, |_| ParamValue::Integer(0))
+    }
+
+    /// `fmi2SetString`.
+    pub fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Status {
+        self.set_each("fmi2SetString", "String", vrs, |k| ParamValue::Text(values[k].clone()))
+    }
+
+    /// `fmi2SetRealInputDerivatives`: first derivatives of inputs for the next step.
+    pub fn set_real_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Status {
+        const NAME: &str = "fmi2SetRealInputDerivatives";
+        if let Err(s) = self.check_state(NAME, allowed::SET) {
+            return s;
+        }
+        for (k, vr) in vrs.iter().enumerate() {
+            let var = match self.lookup(NAME, "Real", *vr) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            let Role::Input(index) = var.role else {
+                return self.fail(Status::Error, &format!("{NAME}: `{}` is not an input", var.name));
+            };
+            if orders[k] != 1 {
+                let text = format!(
+                    "{NAME}: derivative order {} of `{}` is not supported (only 1: canInterpolateInputs)",
+                    orders[k], var.name
+                );
+                return self.fail(Status::Error, &text);
+            }
+            if !values[k].is_finite() {
+                return self.fail(
+                    Status::Error,
+                    &format!("{NAME}: the derivative of `{}` = {} is not finite", var.name, values[k]),
+                );
+            }
+            self.current.input_slopes[index] = Some(values[k]);
+        }
+        Status::Ok
+    }
+
+    /// `fmi2GetStatus`: no step is ever pending, so `fmi2DoStepStatus` has nothing to report.
+    pub fn get_status(&mut self, kind: Option<StatusKind>) -> Result<Status, Status> {
+        self.check_state("fmi2GetStatus", allowed::STATUS)?;
+        let _ = kind;
+        Err(self.discard_status(
+            "fmi2GetStatus",
+            "fmi2DoStep never returns fmi2Pending, so there is no asynchronous step status",
+        ))
+    }
+
+    fn discard_status(&self, function: &str, why: &str) -> Status {
+        self.log
+            .message(Status::Discard, "logStatusDiscard", &format!("{function}: {why}"));
+        Status::Discard
+    }
+
+    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
+    pub fn get_real_status(&mut self, kind: Option<StatusKind>) -> Result<f64, Status> {
+        self.check_state("fmi2GetRealStatus", allowed::STATUS)?;
+        match kind {
+            Some(StatusKind::LastSuccessfulTime) => Ok(self.last_successful_time()),
+            _ => Err(self.discard_status("fmi2GetRealStatus", "only fmi2LastSuccessfulTime is a Real status")),
+        }
+    }
+
+    /// `fmi2GetIntegerStatus`: there is no Integer status.
+    pub fn get_integer_status(&mut self, _kind: Option<StatusKind>) -> Result<i32, Status> {
+        self.check_state("fmi2GetIntegerStatus", allowed::STATUS)?;
+        Err(self.discard_status("fmi2GetIntegerStatus", "the standard defines no Integer status"))
+    }
+
+    /// `fmi2GetBooleanStatus`: `fmi2Terminated` is true after a discarded step (the slave
+    /// cannot go on from there, but a restored state can).
+    pub fn get_boolean_status(&mut self, kind: Option<StatusKind>) -> Result<bool, Status> {
+        self.check_state("fmi2GetBooleanStatus", allowed::STATUS)?;
+        match kind {
+            Some(StatusKind::Terminated) => Ok(self.current.state == FmiState::StepFailed),
+            _ => Err(self.discard_status("fmi2GetBooleanStatus", "only fmi2Terminated is a Boolean status")),
+        }
+    }
+
+    /// `fmi2GetStringStatus`: no step is ever pending.
+    pub fn get_string_status(&mut self, _kind: Option<StatusKind>) -> Result<(), Status> {
+        self.check_state("fmi2GetStringStatus", allowed::STATUS)?;
+        Err(self.discard_status(
+            "fmi2GetStringStatus",
+            "fmi2DoStep never returns fmi2Pending, so there is no pending status",
+        ))
+    }
+
+    /// The wear law's name, for messages.
+    pub fn wear_law(&self) -> WearLaw {
+        self.current.params.wear_law
+    }
+}
+
+/// The serialisable form of a [`Snapshot`].
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SerialSnapshot {
+    state: FmiState,
+    params: crate::params::Params,
+    inputs: [f64; 6],
+    input_slopes: [Option<f64>; 6],
+    experiment: super::instance::Experiment,
+    model: Option<Vec<u8>>,
+    last_successful_time: f64,
+    run_time: f64,
+}
+
+const SERIAL_MAGIC: &[u8; 8] = b"HWFMU2S1";
+
+impl Snapshot {
+    /// The snapshot as bytes (`fmi2SerializeFMUstate`).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let s = SerialSnapshot {
+            state: self.state,
+            params: self.params.clone(),
+            inputs: self.inputs,
+            input_slopes: self.input_slopes,
+            experiment: self.experiment,
+            model: self.model.as_ref().map(HipModel::to_bytes),
+            last_successful_time: self.last_successful_time,
+            run_time: self.run_time,
+        };
+        let mut bytes = SERIAL_MAGIC.to_vec();
+        bincode::serialize_into(&mut bytes, &s).expect("serialising to memory cannot fail");
+        bytes
+    }
+
+    /// A snapshot from bytes (`fmi2DeSerializeFMUstate`).
+    pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot, String> {
+        let body = bytes
+            .strip_prefix(SERIAL_MAGIC.as_slice())
+            .ok_or("the bytes are not a serialized HipWear FMU state")?;
+        let s: SerialSnapshot =
+            bincode::deserialize(body).map_err(|e| format!("the serialized state is damaged: {e}"))?;
+        let model = match s.model {
+            Some(bytes) => Some(HipModel::from_bytes(&bytes).map_err(|e| e.to_string())?),
+            None => None,
+        };
+        if matches!(s.state, FmiState::Error | FmiState::Fatal) {
+            return Err("the serialized state is an error state".into());
+        }
+        Ok(Snapshot {
+            state: s.state,
+            params: s.params,
+            inputs: s.inputs,
+            input_slopes: s.input_slopes,
+            experiment: s.experiment,
+            model,
+            last_successful_time: s.last_successful_time,
+            run_time: s.run_time,
+        })
+    }
+}

@@ -1,0 +1,438 @@
+//! One FMU instance in safe Rust: the standard's state machine (FMI 2.0 section 4.2.4),
+//! experiment set-up, stepping, status queries and state snapshots. Value access by reference
+//! is in [`super::access`]; the C boundary is in [`super::exports`].
+
+use super::logging::{status_category, HostLogger, Log};
+use super::variables::fmu_defaults;
+use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
+use crate::model::{HipModel, RunWindow};
+use crate::params::{InputSource, Params};
+use crate::surface::DamageFigures;
+
+/// `fmi2Status`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[repr(i32)]
+pub enum Status {
+    /// `fmi2OK`.
+    Ok = 0,
+    /// `fmi2Warning`.
+    Warning = 1,
+    /// `fmi2Discard`.
+    Discard = 2,
+    /// `fmi2Error`.
+    Error = 3,
+    /// `fmi2Fatal`.
+    Fatal = 4,
+    /// `fmi2Pending` (never returned: the FMU steps synchronously).
+    Pending = 5,
+}
+
+/// The states of a co-simulation slave (FMI 2.0 figure 9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum FmiState {
+    /// After `fmi2Instantiate` or `fmi2Reset`.
+    Instantiated,
+    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
+    InitializationMode,
+    /// Ready for `fmi2DoStep`.
+    StepComplete,
+    /// The last `fmi2DoStep` returned `fmi2Discard`.
+    StepFailed,
+    /// After `fmi2Terminate`.
+    Terminated,
+    /// A call returned `fmi2Error`.
+    Error,
+    /// A call returned `fmi2Fatal`.
+    Fatal,
+}
+
+/// Sets of states a function may be called in.
+pub mod allowed {
+    use super::FmiState::{self, *};
+    /// `fmi2SetupExperiment`, `fmi2EnterInitializationMode`.
+    pub const INSTANTIATED: &[FmiState] = &[Instantiated];
+    /// `fmi2ExitInitializationMode`.
+    pub const INITIALIZATION: &[FmiState] = &[InitializationMode];
+    /// `fmi2DoStep`.
+    pub const STEPPING: &[FmiState] = &[StepComplete];
+    /// `fmi2Terminate`.
+    pub const TERMINATE: &[FmiState] = &[StepComplete, StepFailed];
+    /// `fmi2GetXXX` and the output-side queries.
+    pub const GET: &[FmiState] = &[InitializationMode, StepComplete, StepFailed, Terminated, Error];
+    /// `fmi2GetStatus` and its typed variants.
+    pub const STATUS: &[FmiState] = &[StepComplete, StepFailed, Terminated];
+    /// `fmi2SetXXX` (which variables may be set is checked per variable).
+    pub const SET: &[FmiState] = &[Instantiated, InitializationMode, StepComplete];
+    /// State snapshots, `fmi2Reset`, `fmi2SetDebugLogging`.
+    pub const ANY_BUT_FATAL: &[FmiState] = &[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        Error,
+    ];
+}
+
+/// Everything of an instance that an FMU state snapshot saves.
+#[derive(Clone)]
+pub struct Snapshot {
+    pub(super) state: FmiState,
+    pub(super) params: Params,
+    pub(super) inputs: [f64; 6],
+    pub(super) input_slopes: [Option<f64>; 6],
+    pub(super) experiment: Experiment,
+    pub(super) model: Option<HipModel>,
+    pub(super) last_successful_time: f64,
+    pub(super) run_time: f64,
+}
+
+/// What `fmi2SetupExperiment` said.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Experiment {
+    /// Start time, s.
+    pub start: f64,
+    /// Stop time if defined, s.
+    pub stop: Option<f64>,
+    /// Tolerance if defined (overrides `relative_tolerance`), 1.
+    pub tolerance: Option<f64>,
+}
+
+/// One FMU instance.
+pub struct Instance {
+    /// The instance name given by the host.
+    pub name: String,
+    pub(super) log: Log,
+    pub(super) current: Snapshot,
+    pub(super) damage_cache: Option<(f64, u64, DamageFigures)>,
+    pub(super) strings: Vec<std::ffi::CString>,
+    pub(super) panic_armed: bool,
+}
+
+/// Tolerance on the communication point: `fmi2DoStep`'s `currentCommunicationPoint` must be
+/// the instance's time within this fraction of max(|t|, h), s/s.
+const TIME_MATCH: f64 = 1e-9;
+
+impl Instance {
+    /// A new instance, after the GUID has been checked by the caller.
+    pub fn new(name: String, logger: Option<Box<dyn HostLogger>>, logging_on: bool) -> Instance {
+        Instance {
+            name,
+            log: Log::new(logger, logging_on),
+            current: Snapshot {
+                state: FmiState::Instantiated,
+                params: fmu_defaults(),
+                inputs: [0.0; 6],
+                input_slopes: [None; 6],
+                experiment: Experiment {
+                    start: 0.0,
+                    stop: None,
+                    tolerance: None,
+                },
+                model: None,
+                last_successful_time: 0.0,
+                run_time: 0.0,
+            },
+            damage_cache: None,
+            strings: Vec::new(),
+            panic_armed: false,
+        }
+    }
+
+    /// The current FMI state.
+    pub fn state(&self) -> FmiState {
+        self.current.state
+    }
+
+    /// The model, once initialization has built it.
+    pub fn model(&self) -> Option<&HipModel> {
+        self.current.model.as_ref()
+    }
+
+    /// The parameters as set so far.
+    pub fn params(&self) -> &Params {
+        &self.current.params
+    }
+
+    /// Logs `text` with `status` and returns the status, moving to the error or fatal state
+    /// where the status says so.
+    pub fn fail(&mut self, status: Status, text: &str) -> Status {
+        self.log.message(status, status_category(status), text);
+        match status {
+            Status::Error => self.current.state = FmiState::Error,
+            Status::Fatal => self.current.state = FmiState::Fatal,
+            _ => {}
+        }
+        status
+    }
+
+    /// Logs `text` as an error without changing the state: for functions this FMU does not
+    /// provide (the instance stays usable).
+    pub fn refuse(&self, text: &str) -> Status {
+        self.log.message(Status::Error, "logStatusError", text);
+        Status::Error
+    }
+
+    /// Logs an event message (category `logEvents`).
+    pub fn event(&self, text: &str) {
+        self.log.message(Status::Ok, "logEvents", text);
+    }
+
+    /// Logs a warning (category `logStatusWarning`) and returns `fmi2Warning`.
+    pub fn warn(&self, text: &str) -> Status {
+        self.log.message(Status::Warning, "logStatusWarning", text);
+        Status::Warning
+    }
+
+    /// Checks that `function` may be called now; an illegal call is an error.
+    pub fn check_state(&mut self, function: &str, states: &[FmiState]) -> Result<(), Status> {
+        if states.contains(&self.current.state) {
+            Ok(())
+        } else {
+            let text = format!(
+                "{function} may not be called in state {:?} (illegal call sequence)",
+                self.current.state
+            );
+            Err(self.fail(Status::Error, &text))
+        }
+    }
+
+    /// `fmi2SetDebugLogging`.
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> Status {
+        if let Err(s) = self.check_state("fmi2SetDebugLogging", allowed::ANY_BUT_FATAL) {
+            return s;
+        }
+        let unknown = self.log.set(logging_on, categories);
+        if unknown.is_empty() {
+            Status::Ok
+        } else {
+            self.warn(&format!(
+                "fmi2SetDebugLogging: unknown log categories {}; they were ignored",
+                unknown.join(", ")
+            ))
+        }
+    }
+
+    /// `fmi2SetupExperiment`.
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
+        if let Err(s) = self.check_state("fmi2SetupExperiment", allowed::INSTANTIATED) {
+            return s;
+        }
+        if !start.is_finite() {
+            return self.fail(
+                Status::Error,
+                &format!("fmi2SetupExperiment: startTime {start} is not finite"),
+            );
+        }
+        if let Some(stop) = stop {
+            if !stop.is_finite() || stop < start {
+                return self.fail(
+                    Status::Error,
+                    &format!("fmi2SetupExperiment: stopTime {stop} is not a finite time after startTime {start}"),
+                );
+            }
+        }
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && (1e-12..=1e-2).contains(&tol)) {
+                return self.fail(
+                    Status::Error,
+                    &format!("fmi2SetupExperiment: tolerance {tol} must be between 1e-12 and 1e-2"),
+                );
+            }
+        }
+        self.current.experiment = Experiment { start, stop, tolerance };
+        Status::Ok
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        if let Err(s) = self.check_state("fmi2EnterInitializationMode", allowed::INSTANTIATED) {
+            return s;
+        }
+        self.current.state = FmiState::InitializationMode;
+        match self.build_model() {
+            Ok(()) => Status::Ok,
+            // Parameters may still change in initialization mode: the model is built again.
+            Err(_) => Status::Ok,
+        }
+    }
+
+    /// Builds the model from the parameters, the experiment and the inputs set so far.
+    pub(super) fn build_model(&mut self) -> Result<(), String> {
+        let c = &self.current;
+        let mut params = c.params.clone();
+        if let Some(tol) = c.experiment.tolerance {
+            params.relative_tolerance = tol;
+        }
+        let window = RunWindow {
+            start: c.experiment.start,
+            end: c.experiment.stop,
+        };
+        let signal: Box<dyn GaitSignal> = match params.input_source {
+            InputSource::BuiltinWalking => Box::new(BuiltinWalking {
+                body_weight: params.body_weight(),
+                side: params.side,
+            }),
+            InputSource::Host => {
+                let spec = LoadSpec {
+                    convention: params.load_convention,
+                    frame: params.load_frame,
+                };
+                let mut host = HostInput::new(window.start, spec);
+                let slopes = c.input_slopes.map(|s| s.unwrap_or(0.0));
+                let any_slope = c.input_slopes.iter().any(Option::is_some);
+                let angle_rates = c.input_slopes[3..].iter().all(Option::is_some);
+                host.advance(window.start, c.inputs, any_slope.then_some(slopes), angle_rates);
+                Box::new(host)
+            }
+        };
+        let model = HipModel::new(params, signal, window).map_err(|e| e.to_string())?;
+        self.current.last_successful_time = model.time();
+        self.current.model = Some(model);
+        self.damage_cache = None;
+        Ok(())
+    }
+
+    /// `fmi2ExitInitializationMode`: the initial state is solved from the inputs set so far.
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        if let Err(s) = self.check_state("fmi2ExitInitializationMode", allowed::INITIALIZATION) {
+            return s;
+        }
+        if let Err(text) = self.build_model() {
+            return self.fail(Status::Error, &format!("fmi2ExitInitializationMode: {text}"));
+        }
+        self.current.input_slopes = [None; 6];
+        self.current.state = FmiState::StepComplete;
+        Status::Ok
+    }
+
+    /// `fmi2DoStep`: advances from `t` by `h`, sub-stepping with the model's own stepper.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        if let Err(s) = self.check_state("fmi2DoStep", allowed::STEPPING) {
+            return s;
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return self.fail(
+                Status::Error,
+                &format!("fmi2DoStep: communicationStepSize {h} must be a finite number > 0"),
+            );
+        }
+        let Some(model) = self.current.model.as_mut() else {
+            return self.fail(Status::Error, "fmi2DoStep: the model was not initialized");
+        };
+        let now = model.time();
+        if !t.is_finite() || (t - now).abs() > TIME_MATCH * t.abs().max(h).max(1.0) {
+            let text = format!("fmi2DoStep: currentCommunicationPoint {t} s is not the instance's time {now} s");
+            return self.fail(Status::Error, &text);
+        }
+        if model.host_input().is_some() {
+            let slopes = self.current.input_slopes;
+            let any = slopes.iter().any(Option::is_some);
+            let angle_rates = slopes[3..].iter().all(Option::is_some);
+            if let Err(e) = model.set_host_input(
+                self.current.inputs,
+                any.then(|| slopes.map(|s| s.unwrap_or(0.0))),
+                angle_rates,
+            ) {
+                return self.fail(Status::Error, &format!("fmi2DoStep: {e}"));
+            }
+        }
+        self.current.input_slopes = [None; 6];
+        let started = std::time::Instant::now();
+        let target = now + h;
+        let result = model.advance_to(target);
+        self.current.run_time += started.elapsed().as_secs_f64();
+        self.current.last_successful_time = model.time();
+        self.damage_cache = None;
+        match result {
+            Ok(()) => Status::Ok,
+            Err(e) => {
+                self.current.state = FmiState::StepFailed;
+                let text = format!(
+                    "fmi2DoStep from {t} s to {target} s was discarded at {} s: {e}",
+                    self.current.last_successful_time
+                );
+                self.log.message(Status::Discard, "logStatusDiscard", &text);
+                Status::Discard
+            }
+        }
+    }
+
+    /// `fmi2Terminate`: writes the result files when `results_dir` is set.
+    pub fn terminate(&mut self) -> Status {
+        if let Err(s) = self.check_state("fmi2Terminate", allowed::TERMINATE) {
+            return s;
+        }
+        self.current.state = FmiState::Terminated;
+        let dir = self.current.params.results_dir.clone();
+        if dir.is_empty() {
+            return Status::Ok;
+        }
+        let Some(model) = self.current.model.as_ref() else {
+            return Status::Ok;
+        };
+        match crate::report::write_results(std::path::Path::new(&dir), model, self.current.run_time) {
+            Ok(()) => {
+                self.event(&format!("results written to {dir}"));
+                Status::Ok
+            }
+            Err(e) => {
+                let text = format!("fmi2Terminate: could not write the results to {dir}: {e}");
+                self.log.message(Status::Error, "logStatusError", &text);
+                // The outputs stay readable: the state is Terminated, not Error.
+                Status::Error
+            }
+        }
+    }
+
+    /// `fmi2Reset`: back to the state right after instantiation.
+    pub fn reset(&mut self) -> Status {
+        if let Err(s) = self.check_state("fmi2Reset", allowed::ANY_BUT_FATAL) {
+            return s;
+        }
+        let fresh = Instance::new(String::new(), None, false);
+        self.current = fresh.current;
+        self.damage_cache = None;
+        Status::Ok
+    }
+
+    /// `fmi2CancelStep`: the FMU steps synchronously, so there is never a step to cancel.
+    pub fn cancel_step(&mut self) -> Status {
+        self.refuse("fmi2CancelStep: this FMU runs fmi2DoStep synchronously and never returns fmi2Pending, so there is no step to cancel")
+    }
+
+    /// The time outputs refer to: the model's time, or the start time before there is a model.
+    pub fn time(&self) -> f64 {
+        self.model().map_or(self.current.experiment.start, HipModel::time)
+    }
+
+    /// `fmi2LastSuccessfulTime` of `fmi2GetRealStatus`, s.
+    pub fn last_successful_time(&self) -> f64 {
+        self.current.last_successful_time
+    }
+
+    /// A copy of the state (`fmi2GetFMUstate`).
+    pub fn snapshot(&self) -> Snapshot {
+        self.current.clone()
+    }
+
+    /// Restores a state (`fmi2SetFMUstate`).
+    pub fn restore(&mut self, snapshot: &Snapshot) {
+        self.current = snapshot.clone();
+        self.damage_cache = None;
+    }
+
+    /// Arms a panic inside the next exported call that reaches the instance: the test of
+    /// the panic guard. Not part of the FMI interface.
+    #[doc(hidden)]
+    pub fn arm_panic_for_test(&mut self) {
+        self.panic_armed = true;
+    }
+
+    /// Panics if armed (see [`Instance::arm_panic_for_test`]).
+    pub(super) fn maybe_panic(&mut self) {
+        if std::mem::take(&mut self.panic_armed) {
+            panic!("forced panic for the test of the panic guard");
+        }
+    }
+}

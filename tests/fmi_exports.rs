@@ -1,0 +1,537 @@
+//! The exported FMI 2.0 functions called in-process: bad pointers and references, illegal
+//! call sequences, a forced panic, status queries, state round trips, two instances in two
+//! threads, and agreement with the CLI's model.
+#![allow(unsafe_code)]
+
+use hipwear::fmi2::exports::*;
+use hipwear::fmi2::variables::{variables, PARAMETER_BASE};
+use hipwear::fmi2::xml::guid;
+use hipwear::model::HipModel;
+use hipwear::params::Params;
+use hipwear::summary::Summary;
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::ptr::{null, null_mut};
+use std::sync::Mutex;
+
+const OK: i32 = 0;
+const DISCARD: i32 = 2;
+const ERROR: i32 = 3;
+const FATAL: i32 = 4;
+
+/// Messages the logger received, per test (the environment pointer points to one of these).
+type Messages = Mutex<Vec<(i32, String, String)>>;
+
+/// The logger, defined with its fixed arguments plus the one `%s` argument the FMU passes.
+/// SysV x86_64 passes these exactly as a variadic call does.
+unsafe extern "C" fn logger(
+    env: *mut c_void,
+    _name: *const c_char,
+    status: i32,
+    category: *const c_char,
+    format: *const c_char,
+    message: *const c_char,
+) {
+    let messages = unsafe { &*(env as *const Messages) };
+    let format = unsafe { CStr::from_ptr(format) }.to_string_lossy().into_owned();
+    assert_eq!(format, "%s", "messages must be passed as %s arguments");
+    let category = unsafe { CStr::from_ptr(category) }.to_string_lossy().into_owned();
+    let message = unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned();
+    messages.lock().unwrap().push((status, category, message));
+}
+
+fn callbacks(messages: &Messages) -> Fmi2CallbackFunctions {
+    type Fixed = unsafe extern "C" fn(*mut c_void, *const c_char, i32, *const c_char, *const c_char, *const c_char);
+    // SAFETY: see `logger`: on x86_64 SysV a variadic call passes its fixed and its pointer
+    // arguments in the same registers as this non-variadic function takes them.
+    let variadic = unsafe {
+        std::mem::transmute::<
+            Fixed,
+            unsafe extern "C" fn(*mut c_void, *const c_char, i32, *const c_char, *const c_char, ...),
+        >(logger)
+    };
+    Fmi2CallbackFunctions {
+        logger: Some(variadic),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: messages as *const Messages as *mut c_void,
+    }
+}
+
+fn vr(name: &str) -> u32 {
+    variables()
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .value_reference
+}
+
+struct Fmu {
+    c: Fmi2Component,
+    messages: Box<Messages>,
+    _functions: Box<Fmi2CallbackFunctions>,
+}
+
+impl Fmu {
+    fn new(guid_text: &str) -> Option<Fmu> {
+        let messages = Box::new(Mutex::new(Vec::new()));
+        let functions = Box::new(callbacks(&messages));
+        let name = CString::new("hip").unwrap();
+        let g = CString::new(guid_text).unwrap();
+        let c = unsafe { fmi2Instantiate(name.as_ptr(), 1, g.as_ptr(), null(), &*functions, 0, 0) };
+        (!c.is_null()).then_some(Fmu {
+            c,
+            messages,
+            _functions: functions,
+        })
+    }
+
+    fn ours() -> Fmu {
+        Fmu::new(guid()).expect("instantiates")
+    }
+
+    fn set_real(&self, name: &str, value: f64) -> i32 {
+        unsafe { fmi2SetReal(self.c, &vr(name), 1, &value) }
+    }
+
+    fn set_integer(&self, name: &str, value: i32) -> i32 {
+        unsafe { fmi2SetInteger(self.c, &vr(name), 1, &value) }
+    }
+
+    fn real(&self, name: &str) -> f64 {
+        let mut v = f64::NAN;
+        assert_eq!(unsafe { fmi2GetReal(self.c, &vr(name), 1, &mut v) }, OK, "get {name}");
+        v
+    }
+
+    fn init(&self, start: f64, stop: Option<f64>) {
+        unsafe {
+            assert_eq!(
+                fmi2SetupExperiment(self.c, 0, 0.0, start, i32::from(stop.is_some()), stop.unwrap_or(0.0)),
+                OK
+            );
+            assert_eq!(fmi2EnterInitializationMode(self.c), OK);
+            assert_eq!(fmi2ExitInitializationMode(self.c), OK);
+        }
+    }
+
+    fn step(&self, t: f64, h: f64) -> i32 {
+        unsafe { fmi2DoStep(self.c, t, h, 1) }
+    }
+
+    fn errors(&self) -> Vec<String> {
+        self.messages
+            .lock()
+            .unwrap()
+            .iter()
+            .filter(|m| m.0 >= ERROR)
+            .map(|m| m.2.clone())
+            .collect()
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        unsafe { fmi2FreeInstance(self.c) }
+    }
+}
+
+/// Runs the builtin walking cycle through the FMU at 1 ms steps, with the given mesh.
+fn builtin_cycle(rho: i32) -> Fmu {
+    let fmu = Fmu::ours();
+    assert_eq!(fmu.set_integer("input_source", 2), OK);
+    assert_eq!(fmu.set_integer("mesh_resolution", rho), OK);
+    fmu.init(0.0, Some(1.1));
+    let h = 1e-3;
+    for k in 0..1100 {
+        assert_eq!(fmu.step(k as f64 * h, h), OK);
+    }
+    fmu
+}
+
+#[test]
+fn version_and_platform() {
+    assert_eq!(unsafe { CStr::from_ptr(fmi2GetVersion()) }.to_str().unwrap(), "2.0");
+    assert_eq!(
+        unsafe { CStr::from_ptr(fmi2GetTypesPlatform()) }.to_str().unwrap(),
+        "default"
+    );
+}
+
+#[test]
+fn a_wrong_guid_or_type_is_refused_with_a_message() {
+    assert!(Fmu::new("{00000000-0000-0000-0000-000000000000}").is_none());
+    let messages: Messages = Mutex::new(Vec::new());
+    let functions = callbacks(&messages);
+    let name = CString::new("hip").unwrap();
+    let g = CString::new("{wrong}").unwrap();
+    assert!(unsafe { fmi2Instantiate(name.as_ptr(), 1, g.as_ptr(), null(), &functions, 0, 0) }.is_null());
+    assert!(messages.lock().unwrap()[0].2.contains("GUID"));
+    let g = CString::new(guid()).unwrap();
+    assert!(unsafe { fmi2Instantiate(name.as_ptr(), 0, g.as_ptr(), null(), &functions, 0, 0) }.is_null());
+    // A NULL logger and NULL callbacks are tolerated.
+    let c = unsafe { fmi2Instantiate(name.as_ptr(), 1, g.as_ptr(), null(), null(), 0, 1) };
+    assert!(!c.is_null());
+    unsafe { fmi2FreeInstance(c) };
+}
+
+#[test]
+fn null_instance_and_null_arrays_are_errors() {
+    let mut v = 0.0;
+    unsafe {
+        assert_eq!(fmi2GetReal(null_mut(), &0, 1, &mut v), ERROR);
+        assert_eq!(fmi2DoStep(null_mut(), 0.0, 1e-3, 1), ERROR);
+        assert_eq!(fmi2Terminate(null_mut()), ERROR);
+        fmi2FreeInstance(null_mut());
+    }
+    let fmu = Fmu::ours();
+    fmu.init(0.0, None);
+    unsafe {
+        // nvr = 0 is fine without touching the arrays.
+        assert_eq!(fmi2GetReal(fmu.c, null(), 0, null_mut()), OK);
+        assert_eq!(fmi2SetReal(fmu.c, null(), 0, null()), OK);
+        assert_eq!(fmi2GetReal(fmu.c, null(), 1, &mut v), ERROR);
+    }
+    assert!(fmu.errors().iter().any(|m| m.contains("NULL")));
+}
+
+#[test]
+fn unknown_references_wrong_types_and_non_finite_values_are_errors() {
+    for (case, call) in [
+        (
+            "unknown",
+            Box::new(|f: &Fmu| unsafe { fmi2GetReal(f.c, &99_999, 1, &mut 0.0) }) as Box<dyn Fn(&Fmu) -> i32>,
+        ),
+        (
+            "type",
+            Box::new(|f: &Fmu| unsafe { fmi2GetInteger(f.c, &vr("contact_force"), 1, &mut 0) }),
+        ),
+        ("nan", Box::new(|f: &Fmu| f.set_real("hip_force_y", f64::NAN))),
+        ("inf", Box::new(|f: &Fmu| f.set_real("hip_flexion", f64::INFINITY))),
+        ("output", Box::new(|f: &Fmu| f.set_real("contact_force", 1.0))),
+        ("enum", Box::new(|f: &Fmu| f.set_integer("wear_law", 7))),
+    ] {
+        let fmu = Fmu::ours();
+        fmu.init(0.0, None);
+        assert_eq!(call(&fmu), ERROR, "{case}");
+        assert_eq!(fmu.errors().len(), 1, "{case}: {:?}", fmu.errors());
+        // The instance is in the error state now: stepping is an illegal call.
+        assert_eq!(fmu.step(0.0, 1e-3), ERROR, "{case}");
+    }
+}
+
+#[test]
+fn illegal_call_sequences_are_errors() {
+    let fmu = Fmu::ours();
+    assert_eq!(fmu.step(0.0, 1e-3), ERROR);
+    let fmu = Fmu::ours();
+    unsafe {
+        assert_eq!(fmi2ExitInitializationMode(fmu.c), ERROR);
+    }
+    let fmu = Fmu::ours();
+    fmu.init(0.0, None);
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0), ERROR);
+    }
+    assert!(fmu.errors()[0].contains("illegal call sequence"));
+    // A fixed parameter cannot change after initialization; a tunable one can.
+    let fmu = Fmu::ours();
+    fmu.init(0.0, None);
+    assert_eq!(fmu.set_real("cycles_per_year", 2e6), OK);
+    assert_eq!(fmu.set_real("head_diameter", 0.032), ERROR);
+}
+
+#[test]
+fn do_step_checks_its_time_and_step() {
+    for (t, h) in [
+        (0.5, 1e-3),
+        (0.0, 0.0),
+        (0.0, -1e-3),
+        (0.0, f64::NAN),
+        (f64::INFINITY, 1e-3),
+    ] {
+        let fmu = Fmu::ours();
+        fmu.init(0.0, None);
+        assert_eq!(fmu.step(t, h), ERROR, "t {t}, h {h}");
+    }
+    let fmu = Fmu::ours();
+    fmu.init(2.0, None);
+    assert_eq!(fmu.step(2.0, 1e-3), OK);
+    assert_eq!(fmu.step(2.001, 0.5), OK);
+    assert!((fmu.real("eccentricity_y") - (-hipwear::params::Params::default().radial_clearance)).abs() < 1e-5);
+}
+
+#[test]
+fn a_panic_becomes_fatal_and_the_host_survives() {
+    let fmu = Fmu::ours();
+    fmu.init(0.0, None);
+    unsafe { arm_panic_for_test(fmu.c) };
+    assert_eq!(fmu.step(0.0, 1e-3), FATAL);
+    assert!(fmu
+        .messages
+        .lock()
+        .unwrap()
+        .iter()
+        .any(|m| m.0 == FATAL && m.2.contains("forced panic")));
+    // Every further call is fatal; freeing still works (in Drop).
+    assert_eq!(fmu.step(0.0, 1e-3), FATAL);
+    let mut v = 0.0;
+    assert_eq!(unsafe { fmi2GetReal(fmu.c, &vr("contact_force"), 1, &mut v) }, FATAL);
+}
+
+#[test]
+fn unsupported_functions_refuse_and_status_queries_follow_the_standard() {
+    let fmu = Fmu::ours();
+    fmu.init(0.0, None);
+    assert_eq!(fmu.step(0.0, 1e-3), OK);
+    unsafe {
+        assert_eq!(
+            fmi2GetDirectionalDerivative(fmu.c, null(), 0, null(), 0, null(), null_mut()),
+            ERROR
+        );
+        assert_eq!(
+            fmi2GetRealOutputDerivatives(fmu.c, null(), 0, null(), null_mut()),
+            ERROR
+        );
+        assert_eq!(fmi2CancelStep(fmu.c), ERROR);
+    }
+    // Refusals leave the instance usable.
+    assert_eq!(fmu.step(1e-3, 1e-3), OK);
+    let (mut t, mut terminated, mut status) = (0.0, 1, 0);
+    unsafe {
+        assert_eq!(fmi2GetRealStatus(fmu.c, 2, &mut t), OK);
+        assert_eq!(fmi2GetBooleanStatus(fmu.c, 3, &mut terminated), OK);
+        assert_eq!(fmi2GetStatus(fmu.c, 0, &mut status), DISCARD);
+        assert_eq!(fmi2GetIntegerStatus(fmu.c, 0, null_mut()), DISCARD);
+    }
+    assert!((t - 2e-3).abs() < 1e-15 && terminated == 0);
+}
+
+#[test]
+fn a_failed_step_is_discarded_with_its_last_successful_time() {
+    let fmu = Fmu::ours();
+    // A tolerance so strict that the error control needs steps below min_step.
+    assert_eq!(fmu.set_real("min_step", 1e-4), OK);
+    assert_eq!(fmu.set_real("max_step", 1e-3), OK);
+    assert_eq!(fmu.set_real("hip_force_y", 2000.0), OK);
+    assert_eq!(fmu.set_integer("initial_state", 2), OK);
+    fmu.init(0.0, None);
+    assert_eq!(fmu.step(0.0, 0.1), DISCARD);
+    let (mut t, mut terminated) = (f64::NAN, 0);
+    unsafe {
+        assert_eq!(fmi2GetRealStatus(fmu.c, 2, &mut t), OK);
+        assert_eq!(fmi2GetBooleanStatus(fmu.c, 3, &mut terminated), OK);
+    }
+    assert!((0.0..0.1).contains(&t), "{t}");
+    assert_eq!(terminated, 1);
+    assert!(fmu.real("penetration").is_finite(), "outputs stay readable");
+    assert_eq!(unsafe { fmi2Terminate(fmu.c) }, OK, "a failed step may be terminated");
+    assert_eq!(fmu.step(t, 1e-3), ERROR, "no stepping after a discard");
+}
+
+#[test]
+fn host_inputs_drive_the_head_into_equilibrium() {
+    let fmu = Fmu::ours();
+    assert_eq!(fmu.set_real("gravity", 0.0), OK);
+    unsafe { assert_eq!(fmi2EnterInitializationMode(fmu.c), OK) };
+    assert_eq!(fmu.set_real("hip_force_y", 2000.0), OK);
+    unsafe { assert_eq!(fmi2ExitInitializationMode(fmu.c), OK) };
+    for k in 0..10 {
+        assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
+    }
+    assert!(
+        (fmu.real("contact_force") - 2000.0).abs() < 1e-3,
+        "{}",
+        fmu.real("contact_force")
+    );
+    assert!(fmu.real("contact_force_y") < -1999.0);
+    let mut in_contact = 0;
+    unsafe { assert_eq!(fmi2GetBoolean(fmu.c, &vr("in_contact"), 1, &mut in_contact), OK) };
+    assert_eq!(in_contact, 1);
+}
+
+#[test]
+fn the_builtin_cycle_gives_the_clis_annual_wear() {
+    let fmu = builtin_cycle(90);
+    let mut model = HipModel::builtin_walking(
+        Params {
+            mesh_resolution: 90,
+            ..Params::default()
+        },
+        1.0,
+    )
+    .unwrap();
+    model.advance_to(1.1).unwrap();
+    let cli = Summary::of(&model, 0.0);
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    assert!(
+        rel(
+            fmu.real("annual_wear_volume") * 1e9,
+            cli.volumetric_wear_mm3_per_year["kang2008"]
+        ) < 1e-9
+    );
+    assert!(
+        rel(
+            fmu.real("annual_wear_depth") * 1e3,
+            cli.linear_wear_mm_per_year["kang2008"]
+        ) < 1e-9
+    );
+    assert!(rel(fmu.real("annual_creep_depth") * 1e3, cli.creep_mm) < 1e-9);
+    assert!(rel(fmu.real("sliding_distance") * 1e3, cli.contact_path_length_mm) < 1e-9);
+    assert!(
+        rel(
+            fmu.real("wear_volume") * model.damage_settings().year_factor,
+            fmu.real("annual_wear_volume")
+        ) < 1e-12
+    );
+}
+
+#[test]
+fn two_instances_in_two_threads_equal_one_after_the_other() {
+    let run = || {
+        let fmu = builtin_cycle(45);
+        [
+            fmu.real("annual_wear_volume"),
+            fmu.real("annual_creep_depth"),
+            fmu.real("contact_force"),
+        ]
+    };
+    let sequential = [run(), run()];
+    let threads: Vec<_> = (0..2).map(|_| std::thread::spawn(run)).collect();
+    for t in threads {
+        let parallel = t.join().unwrap();
+        assert_eq!(parallel.map(f64::to_bits), sequential[0].map(f64::to_bits));
+    }
+    assert_eq!(sequential[0].map(f64::to_bits), sequential[1].map(f64::to_bits));
+}
+
+#[test]
+fn a_state_round_trip_is_bit_identical() {
+    let fmu = Fmu::ours();
+    assert_eq!(fmu.set_integer("input_source", 2), OK);
+    assert_eq!(fmu.set_integer("mesh_resolution", 45), OK);
+    fmu.init(0.0, None);
+    for k in 0..300 {
+        assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
+    }
+    let mut state: Fmi2FmuState = null_mut();
+    unsafe { assert_eq!(fmi2GetFMUstate(fmu.c, &mut state), OK) };
+    let mut size = 0usize;
+    unsafe { assert_eq!(fmi2SerializedFMUstateSize(fmu.c, state, &mut size), OK) };
+    let mut bytes = vec![0 as c_char; size];
+    unsafe { assert_eq!(fmi2SerializeFMUstate(fmu.c, state, bytes.as_mut_ptr(), size), OK) };
+    let go_on = |f: &Fmu| {
+        for k in 300..600 {
+            assert_eq!(f.step(k as f64 * 1e-3, 1e-3), OK);
+        }
+        ["annual_wear_volume", "eccentricity_x", "contact_force"].map(|n| f.real(n).to_bits())
+    };
+    let straight = go_on(&fmu);
+    // Back to the saved state in the same instance.
+    unsafe { assert_eq!(fmi2SetFMUstate(fmu.c, state), OK) };
+    assert_eq!(go_on(&fmu), straight);
+    // Deserialized into a fresh instance.
+    let fresh = Fmu::ours();
+    let mut restored: Fmi2FmuState = null_mut();
+    unsafe {
+        assert_eq!(
+            fmi2DeSerializeFMUstate(fresh.c, bytes.as_ptr(), size, &mut restored),
+            OK
+        );
+        assert_eq!(fmi2SetFMUstate(fresh.c, restored), OK);
+        assert_eq!(fmi2FreeFMUstate(fresh.c, &mut restored), OK);
+    }
+    assert!(restored.is_null());
+    assert_eq!(go_on(&fresh), straight);
+    // Damaged bytes are an error, not a crash.
+    let mut other: Fmi2FmuState = null_mut();
+    unsafe {
+        assert_eq!(
+            fmi2DeSerializeFMUstate(fresh.c, bytes.as_ptr(), size / 2, &mut other),
+            ERROR
+        )
+    };
+    unsafe { assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), OK) };
+}
+
+#[test]
+fn reset_returns_to_the_instantiated_state() {
+    let fmu = builtin_cycle(45);
+    unsafe { assert_eq!(fmi2Reset(fmu.c), OK) };
+    let mut rho = 0;
+    unsafe { assert_eq!(fmi2GetInteger(fmu.c, &vr("mesh_resolution"), 1, &mut rho), ERROR) };
+    let fmu = builtin_cycle(45);
+    unsafe { assert_eq!(fmi2Reset(fmu.c), OK) };
+    fmu.init(0.0, None);
+    unsafe { assert_eq!(fmi2GetInteger(fmu.c, &vr("mesh_resolution"), 1, &mut rho), OK) };
+    assert_eq!(rho, 360, "back to the defaults");
+    assert_eq!(fmu.real("wear_volume"), 0.0);
+}
+
+#[test]
+fn parameters_read_back_and_strings_work() {
+    let fmu = Fmu::ours();
+    let dir = CString::new("/tmp/x").unwrap();
+    let p = dir.as_ptr();
+    unsafe { assert_eq!(fmi2SetString(fmu.c, &vr("results_dir"), 1, &p), OK) };
+    fmu.init(0.0, None);
+    let mut out: *const c_char = null();
+    unsafe { assert_eq!(fmi2GetString(fmu.c, &vr("results_dir"), 1, &mut out), OK) };
+    assert_eq!(unsafe { CStr::from_ptr(out) }.to_str().unwrap(), "/tmp/x");
+    assert_eq!(fmu.real("head_diameter"), 0.028);
+    assert!(vr("head_diameter") >= PARAMETER_BASE);
+}
+
+#[test]
+fn log_categories_are_honoured() {
+    let fmu = Fmu::ours();
+    let category = CString::new("logStatusDiscard").unwrap();
+    let list = [category.as_ptr()];
+    unsafe { assert_eq!(fmi2SetDebugLogging(fmu.c, 1, 1, list.as_ptr()), OK) };
+    fmu.init(0.0, None);
+    assert_eq!(fmu.step(0.0, 1e-3), OK);
+    let mut status = 0;
+    unsafe { assert_eq!(fmi2GetStatus(fmu.c, 0, &mut status), DISCARD) };
+    assert_eq!(
+        fmu.messages
+            .lock()
+            .unwrap()
+            .iter()
+            .filter(|m| m.1 == "logStatusDiscard")
+            .count(),
+        1
+    );
+    let unknown = CString::new("logNothing").unwrap();
+    let list = [unknown.as_ptr()];
+    unsafe { assert_eq!(fmi2SetDebugLogging(fmu.c, 1, 1, list.as_ptr()), 1) };
+}
+
+#[test]
+fn results_are_written_at_terminate() {
+    let dir = std::env::temp_dir().join(format!("hipwear-fmu-results-{}", std::process::id()));
+    let fmu = Fmu::ours();
+    let text = CString::new(dir.to_str().unwrap()).unwrap();
+    let p = text.as_ptr();
+    unsafe { assert_eq!(fmi2SetString(fmu.c, &vr("results_dir"), 1, &p), OK) };
+    assert_eq!(fmu.set_integer("mesh_resolution", 16), OK);
+    fmu.init(0.0, None);
+    assert_eq!(fmu.step(0.0, 0.01), OK);
+    unsafe { assert_eq!(fmi2Terminate(fmu.c), OK) };
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert!(summary.get("creep_mm").is_some());
+    let maps = std::fs::read_to_string(dir.join("maps.csv")).unwrap();
+    assert_eq!(maps.lines().count(), 1 + 8 * 32);
+    std::fs::remove_dir_all(&dir).ok();
+    // An unwritable folder is a logged error; the outputs stay readable.
+    let fmu = Fmu::ours();
+    let text = CString::new("/proc/hipwear-cannot-write-here").unwrap();
+    let p = text.as_ptr();
+    unsafe { assert_eq!(fmi2SetString(fmu.c, &vr("results_dir"), 1, &p), OK) };
+    assert_eq!(fmu.set_integer("mesh_resolution", 16), OK);
+    fmu.init(0.0, None);
+    assert_eq!(fmu.step(0.0, 0.01), OK);
+    unsafe { assert_eq!(fmi2Terminate(fmu.c), ERROR) };
+    assert!(fmu.errors().iter().any(|m| m.contains("could not write")));
+    assert!(fmu.real("contact_force").is_finite());
+}
