@@ -9,6 +9,8 @@ echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy -D warnings"
 cargo clippy --release --all-targets -- -D warnings
+echo "== build target/fmu/hipwear.fmu (the fmi-crate import test loads it)"
+bash fmu/build.sh
 echo "== cargo test --release"
 cargo test --release
 echo "== benchmarks compile"

@@ -13,20 +13,20 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
-const OK: i32 = 0;
-const DISCARD: i32 = 2;
-const ERROR: i32 = 3;
-const FATAL: i32 = 4;
+const OK: u32 = 0;
+const DISCARD: u32 = 2;
+const ERROR: u32 = 3;
+const FATAL: u32 = 4;
 
 /// Messages the logger received, per test (the environment pointer points to one of these).
-type Messages = Mutex<Vec<(i32, String, String)>>;
+type Messages = Mutex<Vec<(u32, String, String)>>;
 
 /// The logger, defined with its fixed arguments plus the one `%s` argument the FMU passes.
 /// SysV x86_64 passes these exactly as a variadic call does.
 unsafe extern "C" fn logger(
     env: *mut c_void,
     _name: *const c_char,
-    status: i32,
+    status: u32,
     category: *const c_char,
     format: *const c_char,
     message: *const c_char,
@@ -40,13 +40,13 @@ unsafe extern "C" fn logger(
 }
 
 fn callbacks(messages: &Messages) -> Fmi2CallbackFunctions {
-    type Fixed = unsafe extern "C" fn(*mut c_void, *const c_char, i32, *const c_char, *const c_char, *const c_char);
+    type Fixed = unsafe extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
     // SAFETY: see `logger`: on x86_64 SysV a variadic call passes its fixed and its pointer
     // arguments in the same registers as this non-variadic function takes them.
     let variadic = unsafe {
         std::mem::transmute::<
             Fixed,
-            unsafe extern "C" fn(*mut c_void, *const c_char, i32, *const c_char, *const c_char, ...),
+            unsafe extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, ...),
         >(logger)
     };
     Fmi2CallbackFunctions {
@@ -90,11 +90,11 @@ impl Fmu {
         Fmu::new(guid()).expect("instantiates")
     }
 
-    fn set_real(&self, name: &str, value: f64) -> i32 {
+    fn set_real(&self, name: &str, value: f64) -> u32 {
         unsafe { fmi2SetReal(self.c, &vr(name), 1, &value) }
     }
 
-    fn set_integer(&self, name: &str, value: i32) -> i32 {
+    fn set_integer(&self, name: &str, value: i32) -> u32 {
         unsafe { fmi2SetInteger(self.c, &vr(name), 1, &value) }
     }
 
@@ -115,7 +115,7 @@ impl Fmu {
         }
     }
 
-    fn step(&self, t: f64, h: f64) -> i32 {
+    fn step(&self, t: f64, h: f64) -> u32 {
         unsafe { fmi2DoStep(self.c, t, h, 1) }
     }
 
@@ -200,7 +200,7 @@ fn unknown_references_wrong_types_and_non_finite_values_are_errors() {
     for (case, call) in [
         (
             "unknown",
-            Box::new(|f: &Fmu| unsafe { fmi2GetReal(f.c, &99_999, 1, &mut 0.0) }) as Box<dyn Fn(&Fmu) -> i32>,
+            Box::new(|f: &Fmu| unsafe { fmi2GetReal(f.c, &99_999, 1, &mut 0.0) }) as Box<dyn Fn(&Fmu) -> u32>,
         ),
         (
             "type",
@@ -297,7 +297,7 @@ fn unsupported_functions_refuse_and_status_queries_follow_the_standard() {
     }
     // Refusals leave the instance usable.
     assert_eq!(fmu.step(1e-3, 1e-3), OK);
-    let (mut t, mut terminated, mut status) = (0.0, 1, 0);
+    let (mut t, mut terminated, mut status) = (0.0, 1, 0u32);
     unsafe {
         assert_eq!(fmi2GetRealStatus(fmu.c, 2, &mut t), OK);
         assert_eq!(fmi2GetBooleanStatus(fmu.c, 3, &mut terminated), OK);
@@ -490,7 +490,7 @@ fn log_categories_are_honoured() {
     unsafe { assert_eq!(fmi2SetDebugLogging(fmu.c, 1, 1, list.as_ptr()), OK) };
     fmu.init(0.0, None);
     assert_eq!(fmu.step(0.0, 1e-3), OK);
-    let mut status = 0;
+    let mut status = 0u32;
     unsafe { assert_eq!(fmi2GetStatus(fmu.c, 0, &mut status), DISCARD) };
     assert_eq!(
         fmu.messages

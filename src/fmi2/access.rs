@@ -23,7 +23,7 @@ pub enum StatusKind {
 
 impl StatusKind {
     /// The kind of a C `fmi2StatusKind` value.
-    pub fn from_raw(raw: i32) -> Option<StatusKind> {
+    pub fn from_raw(raw: u32) -> Option<StatusKind> {
         match raw {
             0 => Some(StatusKind::DoStep),
             1 => Some(StatusKind::Pending),

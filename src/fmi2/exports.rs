@@ -28,12 +28,12 @@ pub type Fmi2Boolean = c_int;
 pub type Fmi2String = *const c_char;
 /// `fmi2Byte`.
 pub type Fmi2Byte = c_char;
-/// `fmi2Status`.
-pub type Fmi2Status = c_int;
-/// `fmi2Type`.
-pub type Fmi2Type = c_int;
-/// `fmi2StatusKind`.
-pub type Fmi2StatusKind = c_int;
+/// `fmi2Status` (a C enum: `unsigned int` with gcc and clang).
+pub type Fmi2Status = c_uint;
+/// `fmi2Type` (a C enum).
+pub type Fmi2Type = c_uint;
+/// `fmi2StatusKind` (a C enum).
+pub type Fmi2StatusKind = c_uint;
 
 /// `fmi2CallbackLogger`: variadic; the FMU always passes `"%s"` and the message.
 pub type Fmi2CallbackLogger =

@@ -340,10 +340,23 @@ impl Instance {
         self.current.input_slopes = [None; 6];
         let started = std::time::Instant::now();
         let target = now + h;
+        let (impacts, edge) = (model.dynamics().impacts, model.stats().edge_loading);
         let result = model.advance_to(target);
+        let events = (model.dynamics().impacts - impacts, !edge && model.stats().edge_loading);
         self.current.run_time += started.elapsed().as_secs_f64();
         self.current.last_successful_time = model.time();
         self.damage_cache = None;
+        if events.0 > 0 {
+            self.event(&format!(
+                "{} impact(s) of the head on the cup between {t} s and {target} s",
+                events.0
+            ));
+        }
+        if events.1 {
+            self.event(&format!(
+                "edge loading: the contact patch crossed the cup rim between {t} s and {target} s"
+            ));
+        }
         match result {
             Ok(()) => Status::Ok,
             Err(e) => {

@@ -3,6 +3,7 @@
 //! state machine onto [`crate::model::HipModel`]. Only [`exports`] holds `unsafe` code.
 
 pub mod access;
+pub mod docs;
 pub mod instance;
 pub mod logging;
 pub mod variables;

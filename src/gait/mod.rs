@@ -8,6 +8,7 @@ pub mod constant;
 pub mod conventions;
 pub mod host;
 pub mod kinematics;
+pub mod table;
 
 pub use builtin::BuiltinWalking;
 pub use constant::ConstantLoad;

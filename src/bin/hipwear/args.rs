@@ -8,7 +8,8 @@ hipwear: polyethylene wear and creep of a metal-on-polyethylene hip (Askari & An
 
 USAGE:
     hipwear simulate [--json] [--cycles N] [--params FILE] [--set NAME=VALUE]...
-    hipwear describe [--xml]
+    hipwear describe [--xml | --html]
+    hipwear cycle builtin_walking
     hipwear help
 
 simulate   runs the builtin walking cycle (MODEL.md section 9) with the paper's implant and
@@ -22,19 +23,35 @@ simulate   runs the builtin walking cycle (MODEL.md section 9) with the paper's 
 describe   lists every parameter with its unit and default
   --xml            print the FMU's modelDescription.xml instead (generated from the
                    variable table; see modelDescription/README.md)
+  --html           print the FMU's documentation page (documentation/index.html)
+cycle      prints a builtin cycle as CSV at 1 ms (time, loads in N, angles in deg)
 ";
 
 /// What to run.
 pub enum Command {
     /// `hipwear help`.
     Help,
-    /// `hipwear describe` (with `--xml`: the FMU's model description).
+    /// `hipwear describe` (with `--xml`: the FMU's model description; `--html`: its
+    /// documentation page).
     Describe {
-        /// Print `modelDescription.xml` instead of the table.
-        xml: bool,
+        /// What to print.
+        format: DescribeFormat,
     },
+    /// `hipwear cycle builtin_walking`: the builtin cycle as a CSV table at 1 ms.
+    Cycle,
     /// `hipwear simulate ...`.
     Simulate(Box<SimulateArgs>),
+}
+
+/// What `hipwear describe` prints.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum DescribeFormat {
+    /// The parameter table.
+    Text,
+    /// `modelDescription.xml`.
+    Xml,
+    /// The FMU's `documentation/index.html`.
+    Html,
 }
 
 /// Options of `hipwear simulate`.
@@ -68,9 +85,20 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
     match command.as_str() {
         "help" | "--help" | "-h" => Ok(Command::Help),
         "describe" => match rest {
-            [] => Ok(Command::Describe { xml: false }),
-            [flag] if flag == "--xml" => Ok(Command::Describe { xml: true }),
-            [extra, ..] => Err(format!("`describe` takes only `--xml`, but got `{extra}`")),
+            [] => Ok(Command::Describe {
+                format: DescribeFormat::Text,
+            }),
+            [flag] if flag == "--xml" => Ok(Command::Describe {
+                format: DescribeFormat::Xml,
+            }),
+            [flag] if flag == "--html" => Ok(Command::Describe {
+                format: DescribeFormat::Html,
+            }),
+            [extra, ..] => Err(format!("`describe` takes `--xml` or `--html`, but got `{extra}`")),
+        },
+        "cycle" => match rest {
+            [name] if name == "builtin_walking" => Ok(Command::Cycle),
+            _ => Err("`cycle` takes the name of a builtin cycle: builtin_walking".into()),
         },
         "simulate" => parse_simulate(rest).map(|a| Command::Simulate(Box::new(a))),
         other => Err(format!(

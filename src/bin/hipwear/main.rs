@@ -3,7 +3,7 @@
 mod args;
 mod report;
 
-use args::{Command, SimulateArgs};
+use args::{Command, DescribeFormat, SimulateArgs};
 use hipwear::model::HipModel;
 use hipwear::summary::Summary;
 use std::process::ExitCode;
@@ -24,17 +24,20 @@ fn main() -> ExitCode {
         }
     };
     match command {
-        Command::Help => {
-            print!("{}", args::USAGE);
-            ExitCode::SUCCESS
-        }
-        Command::Describe { xml } => {
-            if xml {
-                print!("{}", hipwear::fmi2::xml::model_description());
-            } else {
-                print!("{}", report::describe());
-            }
-            ExitCode::SUCCESS
+        Command::Help => emit(args::USAGE),
+        Command::Describe { format } => emit(&match format {
+            DescribeFormat::Text => report::describe(),
+            DescribeFormat::Xml => hipwear::fmi2::xml::model_description(),
+            DescribeFormat::Html => hipwear::fmi2::docs::documentation_html(),
+        }),
+        Command::Cycle => {
+            let params = hipwear::params::Params::default();
+            let signal = hipwear::model::builtin_signal(&params).expect("builtin walking");
+            emit(&hipwear::gait::table::to_csv(
+                signal.as_ref(),
+                hipwear::gait::builtin::WALKING_PERIOD,
+                1e-3,
+            ))
         }
         Command::Simulate(a) => simulate(&a),
     }
@@ -57,14 +60,27 @@ fn simulate(a: &SimulateArgs) -> ExitCode {
     let summary = Summary::of(&model, started.elapsed().as_secs_f64());
     if a.json {
         match serde_json::to_string_pretty(&summary) {
-            Ok(text) => println!("{text}"),
+            Ok(text) => emit(&(text + "\n")),
             Err(e) => {
                 eprintln!("hipwear: could not write the summary as JSON: {e}");
-                return ExitCode::from(EXIT_RUN);
+                ExitCode::from(EXIT_RUN)
             }
         }
     } else {
-        print!("{}", report::table(&summary, a.cycles));
+        emit(&report::table(&summary, a.cycles))
     }
-    ExitCode::SUCCESS
+}
+
+/// Writes `text` to stdout; a closed pipe (`| head`) ends quietly, other failures are errors.
+fn emit(text: &str) -> ExitCode {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("hipwear: could not write to standard output: {e}");
+            ExitCode::from(EXIT_RUN)
+        }
+    }
 }

@@ -1,0 +1,103 @@
+//! The FMU's `documentation/index.html`, produced from the variable table: variables,
+//! conventions, units and a worked example.
+
+use super::variables::{fmu_defaults, variables, Causality, Role, VarType, Variability};
+use crate::params::ParamValue;
+use std::fmt::Write;
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+const CONVENTIONS: &str = r#"
+<h2>Conventions</h2>
+<ul>
+<li>Pelvis frame (OpenSim/ISB): X anterior, Y superior, Z lateral to the right. All computation
+is for a right hip; with <code>side = left</code> pelvis-frame vectors are mirrored Z &rarr; -Z on
+the way in and on the way out; hip angles are anatomical on both sides and used unchanged.</li>
+<li>Hip angles are OpenSim's <code>hip_flexion</code> (about pelvis Z), <code>hip_adduction</code>
+(about the new X), <code>hip_rotation</code> (about the new Y): R = Rz(flex) Rx(add) Ry(rot).</li>
+<li><code>load_convention = drive</code>: the load pushes the head into the cup (Eq. 35 of Askari
+&amp; Andersen 2019); <code>joint_reaction</code>: the force of the pelvis on the femur (OrthoLoad,
+OpenSim JointReaction <code>hip_r_on_femur_r</code>), negated inside.
+<code>load_frame = femur</code> rotates the vector with R into the pelvis frame.</li>
+<li>Inputs are held over a communication step, or extrapolated linearly when the host sends first
+derivatives (<code>fmi2SetRealInputDerivatives</code>, <code>canInterpolateInputs</code>). Without
+them the angle rates come from the angles of the last two communication points.</li>
+<li><code>input_source = builtin_walking</code> runs the builtin walking cycle (1.1 s, 85 kg body
+mass); the inputs are then ignored. The cycle is in <code>resources/builtin_walking.csv</code>.</li>
+<li>Annual figures scale the simulated time to a year: year factor =
+<code>cycles_per_year * cycle_period / simulated time</code>.</li>
+<li>SI units everywhere; display units: deg for rad, mm for m, MPa for Pa.</li>
+</ul>
+"#;
+
+const EXAMPLE: &str = r#"
+<h2>Worked example (FMPy)</h2>
+<pre>
+from fmpy import simulate_fmu
+# The builtin walking cycle, one cycle at 1 ms communication steps:
+result = simulate_fmu('hipwear.fmu', stop_time=1.1, step_size=1e-3, output_interval=1e-3,
+                      start_values={'input_source': 2},
+                      output=['contact_force', 'annual_wear_depth', 'annual_creep_depth'])
+print(result['annual_wear_depth'][-1] * 1e3, 'mm/yr')
+
+# A user's gait: a structured array with 'time' and the six inputs (N and rad), e.g. read from
+# resources/builtin_walking.csv (degrees there) or from OpenSim results:
+# result = simulate_fmu('hipwear.fmu', stop_time=1.1, step_size=1e-3, input=signals)
+</pre>
+"#;
+
+/// The documentation page.
+pub fn documentation_html() -> String {
+    let defaults = fmu_defaults();
+    let mut x = String::new();
+    x.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hipwear.fmu</title>\n");
+    x.push_str("<style>body{font-family:sans-serif;max-width:72em;margin:2em auto}td,th{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left}code{background:#f4f4f4}</style></head><body>\n");
+    x.push_str("<h1>hipwear.fmu</h1>\n<p>Wear and creep of the polyethylene liner of a metal-on-polyethylene hip implant, after Askari &amp; Andersen, Multibody System Dynamics 45 (2019) 403-429. FMI 2.0 Co-Simulation; the head moves in the cup under the hip load held off by an elastic-foundation contact law; the hip rotations make it slide; a mesh of the cup surface accumulates pressure, sliding and cross-shear into Archard wear and Lee-Pienkowski creep.</p>\n");
+    x.push_str(CONVENTIONS);
+    x.push_str("<h2>Variables</h2>\n<table><tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>type</th><th>unit</th><th>display</th><th>start</th><th>description</th></tr>\n");
+    for v in variables() {
+        let start = match v.role {
+            Role::Parameter(spec) => match (spec.get)(&defaults) {
+                ParamValue::Real(r) => format!("{r}"),
+                ParamValue::Integer(i) => i.to_string(),
+                ParamValue::Enum(_) | ParamValue::Text(_) => spec.format(&defaults),
+            },
+            Role::Input(_) => "0".into(),
+            Role::Output(_) => String::new(),
+        };
+        let ty = match v.ty {
+            VarType::Real => "Real".to_string(),
+            VarType::Integer => "Integer".to_string(),
+            VarType::Boolean => "Boolean".to_string(),
+            VarType::String => "String".to_string(),
+            VarType::Enumeration(name) => format!("Enumeration {name}"),
+        };
+        let causality = match v.causality {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        };
+        let variability = match v.variability {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Continuous => "continuous",
+            Variability::Discrete => "discrete",
+        };
+        let _ = writeln!(
+            x,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{causality}</td><td>{variability}</td><td>{ty}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            v.name,
+            v.value_reference,
+            escape(v.unit),
+            v.display_unit.unwrap_or(""),
+            escape(&start),
+            escape(v.description)
+        );
+    }
+    x.push_str("</table>\n");
+    x.push_str(EXAMPLE);
+    x.push_str("</body></html>\n");
+    x
+}
