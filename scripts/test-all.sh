@@ -15,4 +15,12 @@ echo "== cargo test --release"
 cargo test --release
 echo "== benchmarks compile"
 cargo bench --no-run --bench core >/dev/null
+echo "== acceptance in real FMI hosts (FMPy, libcosim, fmutool), venv from a pinned list"
+if [ ! -x .venv/bin/python ] || ! cmp -s tests/acceptance/requirements.txt .venv/requirements.txt; then
+  rm -rf .venv
+  python3 -m venv .venv
+  .venv/bin/pip install -q --disable-pip-version-check -r tests/acceptance/requirements.txt
+  cp tests/acceptance/requirements.txt .venv/requirements.txt
+fi
+.venv/bin/python -m pytest -q tests/acceptance
 echo "all tests passed"

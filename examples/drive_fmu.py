@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""Drive hipwear.fmu with a gait through FMPy and plot the contact force and the growing wear.
+
+    python examples/drive_fmu.py --gait my_gait.csv --out hip.png
+    python examples/drive_fmu.py                      # the builtin cycle shipped in the FMU
+
+The gait is a CSV table with a header of names and units, as `hipwear cycle builtin_walking`
+writes it: time[s], hip_force_x[N], hip_force_y[N], hip_force_z[N] (the drive on the head in
+the pelvis frame, unless --set load_convention/load_frame say otherwise), hip_flexion[deg],
+hip_adduction[deg], hip_rotation[deg]. The FMU receives the six inputs in N and rad at every
+communication step and returns the contact force and the wear accumulated so far.
+"""
+import argparse
+import csv
+import io
+import os
+import sys
+import zipfile
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from fmpy import simulate_fmu  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
+INPUTS = ["hip_force_x", "hip_force_y", "hip_force_z", "hip_flexion", "hip_adduction", "hip_rotation"]
+
+
+def read_gait(path, fmu):
+    """The gait table as FMPy's structured input array (N and rad)."""
+    if path:
+        with open(path, newline="") as f:
+            text = f.read()
+    else:
+        with zipfile.ZipFile(fmu) as z:
+            text = z.read("resources/builtin_walking.csv").decode()
+    rows = list(csv.reader(io.StringIO(text)))
+    header = [h.strip() for h in rows[0]]
+    expected = ["time[s]"] + [f"{n}[N]" for n in INPUTS[:3]] + [f"{n}[deg]" for n in INPUTS[3:]]
+    if header != expected:
+        sys.exit(f"{path or 'the builtin cycle'}: the header must be {','.join(expected)}")
+    data = np.array([[float(x) for x in r] for r in rows[1:] if r], dtype=float)
+    signals = np.zeros(len(data), dtype=[("time", float)] + [(n, float) for n in INPUTS])
+    signals["time"] = data[:, 0]
+    for k, name in enumerate(INPUTS):
+        signals[name] = data[:, k + 1] if k < 3 else np.radians(data[:, k + 1])
+    return signals
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--fmu", default=DEFAULT_FMU)
+    parser.add_argument("--gait", help="gait CSV (default: the FMU's builtin walking cycle)")
+    parser.add_argument("--step", type=float, default=1e-3, help="communication step, s")
+    parser.add_argument("--mesh", type=int, default=360, help="mesh_resolution")
+    parser.add_argument("--out", default="hipwear_fmu.png", help="plot file")
+    args = parser.parse_args(argv)
+
+    signals = read_gait(args.gait, args.fmu)
+    stop = float(signals["time"][-1])
+    result = simulate_fmu(
+        args.fmu,
+        stop_time=stop,
+        step_size=args.step,
+        output_interval=args.step,
+        input=signals,
+        start_values={"mesh_resolution": args.mesh, "cycle_period": stop},
+        output=["contact_force", "wear_volume", "annual_wear_depth", "annual_wear_volume", "annual_creep_depth"],
+    )
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
+    top.plot(result["time"], result["contact_force"])
+    top.set_ylabel("contact force [N]")
+    bottom.plot(result["time"], result["wear_volume"] * 1e9)
+    bottom.set_ylabel("wear volume so far [mm$^3$]")
+    bottom.set_xlabel("time [s]")
+    fig.suptitle("hipwear.fmu driven by FMPy")
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=100)
+    last = result[-1]
+    print(f"annual linear wear {last['annual_wear_depth'] * 1e3:.4f} mm/yr")
+    print(f"annual volumetric wear {last['annual_wear_volume'] * 1e9:.3f} mm^3/yr")
+    print(f"creep after one year {last['annual_creep_depth'] * 1e3:.4f} mm")
+    print(f"plot written to {args.out}")
+    return result
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,146 @@
+"""FMPy on the packaged FMU: validation, the builtin cycle, host inputs with and without
+derivatives, several instances, reset, serialized states, errors as exceptions, logging."""
+import logging
+import shutil
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
+
+from conftest import INPUTS, builtin_table, cli_summary, rel
+
+OUTPUTS = ["annual_wear_volume", "annual_wear_depth", "annual_creep_depth", "sliding_distance"]
+
+
+def test_validate_fmu_finds_no_problem(fmu):
+    assert validate_fmu(fmu) == []
+
+
+def test_builtin_cycle_matches_the_cli_to_1e_9(fmu):
+    result = simulate_fmu(fmu, stop_time=1.1, step_size=1e-3, output_interval=1e-3,
+                          start_values={"input_source": 2}, output=OUTPUTS)
+    cli = cli_summary()
+    last = result[-1]
+    assert rel(last["annual_wear_volume"] * 1e9, cli["volumetric_wear_mm3_per_year"]["kang2008"]) < 1e-9
+    assert rel(last["annual_wear_depth"] * 1e3, cli["linear_wear_mm_per_year"]["kang2008"]) < 1e-9
+    assert rel(last["annual_creep_depth"] * 1e3, cli["creep_mm"]) < 1e-9
+
+
+def test_host_inputs_at_1_ms_agree_with_the_cli_within_1_percent(fmu):
+    result = simulate_fmu(fmu, stop_time=1.1, step_size=1e-3, output_interval=1e-3,
+                          input=builtin_table(fmu), start_values={"mesh_resolution": 180}, output=OUTPUTS)
+    cli = cli_summary("mesh_resolution=180")
+    last = result[-1]
+    assert rel(last["annual_wear_volume"] * 1e9, cli["volumetric_wear_mm3_per_year"]["kang2008"]) < 0.01
+    assert rel(last["annual_wear_depth"] * 1e3, cli["linear_wear_mm_per_year"]["kang2008"]) < 0.01
+    assert rel(last["annual_creep_depth"] * 1e3, cli["creep_mm"]) < 0.01
+
+
+class Slave:
+    """An FMU2Slave with value references by name."""
+
+    def __init__(self, fmu, name="hip", **kwargs):
+        self.md = read_model_description(fmu)
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.dir = extract(fmu)
+        self.slave = FMU2Slave(guid=kwargs.pop("guid", self.md.guid), unzipDirectory=self.dir,
+                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.slave.instantiate(**kwargs)
+
+    def real(self, *names):
+        return self.slave.getReal([self.vr[n] for n in names])
+
+    def free(self):
+        self.slave.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def drive(slave, table, steps, derivatives, start=0, h=1e-3):
+    """Steps `slave` through the rows of `table` from `start`, optionally with derivatives."""
+    vrs = [slave.vr[n] for n in INPUTS]
+    slopes = {n: np.gradient(table[n], table["time"]) for n in INPUTS}
+    for k in range(start, start + steps):
+        slave.slave.setReal(vrs, [float(table[n][k]) for n in INPUTS])
+        if derivatives:
+            slave.slave.setRealInputDerivatives(vrs, [1] * 6, [float(slopes[n][k]) for n in INPUTS])
+        slave.slave.doStep(k * h, h)
+
+
+def initialized(fmu, table, rho=180, **kwargs):
+    s = Slave(fmu, **kwargs)
+    s.slave.setupExperiment(startTime=0.0, stopTime=1.1)
+    s.slave.setInteger([s.vr["mesh_resolution"]], [rho])
+    s.slave.enterInitializationMode()
+    s.slave.setReal([s.vr[n] for n in INPUTS], [float(table[n][0]) for n in INPUTS])
+    s.slave.exitInitializationMode()
+    return s
+
+
+def test_input_derivatives_agree_with_the_cli_within_0_2_percent(fmu):
+    table = builtin_table(fmu)
+    s = initialized(fmu, table)
+    drive(s, table, 1100, derivatives=True)
+    wear, depth, creep, _ = s.real(*OUTPUTS)
+    s.free()
+    cli = cli_summary("mesh_resolution=180")
+    assert rel(wear * 1e9, cli["volumetric_wear_mm3_per_year"]["kang2008"]) < 0.002
+    assert rel(depth * 1e3, cli["linear_wear_mm_per_year"]["kang2008"]) < 0.002
+    assert rel(creep * 1e3, cli["creep_mm"]) < 0.002
+
+
+def test_two_instances_reset_and_serialized_state(fmu):
+    table = builtin_table(fmu)
+    a, b = initialized(fmu, table, rho=45, name="a"), initialized(fmu, table, rho=45, name="b")
+    for k in range(0, 400, 100):  # interleaved
+        drive(a, table, 100, False, start=k)
+        drive(b, table, 100, False, start=k)
+    assert a.real(*OUTPUTS) == b.real(*OUTPUTS)
+    state = a.slave.serializeFMUstate(a.slave.getFMUstate())
+    drive(a, table, 300, False, start=400)
+    straight = a.real(*OUTPUTS)
+
+    fresh = Slave(fmu, name="fresh")
+    fresh.slave.setFMUstate(fresh.slave.deSerializeFMUstate(state))
+    drive(fresh, table, 300, False, start=400)
+    assert fresh.real(*OUTPUTS) == straight
+
+    b.slave.reset()
+    b.slave.setupExperiment(startTime=0.0, stopTime=1.1)
+    b.slave.setInteger([b.vr["mesh_resolution"]], [45])
+    b.slave.enterInitializationMode()
+    b.slave.setReal([b.vr[n] for n in INPUTS], [float(table[n][0]) for n in INPUTS])
+    b.slave.exitInitializationMode()
+    drive(b, table, 700, False)
+    assert b.real(*OUTPUTS) == straight
+    for s in (a, b, fresh):
+        s.free()
+
+
+def test_nan_inputs_and_a_wrong_guid_raise(fmu):
+    table = builtin_table(fmu)
+    s = initialized(fmu, table, rho=16)
+    with pytest.raises(Exception, match="(?i)status|error|3"):
+        s.slave.setReal([s.vr["hip_force_y"]], [float("nan")])
+    s.free()
+    with pytest.raises(Exception):
+        Slave(fmu, guid="{00000000-0000-0000-0000-000000000000}")
+
+
+def test_log_messages_reach_pythons_logger(fmu, caplog):
+    log = logging.getLogger("hipwear.fmu")
+
+    def logger(_env, instance, status, category, message):
+        log.warning("%s [%s] %s", instance.decode(), category.decode(), message.decode())
+
+    with caplog.at_level(logging.INFO, logger="hipwear.fmu"):
+        # Centred start (an impact: logEvents), and a results folder that cannot be written
+        # (fmi2Terminate fails: logStatusError, and FMPy raises).
+        with pytest.raises(Exception, match="fmi2Terminate"):
+            simulate_fmu(fmu, stop_time=0.01, step_size=1e-3, start_values={"mesh_resolution": 16,
+                         "initial_state": 2, "results_dir": "/proc/not-writable"},
+                         input=builtin_table(fmu)[:20], debug_logging=True, logger=logger)
+    text = "\n".join(r.getMessage() for r in caplog.records)
+    assert "[logEvents]" in text and "impact" in text, text
+    assert "[logStatusError]" in text and "could not write the results" in text, text

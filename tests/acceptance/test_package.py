@@ -1,0 +1,65 @@
+"""The packaged file itself: zip layout, the library's dependencies and exports, the tools'
+checks, and the README's FMPy example."""
+import os
+import re
+import subprocess
+import sys
+import zipfile
+
+from conftest import ROOT
+
+ALLOWED = {"libc.so.6", "libm.so.6", "libgcc_s.so.1", "libpthread.so.0", "libdl.so.2", "ld-linux-x86-64.so.2"}
+FUNCTIONS = """GetTypesPlatform GetVersion SetDebugLogging Instantiate FreeInstance SetupExperiment
+EnterInitializationMode ExitInitializationMode Terminate Reset GetReal GetInteger GetBoolean
+GetString SetReal SetInteger SetBoolean SetString GetFMUstate SetFMUstate FreeFMUstate
+SerializedFMUstateSize SerializeFMUstate DeSerializeFMUstate GetDirectionalDerivative
+SetRealInputDerivatives GetRealOutputDerivatives DoStep CancelStep GetStatus GetRealStatus
+GetIntegerStatus GetBooleanStatus GetStringStatus""".split()
+
+
+def test_the_zip_is_as_the_standard_asks(fmu):
+    with zipfile.ZipFile(fmu) as z:
+        infos = z.infolist()
+        names = {i.filename for i in infos}
+        assert {"modelDescription.xml", "binaries/linux64/hipwear.so", "resources/builtin_walking.csv",
+                "documentation/index.html"} <= names
+        for i in infos:
+            assert "\\" not in i.filename and not i.filename.startswith("/")
+            assert i.compress_type in (zipfile.ZIP_STORED, zipfile.ZIP_DEFLATED)
+            assert (i.external_attr >> 28) != 0xA, f"{i.filename} is a link"
+        with open(os.path.join(ROOT, "modelDescription", "modelDescription.xml"), "rb") as f:
+            assert z.read("modelDescription.xml") == f.read()
+
+
+def library(fmu, tmp_path):
+    with zipfile.ZipFile(fmu) as z:
+        z.extract("binaries/linux64/hipwear.so", tmp_path)
+    return str(tmp_path / "binaries" / "linux64" / "hipwear.so")
+
+
+def test_the_library_needs_only_the_c_runtime_and_exports_every_function(fmu, tmp_path):
+    so = library(fmu, tmp_path)
+    dynamic = subprocess.run(["readelf", "-d", so], check=True, capture_output=True, text=True).stdout
+    needed = set(re.findall(r"\(NEEDED\)\s+Shared library: \[(.+?)\]", dynamic))
+    assert needed and needed <= ALLOWED, needed - ALLOWED
+    symbols = subprocess.run(["nm", "-D", "--defined-only", so], check=True, capture_output=True, text=True).stdout
+    exported = set(re.findall(r" T (fmi2\w+)", symbols))
+    assert exported == {"fmi2" + f for f in FUNCTIONS}, exported ^ {"fmi2" + f for f in FUNCTIONS}
+
+
+def test_fmutool_check_reports_no_error(fmu):
+    fmutool = os.path.join(os.path.dirname(sys.executable), "fmutool")
+    out = subprocess.run([fmutool, "-input", fmu, "-check"], capture_output=True, text=True)
+    text = out.stdout + out.stderr
+    assert out.returncode == 0, text
+    assert "ERROR" not in text.upper().replace("NO SEMANTIC ERROR", ""), text
+    assert "compliant with FMI-2.0" in text, text
+
+
+def test_the_readme_example_runs_and_plots(fmu, tmp_path):
+    plot = tmp_path / "hip.png"
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "drive_fmu.py"), "--fmu", fmu,
+                          "--mesh", "90", "--out", str(plot)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "annual volumetric wear" in out.stdout
+    assert plot.stat().st_size > 10_000
