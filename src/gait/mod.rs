@@ -8,6 +8,9 @@ pub mod constant;
 pub mod conventions;
 pub mod host;
 pub mod kinematics;
+pub mod readers;
+pub mod spline;
+pub mod tabulated;
 pub mod table;
 
 pub use builtin::BuiltinWalking;

@@ -292,6 +292,18 @@ impl HipModel {
         Ok(())
     }
 
+    /// The input at the current time: the raw sample and the drive and angular velocity in
+    /// the model's frame.
+    pub fn input_now(&self) -> (crate::gait::GaitSample, crate::gait::HipDrive) {
+        let sample = self.signal.sample(self.time);
+        (sample, resolve(&sample, self.spec, self.body.side))
+    }
+
+    /// The contact normal `n = x/|x|` at the current time (right-hip pelvis frame).
+    pub fn outputs_normal(&self) -> nalgebra::Vector3<f64> {
+        self.contact_at(self.time, 0.0).normal
+    }
+
     /// The outputs at the current time.
     pub fn outputs(&self) -> Outputs {
         let state = self.contact_at(self.time, 0.0);

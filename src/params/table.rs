@@ -312,22 +312,30 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
 ];
 
-/// Unit suffixes accepted on the command line: (suffix, SI unit it converts to, factor).
-const SUFFIXES: &[(&str, &str, f64)] = &[
-    ("deg", "rad", std::f64::consts::PI / 180.0),
-    ("rad", "rad", 1.0),
-    ("GPa", "Pa", 1e9),
-    ("MPa", "Pa", 1e6),
-    ("kPa", "Pa", 1e3),
-    ("Pa", "Pa", 1.0),
-    ("mm", "m", 1e-3),
-    ("um", "m", 1e-6),
-    ("µm", "m", 1e-6),
-    ("m", "m", 1.0),
-    ("ms", "s", 1e-3),
-    ("s", "s", 1.0),
-    ("N", "N", 1.0),
-    ("kg", "kg", 1.0),
+/// How a unit suffix converts to SI: a power of ten (applied exactly, by shifting the decimal
+/// exponent, so that `80um` is the same number as `80e-6`) or a factor.
+#[derive(Clone, Copy)]
+enum Conversion {
+    Decimal(i32),
+    Factor(f64),
+}
+
+/// Unit suffixes accepted on the command line: (suffix, SI unit it converts to, conversion).
+const SUFFIXES: &[(&str, &str, Conversion)] = &[
+    ("deg", "rad", Conversion::Factor(std::f64::consts::PI / 180.0)),
+    ("rad", "rad", Conversion::Decimal(0)),
+    ("GPa", "Pa", Conversion::Decimal(9)),
+    ("MPa", "Pa", Conversion::Decimal(6)),
+    ("kPa", "Pa", Conversion::Decimal(3)),
+    ("Pa", "Pa", Conversion::Decimal(0)),
+    ("mm", "m", Conversion::Decimal(-3)),
+    ("um", "m", Conversion::Decimal(-6)),
+    ("µm", "m", Conversion::Decimal(-6)),
+    ("m", "m", Conversion::Decimal(0)),
+    ("ms", "s", Conversion::Decimal(-3)),
+    ("s", "s", Conversion::Decimal(0)),
+    ("N", "N", Conversion::Decimal(0)),
+    ("kg", "kg", Conversion::Decimal(0)),
 ];
 
 impl ParamSpec {
@@ -407,20 +415,32 @@ fn parse_real(name: &str, unit: &str, text: &str) -> Result<f64, String> {
     if let Ok(x) = text.parse::<f64>() {
         return finite(name, text, x);
     }
-    for (suffix, si, factor) in SUFFIXES {
-        if let Some(number) = text.strip_suffix(suffix) {
-            if let Ok(x) = number.trim().parse::<f64>() {
-                if *si != unit {
-                    return Err(format!(
-                        "parameter `{name}` is in {}, so `{text}` has the wrong unit",
-                        if unit.is_empty() { "no unit" } else { unit }
-                    ));
-                }
-                return finite(name, text, x * factor);
+    for (suffix, si, conversion) in SUFFIXES {
+        if let Some(number) = text.strip_suffix(suffix).map(str::trim) {
+            let Ok(x) = number.parse::<f64>() else { continue };
+            if *si != unit {
+                return Err(format!(
+                    "parameter `{name}` is in {}, so `{text}` has the wrong unit",
+                    if unit.is_empty() { "no unit" } else { unit }
+                ));
             }
+            let value = match conversion {
+                Conversion::Factor(f) => x * f,
+                Conversion::Decimal(k) => shift_decimal(number, *k).unwrap_or(x * 10f64.powi(*k)),
+            };
+            return finite(name, text, value);
         }
     }
     Err(format!("parameter `{name}` needs a number, not `{text}`"))
+}
+
+/// `number` times 10^k, parsed as one decimal literal (`80` and -6 give `80e-6`).
+fn shift_decimal(number: &str, k: i32) -> Option<f64> {
+    let (mantissa, exponent) = match number.split_once(['e', 'E']) {
+        Some((m, e)) => (m, e.parse::<i32>().ok()?),
+        None => (number, 0),
+    };
+    format!("{mantissa}e{}", exponent + k).parse().ok()
 }
 
 fn finite(name: &str, text: &str, x: f64) -> Result<f64, String> {
@@ -471,6 +491,10 @@ mod tests {
         assert!(spec.parse("45deg").unwrap_err().contains("wrong unit"));
         assert!(spec.parse("nan").is_err());
         assert_eq!(spec.parse("28mm").unwrap(), ParamValue::Real(0.028));
+        let clearance = ParamSpec::find("radial_clearance").unwrap();
+        assert_eq!(clearance.parse("80um").unwrap(), ParamValue::Real(80e-6));
+        assert_eq!(clearance.parse("8e1um").unwrap(), ParamValue::Real(80e-6));
+        assert_eq!(ParamSpec::find("liner_youngs_modulus").unwrap().parse("0.5GPa").unwrap(), ParamValue::Real(0.5e9));
     }
 
     #[test]

@@ -1,52 +1,65 @@
 //! Command-line arguments.
 
+use hipwear::gait::readers::opensim::{ForceBody, ForceFrame, OpenSimOptions};
 use hipwear::params::Params;
+use std::path::PathBuf;
 
 /// The help text.
 pub const USAGE: &str = "\
 hipwear: polyethylene wear and creep of a metal-on-polyethylene hip (Askari & Andersen 2019)
 
 USAGE:
-    hipwear simulate [--json] [--cycles N] [--params FILE] [--set NAME=VALUE]...
+    hipwear simulate [GAIT] [--cycles N] [--period T] [--params FILE] [--set NAME=VALUE]...
+                     [--json] [--out DIR] [--quiet]
+    hipwear sweep NAME=V1,V2,... [NAME=V1,...]... [--set NAME=VALUE]... [--params FILE]
+                  [--json] [--out DIR] [--jobs N] [--quiet]
     hipwear describe [--xml | --html]
     hipwear cycle builtin_walking
     hipwear help
 
-simulate   runs the builtin walking cycle (MODEL.md section 9) with the paper's implant and
-           prints the summary next to the paper's figures
+simulate   runs a gait (default: the builtin walking cycle, MODEL.md section 9) with the
+           paper's implant and prints the summary next to the paper's figures
+  GAIT: nothing (the builtin walking cycle), or
+  --gait FILE.csv  a CSV table: time[s],hip_force_x[N],hip_force_y[N],hip_force_z[N],
+                   hip_flexion[deg],hip_adduction[deg],hip_rotation[deg] (forces in N, kN or
+                   %BW, angles in deg or rad, time in s or ms); loads read with the parameters
+                   load_convention and load_frame
+  --motion FILE.mot --forces FILE.sto
+                   an OpenSim inverse-kinematics motion (hip_flexion_r ... or _l by `side`;
+                   inDegrees honoured) and a JointReaction storage
+  --force-columns X,Y,Z   force columns (default hip_r_on_femur_r_in_femur_r_fx,_fy,_fz)
+  --force-frame ground|pelvis|femur   their frame (default femur; ground uses the pelvis
+                   orientation pelvis_tilt, pelvis_list, pelvis_rotation of the motion)
+  --force-on femur|pelvis   the body they act on (default femur: the pelvis on the femur)
+  --cycles N       cycles to simulate (default 1); a file with N > 1 repeats as a cycle
+  --period T       the file's cycle period in s (default: its time span)
   --json           print the summary as one JSON object on stdout, nothing else
-  --cycles N       number of walking cycles to simulate (default 1)
+  --out DIR        write summary.json, timeseries.csv, maps.csv, maps.vtk and PNG maps
+                   (wear, creep, total penetration, mean pressure) into DIR
   --params FILE    parameters from a TOML (.toml) or JSON (.json) file
   --set NAME=VALUE set one parameter: SI number, or with a unit suffix (45deg, 28mm, 80um,
                    0.5GPa), or an item name for enumerations (wear_law=kang2009); applied
                    after --params; repeatable
-describe   lists every parameter with its unit and default
+  --quiet          no progress bar
+sweep      runs the Cartesian grid of designs on all cores and prints one row per design in
+           the layout of the paper's Tables 4 and 5, e.g.
+           hipwear sweep head_diameter=22mm,28mm,32mm,36mm radial_clearance=40um,80um
+  --json           print a JSON array of summaries, one per design, instead of the table
+  --out DIR        also write DIR/sweep.csv and DIR/sweep.json
+  --jobs N         worker threads (default: the number of cores)
+describe   lists every FMU variable and parameter with causality, unit, default, meaning
   --xml            print the FMU's modelDescription.xml instead (generated from the
                    variable table; see modelDescription/README.md)
   --html           print the FMU's documentation page (documentation/index.html)
 cycle      prints a builtin cycle as CSV at 1 ms (time, loads in N, angles in deg)
-";
 
-/// What to run.
-pub enum Command {
-    /// `hipwear help`.
-    Help,
-    /// `hipwear describe` (with `--xml`: the FMU's model description; `--html`: its
-    /// documentation page).
-    Describe {
-        /// What to print.
-        format: DescribeFormat,
-    },
-    /// `hipwear cycle builtin_walking`: the builtin cycle as a CSV table at 1 ms.
-    Cycle,
-    /// `hipwear simulate ...`.
-    Simulate(Box<SimulateArgs>),
-}
+Exit status: 0 success, 2 bad input (arguments, parameters, files), 1 a failed run.
+";
 
 /// What `hipwear describe` prints.
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub enum DescribeFormat {
-    /// The parameter table.
+    /// The variable table.
     Text,
     /// `modelDescription.xml`.
     Xml,
@@ -54,14 +67,53 @@ pub enum DescribeFormat {
     Html,
 }
 
-/// Options of `hipwear simulate`.
-pub struct SimulateArgs {
-    /// Print JSON instead of the table.
-    pub json: bool,
+/// Where the gait comes from.
+#[derive(Clone)]
+pub enum GaitChoice {
+    /// The builtin walking cycle.
+    Builtin,
+    /// A CSV table.
+    Csv(String),
+    /// An OpenSim motion and force file.
+    OpenSim { motion: String, forces: String, options: OpenSimOptions },
+}
+
+/// Options shared by `simulate` and `sweep`.
+#[derive(Clone)]
+pub struct RunOptions {
+    /// The gait.
+    pub gait: GaitChoice,
     /// Number of cycles.
     pub cycles: f64,
-    /// The validated parameters.
+    /// The file's cycle period, if given, s.
+    pub period: Option<f64>,
+    /// The parameters (validated).
     pub params: Params,
+    /// Whether `cycle_period` was set by the user (else the gait sets it).
+    pub cycle_period_given: bool,
+    /// Print JSON.
+    pub json: bool,
+    /// Output folder.
+    pub out: Option<PathBuf>,
+    /// No progress bar.
+    pub quiet: bool,
+}
+
+/// What to run.
+pub enum Command {
+    /// `hipwear help`.
+    Help,
+    /// `hipwear describe`.
+    Describe {
+        /// What to print.
+        format: DescribeFormat,
+    },
+    /// `hipwear cycle builtin_walking`.
+    Cycle,
+    /// `hipwear simulate ...`.
+    Simulate(Box<RunOptions>),
+    /// `hipwear sweep ...`: the grid axes and the shared options.
+    Sweep { axes: Vec<(String, Vec<String>)>, options: Box<RunOptions>, jobs: usize },
 }
 
 fn read_params_file(path: &str) -> Result<Params, String> {
@@ -85,38 +137,53 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
     match command.as_str() {
         "help" | "--help" | "-h" => Ok(Command::Help),
         "describe" => match rest {
-            [] => Ok(Command::Describe {
-                format: DescribeFormat::Text,
-            }),
-            [flag] if flag == "--xml" => Ok(Command::Describe {
-                format: DescribeFormat::Xml,
-            }),
-            [flag] if flag == "--html" => Ok(Command::Describe {
-                format: DescribeFormat::Html,
-            }),
+            [] => Ok(Command::Describe { format: DescribeFormat::Text }),
+            [flag] if flag == "--xml" => Ok(Command::Describe { format: DescribeFormat::Xml }),
+            [flag] if flag == "--html" => Ok(Command::Describe { format: DescribeFormat::Html }),
             [extra, ..] => Err(format!("`describe` takes `--xml` or `--html`, but got `{extra}`")),
         },
         "cycle" => match rest {
             [name] if name == "builtin_walking" => Ok(Command::Cycle),
             _ => Err("`cycle` takes the name of a builtin cycle: builtin_walking".into()),
         },
-        "simulate" => parse_simulate(rest).map(|a| Command::Simulate(Box::new(a))),
-        other => Err(format!(
-            "unknown command `{other}`; the commands are simulate, describe, help"
-        )),
+        "simulate" => {
+            let (options, axes, _) = parse_run(rest, false)?;
+            debug_assert!(axes.is_empty());
+            Ok(Command::Simulate(Box::new(options)))
+        }
+        "sweep" => {
+            let (options, axes, jobs) = parse_run(rest, true)?;
+            if axes.is_empty() {
+                return Err("`sweep` needs at least one axis NAME=V1,V2,...".into());
+            }
+            Ok(Command::Sweep { axes, options: Box::new(options), jobs })
+        }
+        other => Err(format!("unknown command `{other}`; the commands are simulate, sweep, describe, cycle, help")),
     }
 }
 
-fn parse_simulate(rest: &[String]) -> Result<SimulateArgs, String> {
-    let mut json = false;
-    let mut cycles = 1.0;
-    let mut params_file: Option<String> = None;
+fn choice<T: Copy>(flag: &str, text: &str, items: &[(&str, T)]) -> Result<T, String> {
+    items.iter().find(|(n, _)| *n == text).map(|(_, v)| *v).ok_or_else(|| {
+        let names: Vec<&str> = items.iter().map(|(n, _)| *n).collect();
+        format!("`{flag}` takes one of {}, not `{text}`", names.join(", "))
+    })
+}
+
+#[allow(clippy::type_complexity)]
+fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, Vec<String>)>, usize), String> {
+    let command = if sweep { "sweep" } else { "simulate" };
+    let (mut json, mut quiet, mut cycles, mut period) = (false, false, 1.0, None);
+    let (mut out, mut params_file, mut jobs) = (None, None, 0usize);
+    let (mut csv, mut motion, mut forces, mut columns) = (None, None, None, None);
+    let (mut frame, mut on) = (ForceFrame::Femur, ForceBody::Femur);
     let mut sets: Vec<(String, String)> = Vec::new();
+    let mut axes: Vec<(String, Vec<String>)> = Vec::new();
     let mut it = rest.iter();
     while let Some(arg) = it.next() {
         let mut value = |flag: &str| it.next().cloned().ok_or_else(|| format!("`{flag}` needs a value"));
         match arg.as_str() {
             "--json" => json = true,
+            "--quiet" => quiet = true,
             "--cycles" => {
                 let text = value("--cycles")?;
                 cycles = text
@@ -125,26 +192,65 @@ fn parse_simulate(rest: &[String]) -> Result<SimulateArgs, String> {
                     .filter(|c| c.is_finite() && *c > 0.0 && *c <= 1e4)
                     .ok_or_else(|| format!("`--cycles` needs a number of cycles between 0 and 10000, not `{text}`"))?;
             }
+            "--period" => {
+                let text = value("--period")?;
+                period = Some(text.parse::<f64>().ok().filter(|p| p.is_finite() && *p > 0.0).ok_or_else(|| format!("`--period` needs a time > 0 in s, not `{text}`"))?);
+            }
+            "--out" => out = Some(PathBuf::from(value("--out")?)),
             "--params" => params_file = Some(value("--params")?),
+            "--gait" => csv = Some(value("--gait")?),
+            "--motion" => motion = Some(value("--motion")?),
+            "--forces" => forces = Some(value("--forces")?),
+            "--force-columns" => {
+                let text = value("--force-columns")?;
+                let parts: Vec<String> = text.split(',').map(|s| s.trim().to_string()).collect();
+                let [x, y, z]: [String; 3] = parts.try_into().map_err(|_| format!("`--force-columns` needs three names X,Y,Z, not `{text}`"))?;
+                columns = Some([x, y, z]);
+            }
+            "--force-frame" => frame = choice("--force-frame", &value("--force-frame")?, &[("ground", ForceFrame::Ground), ("pelvis", ForceFrame::Pelvis), ("femur", ForceFrame::Femur)])?,
+            "--force-on" => on = choice("--force-on", &value("--force-on")?, &[("femur", ForceBody::Femur), ("pelvis", ForceBody::Pelvis)])?,
+            "--jobs" if sweep => {
+                let text = value("--jobs")?;
+                jobs = text.parse::<usize>().ok().filter(|j| (1..=256).contains(j)).ok_or_else(|| format!("`--jobs` needs a number of threads from 1 to 256, not `{text}`"))?;
+            }
             "--set" => {
                 let text = value("--set")?;
-                let (name, v) = text
-                    .split_once('=')
-                    .ok_or_else(|| format!("`--set {text}` must have the form NAME=VALUE"))?;
+                let (name, v) = text.split_once('=').ok_or_else(|| format!("`--set {text}` must have the form NAME=VALUE"))?;
                 sets.push((name.trim().to_string(), v.trim().to_string()));
             }
-            other => return Err(format!("unknown option `{other}` for `simulate`")),
+            axis if sweep && !axis.starts_with('-') && axis.contains('=') => {
+                let (name, values) = axis.split_once('=').expect("contains =");
+                let values: Vec<String> = values.split(',').map(|v| v.trim().to_string()).filter(|v| !v.is_empty()).collect();
+                if values.is_empty() {
+                    return Err(format!("the sweep axis `{axis}` has no values"));
+                }
+                axes.push((name.trim().to_string(), values));
+            }
+            other => return Err(format!("unknown option `{other}` for `{command}`")),
         }
     }
     let mut params = match &params_file {
         Some(path) => read_params_file(path)?,
         None => Params::default(),
     };
+    let cycle_period_given = sets.iter().any(|(n, _)| n == "cycle_period");
     for (name, v) in &sets {
-        params
-            .set_from_str(name, v)
-            .map_err(|e| format!("--set {name}={v}: {e}"))?;
+        params.set_from_str(name, v).map_err(|e| format!("--set {name}={v}: {e}"))?;
     }
     params.validate().map_err(|e| e.to_string())?;
-    Ok(SimulateArgs { json, cycles, params })
+    let gait = match (csv, motion, forces) {
+        (None, None, None) => GaitChoice::Builtin,
+        (Some(path), None, None) => GaitChoice::Csv(path),
+        (None, Some(motion), Some(forces)) => GaitChoice::OpenSim { motion, forces, options: OpenSimOptions { side: params.side, force_columns: columns, frame, on } },
+        (None, Some(_), None) => return Err("`--motion` needs `--forces FILE.sto` with the hip loads".into()),
+        (None, None, Some(_)) => return Err("`--forces` needs `--motion FILE.mot` with the hip angles".into()),
+        _ => return Err("give either `--gait FILE.csv` or `--motion` with `--forces`, not both".into()),
+    };
+    for (name, values) in &axes {
+        let spec = hipwear::params::ParamSpec::find(name).ok_or_else(|| hipwear::params::ParamSpec::unknown_name_message(name))?;
+        for v in values {
+            spec.parse(v).map_err(|e| format!("sweep axis {name}: {e}"))?;
+        }
+    }
+    Ok((RunOptions { gait, cycles, period, params, cycle_period_given, json, out, quiet }, axes, jobs))
 }

@@ -2,9 +2,10 @@
 
 mod args;
 mod report;
+mod run;
+mod sweep;
 
-use args::{Command, DescribeFormat, SimulateArgs};
-use hipwear::model::HipModel;
+use args::{Command, DescribeFormat, RunOptions};
 use hipwear::summary::Summary;
 use std::process::ExitCode;
 
@@ -33,32 +34,43 @@ fn main() -> ExitCode {
         Command::Cycle => {
             let params = hipwear::params::Params::default();
             let signal = hipwear::model::builtin_signal(&params).expect("builtin walking");
-            emit(&hipwear::gait::table::to_csv(
-                signal.as_ref(),
-                hipwear::gait::builtin::WALKING_PERIOD,
-                1e-3,
-            ))
+            emit(&hipwear::gait::table::to_csv(signal.as_ref(), hipwear::gait::builtin::WALKING_PERIOD, 1e-3))
         }
-        Command::Simulate(a) => simulate(&a),
+        Command::Simulate(o) => simulate(&o),
+        Command::Sweep { axes, options, jobs } => sweep(&axes, &options, jobs),
     }
 }
 
-fn simulate(a: &SimulateArgs) -> ExitCode {
+fn usage_error(message: &str) -> ExitCode {
+    eprintln!("hipwear: {message}");
+    ExitCode::from(EXIT_USAGE)
+}
+
+fn simulate(o: &RunOptions) -> ExitCode {
     let started = std::time::Instant::now();
-    let mut model = match HipModel::builtin_walking(a.params.clone(), a.cycles) {
-        Ok(m) => m,
+    let mut prepared = match run::prepare(o) {
+        Ok(p) => p,
+        Err(e) => return usage_error(&e),
+    };
+    if let Some(w) = &prepared.warning {
+        eprintln!("hipwear: warning: {w}");
+    }
+    let mut progress = run::Progress::new(!o.quiet && o.cycles > 2.0);
+    let series = match run::run(&mut prepared, o.out.is_some(), &mut progress) {
+        Ok(s) => s,
         Err(e) => {
-            eprintln!("hipwear: {e}");
-            return ExitCode::from(EXIT_USAGE);
+            eprintln!("hipwear: the simulation failed at t = {:.6} s: {e}", prepared.model.time());
+            return ExitCode::from(EXIT_RUN);
         }
     };
-    let end = a.cycles * hipwear::gait::builtin::WALKING_PERIOD;
-    if let Err(e) = model.advance_to(end) {
-        eprintln!("hipwear: the simulation failed at t = {:.6} s: {e}", model.time());
-        return ExitCode::from(EXIT_RUN);
+    let summary = Summary::of(&prepared.model, started.elapsed().as_secs_f64());
+    if let Some(dir) = &o.out {
+        if let Err(e) = hipwear::report::write_study(dir, &prepared.model, &summary, &series) {
+            eprintln!("hipwear: could not write the results to {}: {e}", dir.display());
+            return ExitCode::from(EXIT_RUN);
+        }
     }
-    let summary = Summary::of(&model, started.elapsed().as_secs_f64());
-    if a.json {
+    if o.json {
         match serde_json::to_string_pretty(&summary) {
             Ok(text) => emit(&(text + "\n")),
             Err(e) => {
@@ -67,7 +79,41 @@ fn simulate(a: &SimulateArgs) -> ExitCode {
             }
         }
     } else {
-        emit(&report::table(&summary, a.cycles))
+        emit(&report::table(&summary, o.cycles, &prepared.label))
+    }
+}
+
+fn sweep(axes: &[(String, Vec<String>)], o: &RunOptions, jobs: usize) -> ExitCode {
+    let designs = match sweep::designs(axes, o) {
+        Ok(d) => d,
+        Err(e) => return usage_error(&e),
+    };
+    // Check every design's inputs before running any.
+    if let Some(e) = designs.iter().find_map(|d| run::prepare(&d.options).err()) {
+        return usage_error(&e);
+    }
+    let jobs = if jobs > 0 { jobs } else { std::thread::available_parallelism().map_or(1, |n| n.get()) };
+    let summaries = match sweep::run_all(&designs, jobs, o.quiet) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("hipwear: {e}");
+            return ExitCode::from(EXIT_RUN);
+        }
+    };
+    if let Some(dir) = &o.out {
+        let json = serde_json::to_string_pretty(&summaries).unwrap_or_default() + "\n";
+        let written = std::fs::create_dir_all(dir)
+            .and_then(|()| hipwear::report::write_atomic(&dir.join("sweep.csv"), sweep::csv(&designs, &summaries).as_bytes()))
+            .and_then(|()| hipwear::report::write_atomic(&dir.join("sweep.json"), json.as_bytes()));
+        if let Err(e) = written {
+            eprintln!("hipwear: could not write the sweep to {}: {e}", dir.display());
+            return ExitCode::from(EXIT_RUN);
+        }
+    }
+    if o.json {
+        emit(&(serde_json::to_string_pretty(&summaries).unwrap_or_default() + "\n"))
+    } else {
+        emit(&sweep::table(&designs, &summaries))
     }
 }
 

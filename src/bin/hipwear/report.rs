@@ -1,7 +1,7 @@
 //! Human-readable output: the summary table next to the paper's figures, and the parameter
 //! list.
 
-use hipwear::params::{ParamKind, Params, PARAMETERS};
+use hipwear::params::ParamKind;
 use hipwear::summary::{paper_figures, Summary};
 use std::fmt::Write;
 
@@ -14,14 +14,14 @@ fn paper_range(value: Option<(f64, f64)>, digits: usize) -> String {
 }
 
 /// The summary as a table, with the paper's figures where it has them.
-pub fn table(s: &Summary, cycles: f64) -> String {
+pub fn table(s: &Summary, cycles: f64, gait: &str) -> String {
     let p = &s.parameters;
     let fig = paper_figures(p).unwrap_or_default();
     let law = |map: &std::collections::BTreeMap<String, f64>, key: &str| map.get(key).copied().unwrap_or(0.0);
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "HipWear: builtin walking, {cycles} cycle(s) of {:.2} s; head {:.1} mm, clearance {:.0} um, liner {:.1} mm; wear law {}",
+        "HipWear: {gait}, {cycles} cycle(s) of {:.3} s; head {:.1} mm, clearance {:.0} um, liner {:.1} mm; wear law {}",
         s.cycle_period_s,
         p.head_diameter * 1e3,
         p.radial_clearance * 1e6,
@@ -138,21 +138,33 @@ pub fn table(s: &Summary, cycles: f64) -> String {
     out
 }
 
-/// Every parameter with its unit and default.
+/// Every FMU variable with its causality, unit, default and meaning.
 pub fn describe() -> String {
-    let defaults = Params::default();
+    use hipwear::fmi2::variables::{fmu_defaults, variables, Causality, Role};
+    let defaults = fmu_defaults();
     let mut out = String::new();
-    let _ = writeln!(out, "{:<28}{:<10}{:<22}description", "parameter", "unit", "default");
-    for spec in PARAMETERS {
-        let default = match spec.kind {
-            ParamKind::Enumeration { items, .. } => {
-                let names: Vec<&str> = items().iter().map(|(n, _)| *n).collect();
-                format!("{} ({})", spec.format(&defaults), names.join("|"))
-            }
-            _ => spec.format(&defaults),
+    let _ = writeln!(out, "{:<28}{:<11}{:<10}{:<26}meaning", "name", "causality", "unit", "default");
+    for v in variables() {
+        let causality = match v.causality {
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Parameter if v.variability == hipwear::fmi2::variables::Variability::Tunable => "tunable",
+            Causality::Parameter => "parameter",
         };
-        let unit = if spec.unit.is_empty() { "1" } else { spec.unit };
-        let _ = writeln!(out, "{:<28}{:<10}{:<22}{}", spec.name, unit, default, spec.description);
+        let default = match v.role {
+            Role::Parameter(spec) => match spec.kind {
+                ParamKind::Enumeration { items, .. } => {
+                    let names: Vec<&str> = items().iter().map(|(n, _)| *n).collect();
+                    format!("{} ({})", spec.format(&defaults), names.join("|"))
+                }
+                _ => spec.format(&defaults),
+            },
+            Role::Input(_) => "0".into(),
+            Role::Output(_) => String::new(),
+        };
+        let unit = if v.unit.is_empty() { "1" } else { v.unit };
+        let _ = writeln!(out, "{:<28}{:<11}{:<10}{:<26}{}", v.name, causality, unit, default, v.description);
     }
+    let _ = writeln!(out, "\nThe CLI's default input_source is builtin_walking; the FMU's is host. Set values with --set NAME=VALUE.");
     out
 }

@@ -1,0 +1,139 @@
+//! Building a model from the command line's options, and running it with an optional time
+//! series and progress bar.
+
+use crate::args::{GaitChoice, RunOptions};
+use hipwear::gait::readers::{csv, opensim};
+use hipwear::gait::tabulated::TabulatedGait;
+use hipwear::gait::{GaitSignal, LoadSpec};
+use hipwear::model::{HipModel, ModelError, RunWindow};
+use hipwear::params::{InputSource, LoadConvention, LoadFrame, Params};
+use hipwear::report::timeseries::{self, Row};
+use std::io::{IsTerminal, Write};
+
+/// A model ready to run to `end`.
+pub struct Prepared {
+    /// The model.
+    pub model: HipModel,
+    /// Start and end of the run, s.
+    pub window: (f64, f64),
+    /// What the gait is, for the table's title.
+    pub label: String,
+    /// A warning about the gait, if any.
+    pub warning: Option<String>,
+}
+
+fn periodic(mut gait: TabulatedGait, o: &RunOptions) -> (TabulatedGait, f64, Option<String>) {
+    let period = o.period.unwrap_or_else(|| gait.duration());
+    let mut warning = None;
+    if o.cycles != 1.0 || o.period.is_some() {
+        if o.period.is_none() {
+            let mismatch = gait.closure_mismatch();
+            if mismatch > 0.05 {
+                warning = Some(format!(
+                    "the gait's last sample differs from its first by {:.0}% of a signal's range: repeated as a cycle it jumps at every period (give --period, or trim the file to one cycle)",
+                    mismatch * 100.0
+                ));
+            }
+        }
+        gait.period = Some(period);
+    }
+    (gait, period, warning)
+}
+
+/// The model the options describe. Errors are bad input (exit status 2).
+pub fn prepare(o: &RunOptions) -> Result<Prepared, String> {
+    let mut params: Params = o.params.clone();
+    let (signal, period, start, label, warning): (Box<dyn GaitSignal>, f64, f64, String, Option<String>) = match &o.gait {
+        GaitChoice::Builtin => {
+            params.input_source = InputSource::BuiltinWalking;
+            let signal = hipwear::model::builtin_signal(&params).expect("builtin");
+            (signal, hipwear::gait::builtin::WALKING_PERIOD, 0.0, "builtin walking".into(), None)
+        }
+        GaitChoice::Csv(path) => {
+            params.input_source = InputSource::Host;
+            let spec = LoadSpec { convention: params.load_convention, frame: params.load_frame };
+            let gait = csv::read(path, params.body_weight(), spec).map_err(|e| e.to_string())?;
+            let start = gait.span.0;
+            let (gait, period, warning) = periodic(gait, o);
+            (Box::new(gait), period, start, path.clone(), warning)
+        }
+        GaitChoice::OpenSim { motion, forces, options } => {
+            params.input_source = InputSource::Host;
+            let gait = opensim::read(motion, forces, options).map_err(|e| e.to_string())?;
+            params.load_convention = gait.spec.convention;
+            params.load_frame = gait.spec.frame;
+            let start = gait.span.0;
+            let (gait, period, warning) = periodic(gait, o);
+            (Box::new(gait), period, start, format!("{motion} + {forces}"), warning)
+        }
+    };
+    if !o.cycle_period_given {
+        params.cycle_period = period;
+    }
+    debug_assert!(matches!(params.load_convention, LoadConvention::Drive | LoadConvention::JointReaction));
+    debug_assert!(matches!(params.load_frame, LoadFrame::Pelvis | LoadFrame::Femur));
+    let end = start + o.cycles * period;
+    let model = HipModel::new(params, signal, RunWindow { start, end: Some(end) }).map_err(|e| e.to_string())?;
+    Ok(Prepared { model, window: (start, end), label, warning })
+}
+
+/// A progress bar on standard error, shown only on a terminal and unless quiet.
+pub struct Progress {
+    shown: bool,
+    last: usize,
+}
+
+impl Progress {
+    /// A bar, visible when `visible` and standard error is a terminal.
+    pub fn new(visible: bool) -> Progress {
+        Progress { shown: visible && std::io::stderr().is_terminal(), last: usize::MAX }
+    }
+
+    /// Shows `done` of `total` with a label.
+    pub fn show(&mut self, done: f64, total: f64, what: &str) {
+        if !self.shown {
+            return;
+        }
+        let percent = ((done / total).clamp(0.0, 1.0) * 100.0) as usize;
+        if percent == self.last {
+            return;
+        }
+        self.last = percent;
+        let filled = percent * 30 / 100;
+        eprint!("\r[{}{}] {percent:3}% {what}", "#".repeat(filled), " ".repeat(30 - filled));
+        let _ = std::io::stderr().flush();
+    }
+
+    /// Clears the bar.
+    pub fn finish(&mut self) {
+        if self.shown && self.last != usize::MAX {
+            eprint!("\r{}\r", " ".repeat(60));
+        }
+    }
+}
+
+/// Interval of the recorded time series, s.
+pub const SERIES_INTERVAL: f64 = 1e-3;
+
+/// Runs the model to the end of its window, recording the time series when asked.
+pub fn run(p: &mut Prepared, record: bool, progress: &mut Progress) -> Result<Vec<Row>, ModelError> {
+    let (start, end) = p.window;
+    let mut rows = Vec::new();
+    let chunks = ((end - start) / SERIES_INTERVAL).round().max(1.0) as usize;
+    if record {
+        rows.push(timeseries::record(&p.model));
+    }
+    let label = p.label.clone();
+    for k in 1..=chunks {
+        let t = if k == chunks { end } else { start + k as f64 * SERIES_INTERVAL };
+        p.model.advance_to(t)?;
+        if record {
+            rows.push(timeseries::record(&p.model));
+        }
+        if k % 50 == 0 {
+            progress.show(k as f64, chunks as f64, &label);
+        }
+    }
+    progress.finish();
+    Ok(rows)
+}

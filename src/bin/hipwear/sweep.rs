@@ -1,0 +1,124 @@
+//! `hipwear sweep`: the Cartesian grid of designs, run in parallel on all cores, one row per
+//! design in the layout of the paper's Tables 4 and 5.
+
+use crate::args::RunOptions;
+use crate::run::{prepare, run, Progress};
+use hipwear::params::ParamSpec;
+use hipwear::summary::Summary;
+use std::fmt::Write;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// One design: its axis values (as written) and its options.
+pub struct Design {
+    /// `(name, value)` of each axis.
+    pub values: Vec<(String, String)>,
+    /// The options with the values applied.
+    pub options: RunOptions,
+}
+
+/// The designs of the grid, in row-major order of the axes; errors are bad input.
+pub fn designs(axes: &[(String, Vec<String>)], base: &RunOptions) -> Result<Vec<Design>, String> {
+    let mut grid: Vec<Vec<(String, String)>> = vec![Vec::new()];
+    for (name, values) in axes {
+        grid = grid
+            .into_iter()
+            .flat_map(|prefix| values.iter().map(move |v| [prefix.clone(), vec![(name.clone(), v.clone())]].concat()))
+            .collect();
+    }
+    grid.into_iter()
+        .map(|values| {
+            let mut options = base.clone();
+            for (name, v) in &values {
+                options.params.set_from_str(name, v).map_err(|e| format!("sweep {name}={v}: {e}"))?;
+                options.cycle_period_given |= name == "cycle_period";
+            }
+            options.params.validate().map_err(|e| format!("sweep design {}: {e}", describe(&values)))?;
+            Ok(Design { values, options })
+        })
+        .collect()
+}
+
+fn describe(values: &[(String, String)]) -> String {
+    values.iter().map(|(n, v)| format!("{n}={v}")).collect::<Vec<_>>().join(" ")
+}
+
+/// Runs every design on `jobs` threads; results in grid order.
+pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summary>, String> {
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<Result<Summary, String>>>> = Mutex::new((0..designs.len()).map(|_| None).collect());
+    let progress = Mutex::new(Progress::new(!quiet));
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.max(1).min(designs.len()) {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                let Some(design) = designs.get(k) else { break };
+                let started = std::time::Instant::now();
+                let result = prepare(&design.options).and_then(|mut p| {
+                    run(&mut p, false, &mut Progress::new(false)).map_err(|e| format!("design {}: {e}", describe(&design.values)))?;
+                    Ok(Summary::of(&p.model, started.elapsed().as_secs_f64()))
+                });
+                results.lock().expect("no poisoned lock")[k] = Some(result);
+                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                progress.lock().expect("no poisoned lock").show(n as f64, designs.len() as f64, &format!("{n}/{} designs", designs.len()));
+            });
+        }
+    });
+    progress.lock().expect("no poisoned lock").finish();
+    results.into_inner().expect("no poisoned lock").into_iter().map(|r| r.expect("every design ran")).collect()
+}
+
+/// The table in the layout of the paper's Tables 4 and 5.
+pub fn table(designs: &[Design], summaries: &[Summary]) -> String {
+    let names: Vec<&str> = designs.first().map(|d| d.values.iter().map(|(n, _)| n.as_str()).collect()).unwrap_or_default();
+    let mut out = String::new();
+    let design_width = names.iter().map(|n| n.len() + 2).sum::<usize>().max(16);
+    let _ = writeln!(out, "{:<design_width$}{:>14}{:>14}{:>16}{:>16}{:>12}", "design", "linear Eq.32", "linear Eq.33", "volume Eq.32", "volume Eq.33", "creep");
+    let _ = writeln!(out, "{:<design_width$}{:>14}{:>14}{:>16}{:>16}{:>12}", names.join(", "), "mm/yr", "mm/yr", "mm3/yr", "mm3/yr", "mm");
+    for (d, s) in designs.iter().zip(summaries) {
+        let values: Vec<&str> = d.values.iter().map(|(_, v)| v.as_str()).collect();
+        let _ = writeln!(
+            out,
+            "{:<design_width$}{:>14.4}{:>14.4}{:>16.2}{:>16.2}{:>12.4}",
+            values.join(", "),
+            s.linear_wear_mm_per_year["kang2008"],
+            s.linear_wear_mm_per_year["kang2009"],
+            s.volumetric_wear_mm3_per_year["kang2008"],
+            s.volumetric_wear_mm3_per_year["kang2009"],
+            s.creep_mm
+        );
+    }
+    out
+}
+
+/// The table as CSV, the axis values in SI units.
+pub fn csv(designs: &[Design], summaries: &[Summary]) -> String {
+    let mut out = String::new();
+    if let Some(first) = designs.first() {
+        for (name, _) in &first.values {
+            let unit = ParamSpec::find(name).map_or("", |s| s.unit);
+            let _ = write!(out, "{name}[{unit}],");
+        }
+    }
+    out.push_str("linear_wear_kang2008[mm/yr],linear_wear_kang2009[mm/yr],volumetric_wear_kang2008[mm3/yr],volumetric_wear_kang2009[mm3/yr],creep[mm],total_penetration[mm],mean_pressure_max[MPa],edge_loading\n");
+    for (d, s) in designs.iter().zip(summaries) {
+        for (name, _) in &d.values {
+            let spec = ParamSpec::find(name).expect("validated axis");
+            let _ = write!(out, "{},", spec.format(&d.options.params));
+        }
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{}",
+            s.linear_wear_mm_per_year["kang2008"],
+            s.linear_wear_mm_per_year["kang2009"],
+            s.volumetric_wear_mm3_per_year["kang2008"],
+            s.volumetric_wear_mm3_per_year["kang2009"],
+            s.creep_mm,
+            s.total_penetration_mm,
+            s.mean_pressure_max_mpa,
+            s.edge_loading
+        );
+    }
+    out
+}

@@ -1,0 +1,126 @@
+//! The CSV gait format: a header of names with units, e.g.
+//! `time[s],hip_force_x[N],hip_force_y[N],hip_force_z[N],hip_flexion[deg],hip_adduction[deg],hip_rotation[deg]`
+//! (forces in N or %BW, angles in deg or rad, time in s or ms), one row per sample.
+
+use super::{name_and_unit, parse_rows, read_text, ReadError, Table};
+use crate::gait::spline::Spline;
+use crate::gait::tabulated::TabulatedGait;
+use crate::gait::LoadSpec;
+
+/// The six signal columns, in order.
+pub const SIGNALS: [&str; 6] = ["hip_force_x", "hip_force_y", "hip_force_z", "hip_flexion", "hip_adduction", "hip_rotation"];
+
+/// Parses CSV text (the file name is for messages).
+pub fn parse_table(file: &str, text: &str) -> Result<Table, ReadError> {
+    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l)).filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let (header_line, header) = lines.next().ok_or_else(|| ReadError { file: file.into(), line: None, column: None, message: "the file is empty".into() })?;
+    let (names, units): (Vec<String>, Vec<String>) = header.split(',').map(name_and_unit).unzip();
+    let (rows, row_lines) = parse_rows(file, &names, lines, |l| l.split(',').collect())?;
+    if rows.is_empty() {
+        return Err(ReadError { file: file.into(), line: Some(header_line), column: None, message: "the file has a header but no data rows".into() });
+    }
+    Ok(Table { file: file.into(), names, units, rows, lines: row_lines })
+}
+
+/// Scale of a unit to SI for a column of the given kind, or `None` if the unit is unknown.
+fn scale(kind: &str, unit: &str, body_weight: f64) -> Option<f64> {
+    match (kind, unit) {
+        ("time", "s") => Some(1.0),
+        ("time", "ms") => Some(1e-3),
+        ("force", "N") => Some(1.0),
+        ("force", "kN") => Some(1e3),
+        ("force", "%BW") => Some(0.01 * body_weight),
+        ("angle", "deg") => Some(std::f64::consts::PI / 180.0),
+        ("angle", "rad") => Some(1.0),
+        _ => None,
+    }
+}
+
+/// A gait from a parsed CSV table; `body_weight` (N) scales %BW; loads read with `spec`.
+pub fn gait_from_table(table: &Table, body_weight: f64, spec: LoadSpec) -> Result<TabulatedGait, ReadError> {
+    let time = table.column("time")?;
+    let header = Some(table.header_line());
+    let unit_of = |k: usize, kind: &str| {
+        scale(kind, &table.units[k], body_weight).ok_or_else(|| {
+            let allowed = match kind {
+                "time" => "s or ms",
+                "force" => "N, kN or %BW",
+                _ => "deg or rad",
+            };
+            table.error(header, Some(&table.names[k]), format!("unknown unit `[{}]`; it must be one of {allowed}", table.units[k]))
+        })
+    };
+    let t_scale = unit_of(time, "time")?;
+    table.check_time(time)?;
+    let t: Vec<f64> = table.values(time).iter().map(|v| v * t_scale).collect();
+    let mut splines = Vec::with_capacity(6);
+    for (k, name) in SIGNALS.iter().enumerate() {
+        let column = table.column(name)?;
+        let s = unit_of(column, if k < 3 { "force" } else { "angle" })?;
+        let values: Vec<f64> = table.values(column).iter().map(|v| v * s).collect();
+        splines.push(Spline::not_a_knot(&t, &values));
+    }
+    let mut it = splines.into_iter();
+    let mut next = || it.next().expect("six splines");
+    Ok(TabulatedGait {
+        forces: [next(), next(), next()],
+        angles: [next(), next(), next()],
+        spec,
+        span: (t[0], t[t.len() - 1]),
+        period: None,
+    })
+}
+
+/// Reads a CSV gait file.
+pub fn read(path: &str, body_weight: f64, spec: LoadSpec) -> Result<TabulatedGait, ReadError> {
+    let text = read_text(path)?;
+    gait_from_table(&parse_table(path, &text)?, body_weight, spec)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gait::GaitSignal;
+    use crate::params::{LoadConvention, LoadFrame};
+
+    const SPEC: LoadSpec = LoadSpec { convention: LoadConvention::Drive, frame: LoadFrame::Pelvis };
+    const HEADER: &str = "time[s],hip_force_x[N],hip_force_y[N],hip_force_z[N],hip_flexion[deg],hip_adduction[deg],hip_rotation[deg]";
+
+    fn parse(text: &str) -> Result<TabulatedGait, ReadError> {
+        gait_from_table(&parse_table("gait.csv", text)?, 833.85, SPEC)
+    }
+
+    #[test]
+    fn units_are_converted() {
+        let text = "time[ms],hip_force_x[%BW],hip_force_y[N],hip_force_z[kN],hip_flexion[deg],hip_adduction[rad],hip_rotation[deg]\n0,100,1,1,90,1,0\n1000,100,1,1,90,1,0\n";
+        let g = parse(text).unwrap();
+        let s = g.sample(0.5);
+        assert!((s.load.x - 833.85).abs() < 1e-9 && (s.load.z - 1000.0).abs() < 1e-9);
+        assert!((s.angles[0] - std::f64::consts::FRAC_PI_2).abs() < 1e-12 && (s.angles[1] - 1.0).abs() < 1e-12);
+        assert_eq!(g.span, (0.0, 1.0));
+    }
+
+    fn message(text: &str) -> String {
+        parse(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn malformed_files_name_the_line_and_the_column() {
+        let m = message("time[s],hip_force_x[N]\n0,1\n1,2\n");
+        assert!(m.contains("gait.csv, line 1, column `hip_force_y`") && m.contains("missing"), "{m}");
+        let m = message(&format!("{HEADER}\n0,1,2,3,4,5,6\n0.1,1,2,x,4,5,6\n"));
+        assert!(m.contains("line 3, column `hip_force_z`") && m.contains("`x` is not a finite number"), "{m}");
+        let m = message(&format!("{HEADER}\n0,1,2,3,4,5,6\n0.1,1,NaN,3,4,5,6\n"));
+        assert!(m.contains("line 3, column `hip_force_y`"), "{m}");
+        let m = message(&format!("{HEADER}\n0.1,1,2,3,4,5,6\n0.1,1,2,3,4,5,6\n"));
+        assert!(m.contains("line 3, column `time`") && m.contains("does not increase"), "{m}");
+        let m = message(&format!("{}\n0,1,2,3,4,5,6\n1,1,2,3,4,5,6\n", HEADER.replace("hip_flexion[deg]", "hip_flexion[grad]")));
+        assert!(m.contains("line 1, column `hip_flexion`") && m.contains("unknown unit `[grad]`"), "{m}");
+        let m = message("");
+        assert!(m.contains("empty"), "{m}");
+        let m = message(&format!("{HEADER}\n0,1,2,3,4,5\n"));
+        assert!(m.contains("line 2") && m.contains("6 cells but the header names 7 columns"), "{m}");
+        let m = message(&format!("{HEADER}\n"));
+        assert!(m.contains("no data rows"), "{m}");
+    }
+}

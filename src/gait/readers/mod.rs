@@ -1,0 +1,149 @@
+//! Gait file readers: CSV with names and units in the header, and OpenSim `.mot`/`.sto`.
+//! Malformed input is rejected with one sentence naming the file, the line and the column.
+
+pub mod csv;
+pub mod opensim;
+
+use std::fmt;
+
+/// A malformed gait file: where and what.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadError {
+    /// The file.
+    pub file: String,
+    /// 1-based line, if the fault has one.
+    pub line: Option<usize>,
+    /// The column's name, if the fault has one.
+    pub column: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for ReadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(line) = self.line {
+            write!(f, ", line {line}")?;
+        }
+        if let Some(column) = &self.column {
+            write!(f, ", column `{column}`")?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for ReadError {}
+
+/// A table of numbers read from a file: column names (and units) and rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// The file it came from.
+    pub file: String,
+    /// Column names as written (without units).
+    pub names: Vec<String>,
+    /// Units in brackets after the names ("" where none).
+    pub units: Vec<String>,
+    /// The rows (each as long as `names`).
+    pub rows: Vec<Vec<f64>>,
+    /// Line number of each row in the file.
+    pub lines: Vec<usize>,
+}
+
+impl Table {
+    /// An error at `line` and `column` of this table's file.
+    pub fn error(&self, line: Option<usize>, column: Option<&str>, message: impl Into<String>) -> ReadError {
+        ReadError { file: self.file.clone(), line, column: column.map(str::to_string), message: message.into() }
+    }
+
+    /// Index of the column `name`, or an error naming it and the columns there are.
+    pub fn column(&self, name: &str) -> Result<usize, ReadError> {
+        self.names.iter().position(|n| n == name).ok_or_else(|| {
+            self.error(Some(self.header_line()), Some(name), format!("the column is missing (the file has {})", self.names.join(", ")))
+        })
+    }
+
+    /// Line of the header (the line before the first data row).
+    pub fn header_line(&self) -> usize {
+        self.lines.first().map_or(1, |l| l - 1)
+    }
+
+    /// The values of column `k`.
+    pub fn values(&self, k: usize) -> Vec<f64> {
+        self.rows.iter().map(|r| r[k]).collect()
+    }
+
+    /// Checks that column `k` (the time) increases strictly, and that there are two rows.
+    pub fn check_time(&self, k: usize) -> Result<(), ReadError> {
+        if self.rows.len() < 2 {
+            return Err(self.error(None, None, "the file needs at least two rows of data"));
+        }
+        for (w, line) in self.rows.windows(2).zip(&self.lines[1..]) {
+            if w[1][k] <= w[0][k] {
+                return Err(self.error(Some(*line), Some(&self.names[k]), format!("time {} does not increase after {}", w[1][k], w[0][k])));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Splits `name[unit]` into its name and unit.
+pub fn name_and_unit(header: &str) -> (String, String) {
+    let header = header.trim();
+    match header.split_once('[') {
+        Some((name, rest)) => (name.trim().to_string(), rest.trim_end_matches(']').trim().to_string()),
+        None => (header.to_string(), String::new()),
+    }
+}
+
+/// Parses the data rows of `lines` (1-based numbers from `first_line`), cells split by
+/// `split`; every cell must be a finite number.
+pub fn parse_rows<'a>(
+    file: &str,
+    names: &[String],
+    lines: impl Iterator<Item = (usize, &'a str)>,
+    split: impl Fn(&'a str) -> Vec<&'a str>,
+) -> Result<(Vec<Vec<f64>>, Vec<usize>), ReadError> {
+    let (mut rows, mut numbers) = (Vec::new(), Vec::new());
+    for (line_no, line) in lines {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let cells = split(line);
+        if cells.len() != names.len() {
+            return Err(ReadError {
+                file: file.into(),
+                line: Some(line_no),
+                column: None,
+                message: format!("the row has {} cells but the header names {} columns", cells.len(), names.len()),
+            });
+        }
+        let mut row = Vec::with_capacity(cells.len());
+        for (cell, name) in cells.iter().zip(names) {
+            let value = cell.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+            match value {
+                Some(v) => row.push(v),
+                None => {
+                    return Err(ReadError {
+                        file: file.into(),
+                        line: Some(line_no),
+                        column: Some(name.clone()),
+                        message: format!("`{}` is not a finite number", cell.trim()),
+                    })
+                }
+            }
+        }
+        rows.push(row);
+        numbers.push(line_no);
+    }
+    Ok((rows, numbers))
+}
+
+/// Reads a whole file as UTF-8 text, with the file named in the error.
+pub fn read_text(path: &str) -> Result<String, ReadError> {
+    let bytes = std::fs::read(path).map_err(|e| ReadError { file: path.into(), line: None, column: None, message: format!("cannot be read: {e}") })?;
+    let text = String::from_utf8(bytes).map_err(|e| ReadError { file: path.into(), line: None, column: None, message: format!("is not UTF-8 text ({e})") })?;
+    if text.trim().is_empty() {
+        return Err(ReadError { file: path.into(), line: None, column: None, message: "the file is empty".into() });
+    }
+    Ok(text)
+}

@@ -1,0 +1,74 @@
+//! A gait given as tables (a CSV file, OpenSim `.mot`/`.sto`): each channel is a not-a-knot
+//! spline over its own time base, so files with different time bases merge by interpolation;
+//! angle rates are the splines' derivatives. One pass, or repeated as a periodic cycle.
+
+use super::spline::Spline;
+use super::{GaitSample, GaitSignal, LoadSpec};
+use nalgebra::Vector3;
+
+/// Loads (N, three splines) and hip angles (rad, three splines), with how to read the loads.
+#[derive(Debug, Clone)]
+pub struct TabulatedGait {
+    /// `hip_force_x/y/z`, N.
+    pub forces: [Spline; 3],
+    /// `hip_flexion/adduction/rotation`, rad.
+    pub angles: [Spline; 3],
+    /// How the loads are read.
+    pub spec: LoadSpec,
+    /// Start and end of the data, s.
+    pub span: (f64, f64),
+    /// Repeat period if the gait is run as a cycle, s.
+    pub period: Option<f64>,
+}
+
+impl TabulatedGait {
+    /// Time inside the data: shifted into the first period when the gait repeats.
+    fn local_time(&self, t: f64) -> f64 {
+        match self.period {
+            Some(p) => self.span.0 + (t - self.span.0).rem_euclid(p),
+            None => t,
+        }
+    }
+
+    /// Duration of the data, s.
+    pub fn duration(&self) -> f64 {
+        self.span.1 - self.span.0
+    }
+
+    /// Relative mismatch between the first and the last sample of the six channels: a measure
+    /// of how periodic the data are (0 for a closed cycle).
+    pub fn closure_mismatch(&self) -> f64 {
+        let (a, b) = self.span;
+        self.forces
+            .iter()
+            .chain(self.angles.iter())
+            .map(|s| {
+                let range = (0..=100).map(|k| s.value(a + (b - a) * k as f64 / 100.0)).fold((f64::MAX, f64::MIN), |r, v| (r.0.min(v), r.1.max(v)));
+                (s.value(b) - s.value(a)).abs() / (range.1 - range.0).max(1e-12)
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+impl GaitSignal for TabulatedGait {
+    fn sample(&self, t: f64) -> GaitSample {
+        let u = self.local_time(t);
+        GaitSample {
+            load: Vector3::new(self.forces[0].value(u), self.forces[1].value(u), self.forces[2].value(u)),
+            angles: std::array::from_fn(|k| self.angles[k].value(u)),
+            rates: std::array::from_fn(|k| self.angles[k].derivative(u)),
+        }
+    }
+
+    fn load_spec(&self) -> LoadSpec {
+        self.spec
+    }
+
+    fn period(&self) -> Option<f64> {
+        self.period
+    }
+
+    fn clone_box(&self) -> Box<dyn GaitSignal> {
+        Box::new(self.clone())
+    }
+}

@@ -1,0 +1,119 @@
+//! Per-element maps after one year of service: CSV (one row per element) and legacy VTK
+//! (the cup surface as quads with the fields as cell data, for ParaView or meshio).
+
+use crate::model::HipModel;
+use crate::surface::damage::element_damage;
+use std::fmt::Write;
+
+/// Per-element fields in display units (mm/yr, mm, MPa, s, 1, mm^3/(N m)).
+pub struct ElementFields {
+    /// Linear wear per year under Eq. 32, mm/yr.
+    pub wear_kang2008: Vec<f64>,
+    /// Linear wear per year under Eq. 33, mm/yr.
+    pub wear_kang2009: Vec<f64>,
+    /// Linear wear per year under the constant law, mm/yr.
+    pub wear_constant: Vec<f64>,
+    /// Creep after one year, mm.
+    pub creep: Vec<f64>,
+    /// Selected wear plus creep after one year, mm.
+    pub total: Vec<f64>,
+    /// In-contact mean pressure, MPa.
+    pub mean_pressure: Vec<f64>,
+    /// Contact time over the run, s.
+    pub contact_time: Vec<f64>,
+    /// Cross-shear ratio, 1.
+    pub cross_shear: Vec<f64>,
+    /// Wear factor of the selected law, mm^3/(N m).
+    pub wear_factor: Vec<f64>,
+}
+
+impl ElementFields {
+    /// The fields of a model's run so far.
+    pub fn of(model: &HipModel) -> ElementFields {
+        let acc = model.accumulators();
+        let settings = model.damage_settings();
+        let global_cs = acc.path_tensor.cross_shear();
+        let d: Vec<_> = (0..model.mesh().len()).map(|j| element_damage(acc, j, global_cs, &settings)).collect();
+        let field = |f: &dyn Fn(&crate::surface::ElementDamage) -> f64| d.iter().map(f).collect::<Vec<f64>>();
+        ElementFields {
+            wear_kang2008: field(&|e| e.wear_kang2008 * 1e3),
+            wear_kang2009: field(&|e| e.wear_kang2009 * 1e3),
+            wear_constant: field(&|e| e.wear_constant * 1e3),
+            creep: field(&|e| e.creep * 1e3),
+            total: field(&|e| e.total * 1e3),
+            mean_pressure: field(&|e| e.mean_pressure * 1e-6),
+            contact_time: field(&|e| e.contact_time),
+            cross_shear: field(&|e| e.cross_shear),
+            wear_factor: field(&|e| e.wear_factor * 1e9),
+        }
+    }
+
+    fn named(&self) -> [(&'static str, &[f64]); 9] {
+        [
+            ("wear_kang2008_mm_per_yr", &self.wear_kang2008),
+            ("wear_kang2009_mm_per_yr", &self.wear_kang2009),
+            ("wear_constant_mm_per_yr", &self.wear_constant),
+            ("creep_mm", &self.creep),
+            ("total_penetration_mm", &self.total),
+            ("mean_pressure_MPa", &self.mean_pressure),
+            ("contact_time_s", &self.contact_time),
+            ("cross_shear", &self.cross_shear),
+            ("wear_factor_mm3_per_Nm", &self.wear_factor),
+        ]
+    }
+}
+
+/// The per-element map as CSV: one row per element of the cup mesh, after one year of
+/// service (MODEL.md sections 5-7); positions in the cup frame (e1, e2, p), mm.
+pub fn maps_csv(model: &HipModel) -> String {
+    let mesh = model.mesh();
+    let fields = ElementFields::of(model);
+    let mut out = String::with_capacity(mesh.len() * 160);
+    out.push_str("theta[deg],phi[deg],x[mm],y[mm],z[mm],area[mm2],wear_kang2008[mm/yr],wear_kang2009[mm/yr],wear_constant[mm/yr],creep[mm],total[mm],mean_pressure[MPa],contact_time[s],cross_shear[1],wear_factor[mm3/Nm]\n");
+    for row in 0..mesh.rows() {
+        for col in 0..mesh.cols() {
+            let j = row * mesh.cols() + col;
+            let u = mesh.direction(row, col) * (mesh.radius * 1e3);
+            let _ = write!(out, "{:.6},{:.6},{:.6},{:.6},{:.6},{:.6e}", mesh.row_theta[row].to_degrees(), mesh.col_phi[col].to_degrees(), u.x, u.y, u.z, mesh.area(j) * 1e6);
+            for (_, values) in fields.named() {
+                let _ = write!(out, ",{:.6e}", values[j]);
+            }
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// The cup surface as legacy VTK polydata: corner points in the cup frame (mm), one quad per
+/// element (the pole row's quads have two coincident corners), the fields as cell data.
+pub fn vtk(model: &HipModel, fields: &ElementFields) -> String {
+    let mesh = model.mesh();
+    let (rows, cols) = (mesh.rows(), mesh.cols());
+    let mut out = String::with_capacity(mesh.len() * 200);
+    out.push_str("# vtk DataFile Version 3.0\nhipwear cup surface after one year of service (cup frame e1, e2, pole; mm)\nASCII\nDATASET POLYDATA\n");
+    let _ = writeln!(out, "POINTS {} double", (rows + 1) * cols);
+    let r = mesh.radius * 1e3;
+    for i in 0..=rows {
+        let theta = if i < rows { mesh.row_bounds[i].0 } else { mesh.row_bounds[rows - 1].1 };
+        for j in 0..cols {
+            let phi = j as f64 * mesh.azimuth_step;
+            let _ = writeln!(out, "{:.6} {:.6} {:.6}", r * theta.sin() * phi.cos(), r * theta.sin() * phi.sin(), r * theta.cos());
+        }
+    }
+    let _ = writeln!(out, "POLYGONS {} {}", mesh.len(), 5 * mesh.len());
+    for i in 0..rows {
+        for j in 0..cols {
+            let next = (j + 1) % cols;
+            let _ = writeln!(out, "4 {} {} {} {}", i * cols + j, i * cols + next, (i + 1) * cols + next, (i + 1) * cols + j);
+        }
+    }
+    let _ = writeln!(out, "CELL_DATA {}", mesh.len());
+    let area: Vec<f64> = (0..mesh.len()).map(|j| mesh.area(j) * 1e6).collect();
+    for (name, values) in [("area_mm2", area.as_slice())].into_iter().chain(fields.named()) {
+        let _ = writeln!(out, "SCALARS {name} double 1\nLOOKUP_TABLE default");
+        for v in values {
+            let _ = writeln!(out, "{v:.6e}");
+        }
+    }
+    out
+}
