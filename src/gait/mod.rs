@@ -10,8 +10,8 @@ pub mod host;
 pub mod kinematics;
 pub mod readers;
 pub mod spline;
-pub mod tabulated;
 pub mod table;
+pub mod tabulated;
 
 pub use builtin::BuiltinWalking;
 pub use constant::ConstantLoad;

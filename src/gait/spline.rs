@@ -33,7 +33,10 @@ impl Spline {
                 [y[i], m[i], c, d]
             })
             .collect();
-        Spline { knots: t.to_vec(), coefficients }
+        Spline {
+            knots: t.to_vec(),
+            coefficients,
+        }
     }
 
     fn segment(&self, t: f64) -> (usize, f64) {
@@ -133,7 +136,9 @@ mod tests {
             let t: Vec<f64> = (0..=n).map(|i| i as f64 / n as f64 * 3.0).collect();
             let y: Vec<f64> = t.iter().map(|x| x.sin()).collect();
             let s = Spline::not_a_knot(&t, &y);
-            (0..1000).map(|k| (s.value(k as f64 * 0.003) - (k as f64 * 0.003).sin()).abs()).fold(0.0, f64::max)
+            (0..1000)
+                .map(|k| (s.value(k as f64 * 0.003) - (k as f64 * 0.003).sin()).abs())
+                .fold(0.0, f64::max)
         };
         let order = (err(20) / err(40)).log2();
         assert!(order > 3.7, "{order}");

@@ -43,7 +43,9 @@ impl TabulatedGait {
             .iter()
             .chain(self.angles.iter())
             .map(|s| {
-                let range = (0..=100).map(|k| s.value(a + (b - a) * k as f64 / 100.0)).fold((f64::MAX, f64::MIN), |r, v| (r.0.min(v), r.1.max(v)));
+                let range = (0..=100)
+                    .map(|k| s.value(a + (b - a) * k as f64 / 100.0))
+                    .fold((f64::MAX, f64::MIN), |r, v| (r.0.min(v), r.1.max(v)));
                 (s.value(b) - s.value(a)).abs() / (range.1 - range.0).max(1e-12)
             })
             .fold(0.0, f64::max)
@@ -54,7 +56,11 @@ impl GaitSignal for TabulatedGait {
     fn sample(&self, t: f64) -> GaitSample {
         let u = self.local_time(t);
         GaitSample {
-            load: Vector3::new(self.forces[0].value(u), self.forces[1].value(u), self.forces[2].value(u)),
+            load: Vector3::new(
+                self.forces[0].value(u),
+                self.forces[1].value(u),
+                self.forces[2].value(u),
+            ),
             angles: std::array::from_fn(|k| self.angles[k].value(u)),
             rates: std::array::from_fn(|k| self.angles[k].derivative(u)),
         }

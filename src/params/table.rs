@@ -494,7 +494,13 @@ mod tests {
         let clearance = ParamSpec::find("radial_clearance").unwrap();
         assert_eq!(clearance.parse("80um").unwrap(), ParamValue::Real(80e-6));
         assert_eq!(clearance.parse("8e1um").unwrap(), ParamValue::Real(80e-6));
-        assert_eq!(ParamSpec::find("liner_youngs_modulus").unwrap().parse("0.5GPa").unwrap(), ParamValue::Real(0.5e9));
+        assert_eq!(
+            ParamSpec::find("liner_youngs_modulus")
+                .unwrap()
+                .parse("0.5GPa")
+                .unwrap(),
+            ParamValue::Real(0.5e9)
+        );
     }
 
     #[test]

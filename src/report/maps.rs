@@ -33,7 +33,9 @@ impl ElementFields {
         let acc = model.accumulators();
         let settings = model.damage_settings();
         let global_cs = acc.path_tensor.cross_shear();
-        let d: Vec<_> = (0..model.mesh().len()).map(|j| element_damage(acc, j, global_cs, &settings)).collect();
+        let d: Vec<_> = (0..model.mesh().len())
+            .map(|j| element_damage(acc, j, global_cs, &settings))
+            .collect();
         let field = |f: &dyn Fn(&crate::surface::ElementDamage) -> f64| d.iter().map(f).collect::<Vec<f64>>();
         ElementFields {
             wear_kang2008: field(&|e| e.wear_kang2008 * 1e3),
@@ -74,7 +76,16 @@ pub fn maps_csv(model: &HipModel) -> String {
         for col in 0..mesh.cols() {
             let j = row * mesh.cols() + col;
             let u = mesh.direction(row, col) * (mesh.radius * 1e3);
-            let _ = write!(out, "{:.6},{:.6},{:.6},{:.6},{:.6},{:.6e}", mesh.row_theta[row].to_degrees(), mesh.col_phi[col].to_degrees(), u.x, u.y, u.z, mesh.area(j) * 1e6);
+            let _ = write!(
+                out,
+                "{:.6},{:.6},{:.6},{:.6},{:.6},{:.6e}",
+                mesh.row_theta[row].to_degrees(),
+                mesh.col_phi[col].to_degrees(),
+                u.x,
+                u.y,
+                u.z,
+                mesh.area(j) * 1e6
+            );
             for (_, values) in fields.named() {
                 let _ = write!(out, ",{:.6e}", values[j]);
             }
@@ -84,29 +95,50 @@ pub fn maps_csv(model: &HipModel) -> String {
     out
 }
 
-/// The cup surface as legacy VTK polydata: corner points in the cup frame (mm), one quad per
-/// element (the pole row's quads have two coincident corners), the fields as cell data.
+/// The cup surface as a legacy VTK unstructured grid (read by ParaView, VTK and meshio):
+/// corner points in the cup frame (mm), one quad per element (the pole row's quads have two
+/// coincident corners), the fields as cell data.
 pub fn vtk(model: &HipModel, fields: &ElementFields) -> String {
     let mesh = model.mesh();
     let (rows, cols) = (mesh.rows(), mesh.cols());
     let mut out = String::with_capacity(mesh.len() * 200);
-    out.push_str("# vtk DataFile Version 3.0\nhipwear cup surface after one year of service (cup frame e1, e2, pole; mm)\nASCII\nDATASET POLYDATA\n");
+    out.push_str("# vtk DataFile Version 3.0\nhipwear cup surface after one year of service (cup frame e1, e2, pole; mm)\nASCII\nDATASET UNSTRUCTURED_GRID\n");
     let _ = writeln!(out, "POINTS {} double", (rows + 1) * cols);
     let r = mesh.radius * 1e3;
     for i in 0..=rows {
-        let theta = if i < rows { mesh.row_bounds[i].0 } else { mesh.row_bounds[rows - 1].1 };
+        let theta = if i < rows {
+            mesh.row_bounds[i].0
+        } else {
+            mesh.row_bounds[rows - 1].1
+        };
         for j in 0..cols {
             let phi = j as f64 * mesh.azimuth_step;
-            let _ = writeln!(out, "{:.6} {:.6} {:.6}", r * theta.sin() * phi.cos(), r * theta.sin() * phi.sin(), r * theta.cos());
+            let _ = writeln!(
+                out,
+                "{:.6} {:.6} {:.6}",
+                r * theta.sin() * phi.cos(),
+                r * theta.sin() * phi.sin(),
+                r * theta.cos()
+            );
         }
     }
-    let _ = writeln!(out, "POLYGONS {} {}", mesh.len(), 5 * mesh.len());
+    let _ = writeln!(out, "CELLS {} {}", mesh.len(), 5 * mesh.len());
     for i in 0..rows {
         for j in 0..cols {
             let next = (j + 1) % cols;
-            let _ = writeln!(out, "4 {} {} {} {}", i * cols + j, i * cols + next, (i + 1) * cols + next, (i + 1) * cols + j);
+            let _ = writeln!(
+                out,
+                "4 {} {} {} {}",
+                i * cols + j,
+                i * cols + next,
+                (i + 1) * cols + next,
+                (i + 1) * cols + j
+            );
         }
     }
+    let _ = writeln!(out, "CELL_TYPES {}", mesh.len());
+    // VTK_QUAD.
+    out.push_str(&"9\n".repeat(mesh.len()));
     let _ = writeln!(out, "CELL_DATA {}", mesh.len());
     let area: Vec<f64> = (0..mesh.len()).map(|j| mesh.area(j) * 1e6).collect();
     for (name, values) in [("area_mm2", area.as_slice())].into_iter().chain(fields.named()) {

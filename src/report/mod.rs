@@ -44,11 +44,20 @@ pub fn write_results(dir: &Path, model: &HipModel, run_time_s: f64) -> std::io::
 /// Everything `hipwear simulate --out DIR` writes: `summary.json`, `timeseries.csv`,
 /// `maps.csv`, `maps.vtk` and the PNG maps of linear wear, creep, total penetration and mean
 /// pressure. Returns the files written.
-pub fn write_study(dir: &Path, model: &HipModel, summary: &Summary, series: &[timeseries::Row]) -> std::io::Result<Vec<String>> {
+pub fn write_study(
+    dir: &Path,
+    model: &HipModel,
+    summary: &Summary,
+    series: &[timeseries::Row],
+) -> std::io::Result<Vec<String>> {
     std::fs::create_dir_all(dir)?;
     let json = serde_json::to_string_pretty(summary).map_err(std::io::Error::other)? + "\n";
     let fields = maps::ElementFields::of(model);
-    let path: Vec<(f64, f64)> = series.iter().filter(|r| r.penetration > 0.0).map(|r| (r.contact_polar, r.contact_azimuth)).collect();
+    let path: Vec<(f64, f64)> = series
+        .iter()
+        .filter(|r| r.penetration > 0.0)
+        .map(|r| (r.contact_polar, r.contact_azimuth))
+        .collect();
     let mesh = model.mesh();
     let law = model.params().wear_law;
     let selected = match law {
@@ -63,9 +72,18 @@ pub fn write_study(dir: &Path, model: &HipModel, summary: &Summary, series: &[ti
         ("maps.csv", maps_csv(model).into_bytes()),
         ("maps.vtk", maps::vtk(model, &fields).into_bytes()),
         ("wear.png", png::render_map(mesh, selected, &path, &wear_title, "mm/yr")),
-        ("creep.png", png::render_map(mesh, &fields.creep, &path, "creep after one year", "mm")),
-        ("total_penetration.png", png::render_map(mesh, &fields.total, &path, "total penetration, one year", "mm")),
-        ("mean_pressure.png", png::render_map(mesh, &fields.mean_pressure, &path, "mean contact pressure", "MPa")),
+        (
+            "creep.png",
+            png::render_map(mesh, &fields.creep, &path, "creep after one year", "mm"),
+        ),
+        (
+            "total_penetration.png",
+            png::render_map(mesh, &fields.total, &path, "total penetration, one year", "mm"),
+        ),
+        (
+            "mean_pressure.png",
+            png::render_map(mesh, &fields.mean_pressure, &path, "mean contact pressure", "MPa"),
+        ),
     ];
     let mut written = Vec::new();
     for (name, bytes) in files {

@@ -13,7 +13,13 @@ const RADIUS: f64 = 180.0;
 
 /// Viridis, sampled at five stops and interpolated linearly, for `x` in [0, 1].
 fn colour(x: f64) -> [u8; 3] {
-    const STOPS: [[f64; 3]; 5] = [[68.0, 1.0, 84.0], [59.0, 82.0, 139.0], [33.0, 145.0, 140.0], [94.0, 201.0, 98.0], [253.0, 231.0, 37.0]];
+    const STOPS: [[f64; 3]; 5] = [
+        [68.0, 1.0, 84.0],
+        [59.0, 82.0, 139.0],
+        [33.0, 145.0, 140.0],
+        [94.0, 201.0, 98.0],
+        [253.0, 231.0, 37.0],
+    ];
     let x = if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 } * 4.0;
     let k = (x.floor() as usize).min(3);
     let f = x - k as f64;
@@ -68,7 +74,12 @@ pub fn render_map(mesh: &CupMesh, values: &[f64], path: &[(f64, f64)], title: &s
     let mut image = vec![255u8; WIDTH * HEIGHT * 3];
     let opening = mesh.row_bounds.last().map_or(1.0, |b| b.1);
     let max = values.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
-    let min = values.iter().copied().filter(|v| v.is_finite()).fold(max, f64::min).min(0.0);
+    let min = values
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(max, f64::min)
+        .min(0.0);
     let span = if max > min { max - min } else { 1.0 };
     for py in 0..HEIGHT {
         for px in 0..WIDTH {
@@ -90,10 +101,20 @@ pub fn render_map(mesh: &CupMesh, values: &[f64], path: &[(f64, f64)], title: &s
     // The rim.
     for k in 0..2000 {
         let a = k as f64 / 2000.0 * std::f64::consts::TAU;
-        set(&mut image, (CENTRE.0 + RADIUS * a.cos()) as i64, (CENTRE.1 - RADIUS * a.sin()) as i64, [0, 0, 0]);
+        set(
+            &mut image,
+            (CENTRE.0 + RADIUS * a.cos()) as i64,
+            (CENTRE.1 - RADIUS * a.sin()) as i64,
+            [0, 0, 0],
+        );
     }
     for w in path.windows(2) {
-        line(&mut image, plot_point(w[0].0, w[0].1, opening), plot_point(w[1].0, w[1].1, opening), [255, 255, 255]);
+        line(
+            &mut image,
+            plot_point(w[0].0, w[0].1, opening),
+            plot_point(w[1].0, w[1].1, opening),
+            [255, 255, 255],
+        );
     }
     // Colour bar, labels, title.
     let (bar_x, bar_top, bar_bottom) = (440usize, 60usize, 400usize);
@@ -105,10 +126,34 @@ pub fn render_map(mesh: &CupMesh, values: &[f64], path: &[(f64, f64)], title: &s
     }
     draw_text(&mut image, WIDTH, bar_x - 10, bar_top - 22, &label(max), [0, 0, 0], 2);
     draw_text(&mut image, WIDTH, bar_x - 10, bar_bottom + 6, &label(min), [0, 0, 0], 2);
-    draw_text(&mut image, WIDTH, bar_x - 10, (bar_top + bar_bottom) / 2 - 7, &label(0.5 * (min + max)), [0, 0, 0], 1);
-    draw_text(&mut image, WIDTH, bar_x + 28, (bar_top + bar_bottom) / 2 + 10, unit, [0, 0, 0], 1);
+    draw_text(
+        &mut image,
+        WIDTH,
+        bar_x - 10,
+        (bar_top + bar_bottom) / 2 - 7,
+        &label(0.5 * (min + max)),
+        [0, 0, 0],
+        1,
+    );
+    draw_text(
+        &mut image,
+        WIDTH,
+        bar_x + 28,
+        (bar_top + bar_bottom) / 2 + 10,
+        unit,
+        [0, 0, 0],
+        1,
+    );
     draw_text(&mut image, WIDTH, 12, 10, title, [0, 0, 0], 2);
-    draw_text(&mut image, WIDTH, 12, HEIGHT - 14, "seen from the cup pole: e1 right, e2 up, white: contact path", [80, 80, 80], 1);
+    draw_text(
+        &mut image,
+        WIDTH,
+        12,
+        HEIGHT - 14,
+        "seen from the cup pole: e1 right, e2 up, white: contact path",
+        [80, 80, 80],
+        1,
+    );
     encode(&image)
 }
 

@@ -75,7 +75,11 @@ pub enum GaitChoice {
     /// A CSV table.
     Csv(String),
     /// An OpenSim motion and force file.
-    OpenSim { motion: String, forces: String, options: OpenSimOptions },
+    OpenSim {
+        motion: String,
+        forces: String,
+        options: OpenSimOptions,
+    },
 }
 
 /// Options shared by `simulate` and `sweep`.
@@ -113,7 +117,11 @@ pub enum Command {
     /// `hipwear simulate ...`.
     Simulate(Box<RunOptions>),
     /// `hipwear sweep ...`: the grid axes and the shared options.
-    Sweep { axes: Vec<(String, Vec<String>)>, options: Box<RunOptions>, jobs: usize },
+    Sweep {
+        axes: Vec<(String, Vec<String>)>,
+        options: Box<RunOptions>,
+        jobs: usize,
+    },
 }
 
 fn read_params_file(path: &str) -> Result<Params, String> {
@@ -137,9 +145,15 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
     match command.as_str() {
         "help" | "--help" | "-h" => Ok(Command::Help),
         "describe" => match rest {
-            [] => Ok(Command::Describe { format: DescribeFormat::Text }),
-            [flag] if flag == "--xml" => Ok(Command::Describe { format: DescribeFormat::Xml }),
-            [flag] if flag == "--html" => Ok(Command::Describe { format: DescribeFormat::Html }),
+            [] => Ok(Command::Describe {
+                format: DescribeFormat::Text,
+            }),
+            [flag] if flag == "--xml" => Ok(Command::Describe {
+                format: DescribeFormat::Xml,
+            }),
+            [flag] if flag == "--html" => Ok(Command::Describe {
+                format: DescribeFormat::Html,
+            }),
             [extra, ..] => Err(format!("`describe` takes `--xml` or `--html`, but got `{extra}`")),
         },
         "cycle" => match rest {
@@ -156,9 +170,15 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
             if axes.is_empty() {
                 return Err("`sweep` needs at least one axis NAME=V1,V2,...".into());
             }
-            Ok(Command::Sweep { axes, options: Box::new(options), jobs })
+            Ok(Command::Sweep {
+                axes,
+                options: Box::new(options),
+                jobs,
+            })
         }
-        other => Err(format!("unknown command `{other}`; the commands are simulate, sweep, describe, cycle, help")),
+        other => Err(format!(
+            "unknown command `{other}`; the commands are simulate, sweep, describe, cycle, help"
+        )),
     }
 }
 
@@ -194,7 +214,12 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
             }
             "--period" => {
                 let text = value("--period")?;
-                period = Some(text.parse::<f64>().ok().filter(|p| p.is_finite() && *p > 0.0).ok_or_else(|| format!("`--period` needs a time > 0 in s, not `{text}`"))?);
+                period = Some(
+                    text.parse::<f64>()
+                        .ok()
+                        .filter(|p| p.is_finite() && *p > 0.0)
+                        .ok_or_else(|| format!("`--period` needs a time > 0 in s, not `{text}`"))?,
+                );
             }
             "--out" => out = Some(PathBuf::from(value("--out")?)),
             "--params" => params_file = Some(value("--params")?),
@@ -204,23 +229,51 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
             "--force-columns" => {
                 let text = value("--force-columns")?;
                 let parts: Vec<String> = text.split(',').map(|s| s.trim().to_string()).collect();
-                let [x, y, z]: [String; 3] = parts.try_into().map_err(|_| format!("`--force-columns` needs three names X,Y,Z, not `{text}`"))?;
+                let [x, y, z]: [String; 3] = parts
+                    .try_into()
+                    .map_err(|_| format!("`--force-columns` needs three names X,Y,Z, not `{text}`"))?;
                 columns = Some([x, y, z]);
             }
-            "--force-frame" => frame = choice("--force-frame", &value("--force-frame")?, &[("ground", ForceFrame::Ground), ("pelvis", ForceFrame::Pelvis), ("femur", ForceFrame::Femur)])?,
-            "--force-on" => on = choice("--force-on", &value("--force-on")?, &[("femur", ForceBody::Femur), ("pelvis", ForceBody::Pelvis)])?,
+            "--force-frame" => {
+                frame = choice(
+                    "--force-frame",
+                    &value("--force-frame")?,
+                    &[
+                        ("ground", ForceFrame::Ground),
+                        ("pelvis", ForceFrame::Pelvis),
+                        ("femur", ForceFrame::Femur),
+                    ],
+                )?
+            }
+            "--force-on" => {
+                on = choice(
+                    "--force-on",
+                    &value("--force-on")?,
+                    &[("femur", ForceBody::Femur), ("pelvis", ForceBody::Pelvis)],
+                )?
+            }
             "--jobs" if sweep => {
                 let text = value("--jobs")?;
-                jobs = text.parse::<usize>().ok().filter(|j| (1..=256).contains(j)).ok_or_else(|| format!("`--jobs` needs a number of threads from 1 to 256, not `{text}`"))?;
+                jobs = text
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|j| (1..=256).contains(j))
+                    .ok_or_else(|| format!("`--jobs` needs a number of threads from 1 to 256, not `{text}`"))?;
             }
             "--set" => {
                 let text = value("--set")?;
-                let (name, v) = text.split_once('=').ok_or_else(|| format!("`--set {text}` must have the form NAME=VALUE"))?;
+                let (name, v) = text
+                    .split_once('=')
+                    .ok_or_else(|| format!("`--set {text}` must have the form NAME=VALUE"))?;
                 sets.push((name.trim().to_string(), v.trim().to_string()));
             }
             axis if sweep && !axis.starts_with('-') && axis.contains('=') => {
                 let (name, values) = axis.split_once('=').expect("contains =");
-                let values: Vec<String> = values.split(',').map(|v| v.trim().to_string()).filter(|v| !v.is_empty()).collect();
+                let values: Vec<String> = values
+                    .split(',')
+                    .map(|v| v.trim().to_string())
+                    .filter(|v| !v.is_empty())
+                    .collect();
                 if values.is_empty() {
                     return Err(format!("the sweep axis `{axis}` has no values"));
                 }
@@ -235,22 +288,47 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
     };
     let cycle_period_given = sets.iter().any(|(n, _)| n == "cycle_period");
     for (name, v) in &sets {
-        params.set_from_str(name, v).map_err(|e| format!("--set {name}={v}: {e}"))?;
+        params
+            .set_from_str(name, v)
+            .map_err(|e| format!("--set {name}={v}: {e}"))?;
     }
     params.validate().map_err(|e| e.to_string())?;
     let gait = match (csv, motion, forces) {
         (None, None, None) => GaitChoice::Builtin,
         (Some(path), None, None) => GaitChoice::Csv(path),
-        (None, Some(motion), Some(forces)) => GaitChoice::OpenSim { motion, forces, options: OpenSimOptions { side: params.side, force_columns: columns, frame, on } },
+        (None, Some(motion), Some(forces)) => GaitChoice::OpenSim {
+            motion,
+            forces,
+            options: OpenSimOptions {
+                side: params.side,
+                force_columns: columns,
+                frame,
+                on,
+            },
+        },
         (None, Some(_), None) => return Err("`--motion` needs `--forces FILE.sto` with the hip loads".into()),
         (None, None, Some(_)) => return Err("`--forces` needs `--motion FILE.mot` with the hip angles".into()),
         _ => return Err("give either `--gait FILE.csv` or `--motion` with `--forces`, not both".into()),
     };
     for (name, values) in &axes {
-        let spec = hipwear::params::ParamSpec::find(name).ok_or_else(|| hipwear::params::ParamSpec::unknown_name_message(name))?;
+        let spec = hipwear::params::ParamSpec::find(name)
+            .ok_or_else(|| hipwear::params::ParamSpec::unknown_name_message(name))?;
         for v in values {
             spec.parse(v).map_err(|e| format!("sweep axis {name}: {e}"))?;
         }
     }
-    Ok((RunOptions { gait, cycles, period, params, cycle_period_given, json, out, quiet }, axes, jobs))
+    Ok((
+        RunOptions {
+            gait,
+            cycles,
+            period,
+            params,
+            cycle_period_given,
+            json,
+            out,
+            quiet,
+        },
+        axes,
+        jobs,
+    ))
 }

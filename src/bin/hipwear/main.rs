@@ -34,7 +34,11 @@ fn main() -> ExitCode {
         Command::Cycle => {
             let params = hipwear::params::Params::default();
             let signal = hipwear::model::builtin_signal(&params).expect("builtin walking");
-            emit(&hipwear::gait::table::to_csv(signal.as_ref(), hipwear::gait::builtin::WALKING_PERIOD, 1e-3))
+            emit(&hipwear::gait::table::to_csv(
+                signal.as_ref(),
+                hipwear::gait::builtin::WALKING_PERIOD,
+                1e-3,
+            ))
         }
         Command::Simulate(o) => simulate(&o),
         Command::Sweep { axes, options, jobs } => sweep(&axes, &options, jobs),
@@ -59,7 +63,10 @@ fn simulate(o: &RunOptions) -> ExitCode {
     let series = match run::run(&mut prepared, o.out.is_some(), &mut progress) {
         Ok(s) => s,
         Err(e) => {
-            eprintln!("hipwear: the simulation failed at t = {:.6} s: {e}", prepared.model.time());
+            eprintln!(
+                "hipwear: the simulation failed at t = {:.6} s: {e}",
+                prepared.model.time()
+            );
             return ExitCode::from(EXIT_RUN);
         }
     };
@@ -92,7 +99,11 @@ fn sweep(axes: &[(String, Vec<String>)], o: &RunOptions, jobs: usize) -> ExitCod
     if let Some(e) = designs.iter().find_map(|d| run::prepare(&d.options).err()) {
         return usage_error(&e);
     }
-    let jobs = if jobs > 0 { jobs } else { std::thread::available_parallelism().map_or(1, |n| n.get()) };
+    let jobs = if jobs > 0 {
+        jobs
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    };
     let summaries = match sweep::run_all(&designs, jobs, o.quiet) {
         Ok(s) => s,
         Err(e) => {
@@ -103,7 +114,9 @@ fn sweep(axes: &[(String, Vec<String>)], o: &RunOptions, jobs: usize) -> ExitCod
     if let Some(dir) = &o.out {
         let json = serde_json::to_string_pretty(&summaries).unwrap_or_default() + "\n";
         let written = std::fs::create_dir_all(dir)
-            .and_then(|()| hipwear::report::write_atomic(&dir.join("sweep.csv"), sweep::csv(&designs, &summaries).as_bytes()))
+            .and_then(|()| {
+                hipwear::report::write_atomic(&dir.join("sweep.csv"), sweep::csv(&designs, &summaries).as_bytes())
+            })
             .and_then(|()| hipwear::report::write_atomic(&dir.join("sweep.json"), json.as_bytes()));
         if let Err(e) = written {
             eprintln!("hipwear: could not write the sweep to {}: {e}", dir.display());

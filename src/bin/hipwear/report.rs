@@ -143,7 +143,11 @@ pub fn describe() -> String {
     use hipwear::fmi2::variables::{fmu_defaults, variables, Causality, Role};
     let defaults = fmu_defaults();
     let mut out = String::new();
-    let _ = writeln!(out, "{:<28}{:<11}{:<10}{:<26}meaning", "name", "causality", "unit", "default");
+    let _ = writeln!(
+        out,
+        "{:<28}{:<11}{:<10}{:<26}meaning",
+        "name", "causality", "unit", "default"
+    );
     for v in variables() {
         let causality = match v.causality {
             Causality::Input => "input",
@@ -163,8 +167,15 @@ pub fn describe() -> String {
             Role::Output(_) => String::new(),
         };
         let unit = if v.unit.is_empty() { "1" } else { v.unit };
-        let _ = writeln!(out, "{:<28}{:<11}{:<10}{:<26}{}", v.name, causality, unit, default, v.description);
+        let _ = writeln!(
+            out,
+            "{:<28}{:<11}{:<10}{:<26}{}",
+            v.name, causality, unit, default, v.description
+        );
     }
-    let _ = writeln!(out, "\nThe CLI's default input_source is builtin_walking; the FMU's is host. Set values with --set NAME=VALUE.");
+    let _ = writeln!(
+        out,
+        "\nThe CLI's default input_source is builtin_walking; the FMU's is host. Set values with --set NAME=VALUE."
+    );
     out
 }

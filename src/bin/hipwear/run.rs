@@ -43,21 +43,35 @@ fn periodic(mut gait: TabulatedGait, o: &RunOptions) -> (TabulatedGait, f64, Opt
 /// The model the options describe. Errors are bad input (exit status 2).
 pub fn prepare(o: &RunOptions) -> Result<Prepared, String> {
     let mut params: Params = o.params.clone();
-    let (signal, period, start, label, warning): (Box<dyn GaitSignal>, f64, f64, String, Option<String>) = match &o.gait {
+    let (signal, period, start, label, warning): (Box<dyn GaitSignal>, f64, f64, String, Option<String>) = match &o.gait
+    {
         GaitChoice::Builtin => {
             params.input_source = InputSource::BuiltinWalking;
             let signal = hipwear::model::builtin_signal(&params).expect("builtin");
-            (signal, hipwear::gait::builtin::WALKING_PERIOD, 0.0, "builtin walking".into(), None)
+            (
+                signal,
+                hipwear::gait::builtin::WALKING_PERIOD,
+                0.0,
+                "builtin walking".into(),
+                None,
+            )
         }
         GaitChoice::Csv(path) => {
             params.input_source = InputSource::Host;
-            let spec = LoadSpec { convention: params.load_convention, frame: params.load_frame };
+            let spec = LoadSpec {
+                convention: params.load_convention,
+                frame: params.load_frame,
+            };
             let gait = csv::read(path, params.body_weight(), spec).map_err(|e| e.to_string())?;
             let start = gait.span.0;
             let (gait, period, warning) = periodic(gait, o);
             (Box::new(gait), period, start, path.clone(), warning)
         }
-        GaitChoice::OpenSim { motion, forces, options } => {
+        GaitChoice::OpenSim {
+            motion,
+            forces,
+            options,
+        } => {
             params.input_source = InputSource::Host;
             let gait = opensim::read(motion, forces, options).map_err(|e| e.to_string())?;
             params.load_convention = gait.spec.convention;
@@ -70,11 +84,19 @@ pub fn prepare(o: &RunOptions) -> Result<Prepared, String> {
     if !o.cycle_period_given {
         params.cycle_period = period;
     }
-    debug_assert!(matches!(params.load_convention, LoadConvention::Drive | LoadConvention::JointReaction));
+    debug_assert!(matches!(
+        params.load_convention,
+        LoadConvention::Drive | LoadConvention::JointReaction
+    ));
     debug_assert!(matches!(params.load_frame, LoadFrame::Pelvis | LoadFrame::Femur));
     let end = start + o.cycles * period;
     let model = HipModel::new(params, signal, RunWindow { start, end: Some(end) }).map_err(|e| e.to_string())?;
-    Ok(Prepared { model, window: (start, end), label, warning })
+    Ok(Prepared {
+        model,
+        window: (start, end),
+        label,
+        warning,
+    })
 }
 
 /// A progress bar on standard error, shown only on a terminal and unless quiet.
@@ -86,7 +108,10 @@ pub struct Progress {
 impl Progress {
     /// A bar, visible when `visible` and standard error is a terminal.
     pub fn new(visible: bool) -> Progress {
-        Progress { shown: visible && std::io::stderr().is_terminal(), last: usize::MAX }
+        Progress {
+            shown: visible && std::io::stderr().is_terminal(),
+            last: usize::MAX,
+        }
     }
 
     /// Shows `done` of `total` with a label.
@@ -100,7 +125,11 @@ impl Progress {
         }
         self.last = percent;
         let filled = percent * 30 / 100;
-        eprint!("\r[{}{}] {percent:3}% {what}", "#".repeat(filled), " ".repeat(30 - filled));
+        eprint!(
+            "\r[{}{}] {percent:3}% {what}",
+            "#".repeat(filled),
+            " ".repeat(30 - filled)
+        );
         let _ = std::io::stderr().flush();
     }
 
@@ -125,7 +154,11 @@ pub fn run(p: &mut Prepared, record: bool, progress: &mut Progress) -> Result<Ve
     }
     let label = p.label.clone();
     for k in 1..=chunks {
-        let t = if k == chunks { end } else { start + k as f64 * SERIES_INTERVAL };
+        let t = if k == chunks {
+            end
+        } else {
+            start + k as f64 * SERIES_INTERVAL
+        };
         p.model.advance_to(t)?;
         if record {
             rows.push(timeseries::record(&p.model));

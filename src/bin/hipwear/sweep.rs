@@ -23,24 +23,38 @@ pub fn designs(axes: &[(String, Vec<String>)], base: &RunOptions) -> Result<Vec<
     for (name, values) in axes {
         grid = grid
             .into_iter()
-            .flat_map(|prefix| values.iter().map(move |v| [prefix.clone(), vec![(name.clone(), v.clone())]].concat()))
+            .flat_map(|prefix| {
+                values
+                    .iter()
+                    .map(move |v| [prefix.clone(), vec![(name.clone(), v.clone())]].concat())
+            })
             .collect();
     }
     grid.into_iter()
         .map(|values| {
             let mut options = base.clone();
             for (name, v) in &values {
-                options.params.set_from_str(name, v).map_err(|e| format!("sweep {name}={v}: {e}"))?;
+                options
+                    .params
+                    .set_from_str(name, v)
+                    .map_err(|e| format!("sweep {name}={v}: {e}"))?;
                 options.cycle_period_given |= name == "cycle_period";
             }
-            options.params.validate().map_err(|e| format!("sweep design {}: {e}", describe(&values)))?;
+            options
+                .params
+                .validate()
+                .map_err(|e| format!("sweep design {}: {e}", describe(&values)))?;
             Ok(Design { values, options })
         })
         .collect()
 }
 
 fn describe(values: &[(String, String)]) -> String {
-    values.iter().map(|(n, v)| format!("{n}={v}")).collect::<Vec<_>>().join(" ")
+    values
+        .iter()
+        .map(|(n, v)| format!("{n}={v}"))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// Runs every design on `jobs` threads; results in grid order.
@@ -56,26 +70,52 @@ pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summa
                 let Some(design) = designs.get(k) else { break };
                 let started = std::time::Instant::now();
                 let result = prepare(&design.options).and_then(|mut p| {
-                    run(&mut p, false, &mut Progress::new(false)).map_err(|e| format!("design {}: {e}", describe(&design.values)))?;
+                    run(&mut p, false, &mut Progress::new(false))
+                        .map_err(|e| format!("design {}: {e}", describe(&design.values)))?;
                     Ok(Summary::of(&p.model, started.elapsed().as_secs_f64()))
                 });
                 results.lock().expect("no poisoned lock")[k] = Some(result);
                 let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                progress.lock().expect("no poisoned lock").show(n as f64, designs.len() as f64, &format!("{n}/{} designs", designs.len()));
+                progress.lock().expect("no poisoned lock").show(
+                    n as f64,
+                    designs.len() as f64,
+                    &format!("{n}/{} designs", designs.len()),
+                );
             });
         }
     });
     progress.lock().expect("no poisoned lock").finish();
-    results.into_inner().expect("no poisoned lock").into_iter().map(|r| r.expect("every design ran")).collect()
+    results
+        .into_inner()
+        .expect("no poisoned lock")
+        .into_iter()
+        .map(|r| r.expect("every design ran"))
+        .collect()
 }
 
 /// The table in the layout of the paper's Tables 4 and 5.
 pub fn table(designs: &[Design], summaries: &[Summary]) -> String {
-    let names: Vec<&str> = designs.first().map(|d| d.values.iter().map(|(n, _)| n.as_str()).collect()).unwrap_or_default();
+    let names: Vec<&str> = designs
+        .first()
+        .map(|d| d.values.iter().map(|(n, _)| n.as_str()).collect())
+        .unwrap_or_default();
     let mut out = String::new();
     let design_width = names.iter().map(|n| n.len() + 2).sum::<usize>().max(16);
-    let _ = writeln!(out, "{:<design_width$}{:>14}{:>14}{:>16}{:>16}{:>12}", "design", "linear Eq.32", "linear Eq.33", "volume Eq.32", "volume Eq.33", "creep");
-    let _ = writeln!(out, "{:<design_width$}{:>14}{:>14}{:>16}{:>16}{:>12}", names.join(", "), "mm/yr", "mm/yr", "mm3/yr", "mm3/yr", "mm");
+    let _ = writeln!(
+        out,
+        "{:<design_width$}{:>14}{:>14}{:>16}{:>16}{:>12}",
+        "design", "linear Eq.32", "linear Eq.33", "volume Eq.32", "volume Eq.33", "creep"
+    );
+    let _ = writeln!(
+        out,
+        "{:<design_width$}{:>14}{:>14}{:>16}{:>16}{:>12}",
+        names.join(", "),
+        "mm/yr",
+        "mm/yr",
+        "mm3/yr",
+        "mm3/yr",
+        "mm"
+    );
     for (d, s) in designs.iter().zip(summaries) {
         let values: Vec<&str> = d.values.iter().map(|(_, v)| v.as_str()).collect();
         let _ = writeln!(

@@ -8,18 +8,45 @@ use crate::gait::tabulated::TabulatedGait;
 use crate::gait::LoadSpec;
 
 /// The six signal columns, in order.
-pub const SIGNALS: [&str; 6] = ["hip_force_x", "hip_force_y", "hip_force_z", "hip_flexion", "hip_adduction", "hip_rotation"];
+pub const SIGNALS: [&str; 6] = [
+    "hip_force_x",
+    "hip_force_y",
+    "hip_force_z",
+    "hip_flexion",
+    "hip_adduction",
+    "hip_rotation",
+];
 
 /// Parses CSV text (the file name is for messages).
 pub fn parse_table(file: &str, text: &str) -> Result<Table, ReadError> {
-    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l)).filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (header_line, header) = lines.next().ok_or_else(|| ReadError { file: file.into(), line: None, column: None, message: "the file is empty".into() })?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l))
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let (header_line, header) = lines.next().ok_or_else(|| ReadError {
+        file: file.into(),
+        line: None,
+        column: None,
+        message: "the file is empty".into(),
+    })?;
     let (names, units): (Vec<String>, Vec<String>) = header.split(',').map(name_and_unit).unzip();
     let (rows, row_lines) = parse_rows(file, &names, lines, |l| l.split(',').collect())?;
     if rows.is_empty() {
-        return Err(ReadError { file: file.into(), line: Some(header_line), column: None, message: "the file has a header but no data rows".into() });
+        return Err(ReadError {
+            file: file.into(),
+            line: Some(header_line),
+            column: None,
+            message: "the file has a header but no data rows".into(),
+        });
     }
-    Ok(Table { file: file.into(), names, units, rows, lines: row_lines })
+    Ok(Table {
+        file: file.into(),
+        names,
+        units,
+        rows,
+        lines: row_lines,
+    })
 }
 
 /// Scale of a unit to SI for a column of the given kind, or `None` if the unit is unknown.
@@ -47,7 +74,11 @@ pub fn gait_from_table(table: &Table, body_weight: f64, spec: LoadSpec) -> Resul
                 "force" => "N, kN or %BW",
                 _ => "deg or rad",
             };
-            table.error(header, Some(&table.names[k]), format!("unknown unit `[{}]`; it must be one of {allowed}", table.units[k]))
+            table.error(
+                header,
+                Some(&table.names[k]),
+                format!("unknown unit `[{}]`; it must be one of {allowed}", table.units[k]),
+            )
         })
     };
     let t_scale = unit_of(time, "time")?;
@@ -83,8 +114,12 @@ mod tests {
     use crate::gait::GaitSignal;
     use crate::params::{LoadConvention, LoadFrame};
 
-    const SPEC: LoadSpec = LoadSpec { convention: LoadConvention::Drive, frame: LoadFrame::Pelvis };
-    const HEADER: &str = "time[s],hip_force_x[N],hip_force_y[N],hip_force_z[N],hip_flexion[deg],hip_adduction[deg],hip_rotation[deg]";
+    const SPEC: LoadSpec = LoadSpec {
+        convention: LoadConvention::Drive,
+        frame: LoadFrame::Pelvis,
+    };
+    const HEADER: &str =
+        "time[s],hip_force_x[N],hip_force_y[N],hip_force_z[N],hip_flexion[deg],hip_adduction[deg],hip_rotation[deg]";
 
     fn parse(text: &str) -> Result<TabulatedGait, ReadError> {
         gait_from_table(&parse_table("gait.csv", text)?, 833.85, SPEC)
@@ -107,19 +142,37 @@ mod tests {
     #[test]
     fn malformed_files_name_the_line_and_the_column() {
         let m = message("time[s],hip_force_x[N]\n0,1\n1,2\n");
-        assert!(m.contains("gait.csv, line 1, column `hip_force_y`") && m.contains("missing"), "{m}");
+        assert!(
+            m.contains("gait.csv, line 1, column `hip_force_y`") && m.contains("missing"),
+            "{m}"
+        );
         let m = message(&format!("{HEADER}\n0,1,2,3,4,5,6\n0.1,1,2,x,4,5,6\n"));
-        assert!(m.contains("line 3, column `hip_force_z`") && m.contains("`x` is not a finite number"), "{m}");
+        assert!(
+            m.contains("line 3, column `hip_force_z`") && m.contains("`x` is not a finite number"),
+            "{m}"
+        );
         let m = message(&format!("{HEADER}\n0,1,2,3,4,5,6\n0.1,1,NaN,3,4,5,6\n"));
         assert!(m.contains("line 3, column `hip_force_y`"), "{m}");
         let m = message(&format!("{HEADER}\n0.1,1,2,3,4,5,6\n0.1,1,2,3,4,5,6\n"));
-        assert!(m.contains("line 3, column `time`") && m.contains("does not increase"), "{m}");
-        let m = message(&format!("{}\n0,1,2,3,4,5,6\n1,1,2,3,4,5,6\n", HEADER.replace("hip_flexion[deg]", "hip_flexion[grad]")));
-        assert!(m.contains("line 1, column `hip_flexion`") && m.contains("unknown unit `[grad]`"), "{m}");
+        assert!(
+            m.contains("line 3, column `time`") && m.contains("does not increase"),
+            "{m}"
+        );
+        let m = message(&format!(
+            "{}\n0,1,2,3,4,5,6\n1,1,2,3,4,5,6\n",
+            HEADER.replace("hip_flexion[deg]", "hip_flexion[grad]")
+        ));
+        assert!(
+            m.contains("line 1, column `hip_flexion`") && m.contains("unknown unit `[grad]`"),
+            "{m}"
+        );
         let m = message("");
         assert!(m.contains("empty"), "{m}");
         let m = message(&format!("{HEADER}\n0,1,2,3,4,5\n"));
-        assert!(m.contains("line 2") && m.contains("6 cells but the header names 7 columns"), "{m}");
+        assert!(
+            m.contains("line 2") && m.contains("6 cells but the header names 7 columns"),
+            "{m}"
+        );
         let m = message(&format!("{HEADER}\n"));
         assert!(m.contains("no data rows"), "{m}");
     }

@@ -52,13 +52,22 @@ pub struct Table {
 impl Table {
     /// An error at `line` and `column` of this table's file.
     pub fn error(&self, line: Option<usize>, column: Option<&str>, message: impl Into<String>) -> ReadError {
-        ReadError { file: self.file.clone(), line, column: column.map(str::to_string), message: message.into() }
+        ReadError {
+            file: self.file.clone(),
+            line,
+            column: column.map(str::to_string),
+            message: message.into(),
+        }
     }
 
     /// Index of the column `name`, or an error naming it and the columns there are.
     pub fn column(&self, name: &str) -> Result<usize, ReadError> {
         self.names.iter().position(|n| n == name).ok_or_else(|| {
-            self.error(Some(self.header_line()), Some(name), format!("the column is missing (the file has {})", self.names.join(", ")))
+            self.error(
+                Some(self.header_line()),
+                Some(name),
+                format!("the column is missing (the file has {})", self.names.join(", ")),
+            )
         })
     }
 
@@ -79,7 +88,11 @@ impl Table {
         }
         for (w, line) in self.rows.windows(2).zip(&self.lines[1..]) {
             if w[1][k] <= w[0][k] {
-                return Err(self.error(Some(*line), Some(&self.names[k]), format!("time {} does not increase after {}", w[1][k], w[0][k])));
+                return Err(self.error(
+                    Some(*line),
+                    Some(&self.names[k]),
+                    format!("time {} does not increase after {}", w[1][k], w[0][k]),
+                ));
             }
         }
         Ok(())
@@ -114,7 +127,11 @@ pub fn parse_rows<'a>(
                 file: file.into(),
                 line: Some(line_no),
                 column: None,
-                message: format!("the row has {} cells but the header names {} columns", cells.len(), names.len()),
+                message: format!(
+                    "the row has {} cells but the header names {} columns",
+                    cells.len(),
+                    names.len()
+                ),
             });
         }
         let mut row = Vec::with_capacity(cells.len());
@@ -140,10 +157,25 @@ pub fn parse_rows<'a>(
 
 /// Reads a whole file as UTF-8 text, with the file named in the error.
 pub fn read_text(path: &str) -> Result<String, ReadError> {
-    let bytes = std::fs::read(path).map_err(|e| ReadError { file: path.into(), line: None, column: None, message: format!("cannot be read: {e}") })?;
-    let text = String::from_utf8(bytes).map_err(|e| ReadError { file: path.into(), line: None, column: None, message: format!("is not UTF-8 text ({e})") })?;
+    let bytes = std::fs::read(path).map_err(|e| ReadError {
+        file: path.into(),
+        line: None,
+        column: None,
+        message: format!("cannot be read: {e}"),
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| ReadError {
+        file: path.into(),
+        line: None,
+        column: None,
+        message: format!("is not UTF-8 text ({e})"),
+    })?;
     if text.trim().is_empty() {
-        return Err(ReadError { file: path.into(), line: None, column: None, message: "the file is empty".into() });
+        return Err(ReadError {
+            file: path.into(),
+            line: None,
+            column: None,
+            message: "the file is empty".into(),
+        });
     }
     Ok(text)
 }

@@ -54,12 +54,15 @@ pub fn default_force_columns(side: Side) -> [String; 3] {
 /// column labels, rows of numbers. Returns the table and whether angles are in degrees.
 pub fn parse_storage(file: &str, text: &str) -> Result<(Table, bool), ReadError> {
     let lines: Vec<(usize, &str)> = text.lines().enumerate().map(|(i, l)| (i + 1, l)).collect();
-    let end = lines.iter().position(|(_, l)| l.trim().eq_ignore_ascii_case("endheader")).ok_or_else(|| ReadError {
-        file: file.into(),
-        line: None,
-        column: None,
-        message: "no `endheader` line: this is not an OpenSim .mot/.sto file".into(),
-    })?;
+    let end = lines
+        .iter()
+        .position(|(_, l)| l.trim().eq_ignore_ascii_case("endheader"))
+        .ok_or_else(|| ReadError {
+            file: file.into(),
+            line: None,
+            column: None,
+            message: "no `endheader` line: this is not an OpenSim .mot/.sto file".into(),
+        })?;
     let in_degrees = lines[..end].iter().any(|(_, l)| {
         let l = l.trim().to_ascii_lowercase().replace(' ', "");
         l == "indegrees=yes" || l == "indegrees=true"
@@ -74,10 +77,24 @@ pub fn parse_storage(file: &str, text: &str) -> Result<(Table, bool), ReadError>
     let names: Vec<String> = split_cells(labels).iter().map(|s| s.trim().to_string()).collect();
     let (rows, row_lines) = parse_rows(file, &names, rest, split_cells)?;
     if rows.is_empty() {
-        return Err(ReadError { file: file.into(), line: Some(label_line), column: None, message: "the file has column labels but no data rows".into() });
+        return Err(ReadError {
+            file: file.into(),
+            line: Some(label_line),
+            column: None,
+            message: "the file has column labels but no data rows".into(),
+        });
     }
     let units = vec![String::new(); names.len()];
-    Ok((Table { file: file.into(), names, units, rows, lines: row_lines }, in_degrees))
+    Ok((
+        Table {
+            file: file.into(),
+            names,
+            units,
+            rows,
+            lines: row_lines,
+        },
+        in_degrees,
+    ))
 }
 
 /// Cells of a storage line: tab-separated, or whitespace-separated without tabs.
@@ -109,15 +126,28 @@ pub fn read(motion_path: &str, forces_path: &str, options: &OpenSimOptions) -> R
     let (forces, _) = parse_storage(forces_path, &read_text(forces_path)?)?;
     let s = if options.side == Side::Left { "l" } else { "r" };
     let angle_scale = if degrees { std::f64::consts::PI / 180.0 } else { 1.0 };
-    let hip: Vec<String> = ["flexion", "adduction", "rotation"].iter().map(|a| format!("hip_{a}_{s}")).collect();
+    let hip: Vec<String> = ["flexion", "adduction", "rotation"]
+        .iter()
+        .map(|a| format!("hip_{a}_{s}"))
+        .collect();
     let hip_refs: Vec<&str> = hip.iter().map(String::as_str).collect();
     let mut angles = splines_of(&motion, &hip_refs, angle_scale)?.into_iter();
-    let columns = options.force_columns.clone().unwrap_or_else(|| default_force_columns(options.side));
+    let columns = options
+        .force_columns
+        .clone()
+        .unwrap_or_else(|| default_force_columns(options.side));
     let time = forces.column("time")?;
     forces.check_time(time)?;
     let t = forces.values(time);
-    let ks = columns.iter().map(|c| forces.column(c)).collect::<Result<Vec<_>, _>>()?;
-    let mut vectors: Vec<Vector3<f64>> = forces.rows.iter().map(|r| Vector3::new(r[ks[0]], r[ks[1]], r[ks[2]])).collect();
+    let ks = columns
+        .iter()
+        .map(|c| forces.column(c))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut vectors: Vec<Vector3<f64>> = forces
+        .rows
+        .iter()
+        .map(|r| Vector3::new(r[ks[0]], r[ks[1]], r[ks[2]]))
+        .collect();
     if options.frame == ForceFrame::Ground {
         let pelvis = splines_of(&motion, &["pelvis_tilt", "pelvis_list", "pelvis_rotation"], angle_scale)?;
         for (v, time) in vectors.iter_mut().zip(&t) {
@@ -127,14 +157,29 @@ pub fn read(motion_path: &str, forces_path: &str, options: &OpenSimOptions) -> R
         }
     }
     let component = |k: usize| Spline::not_a_knot(&t, &vectors.iter().map(|v| v[k]).collect::<Vec<_>>());
-    let span_motion = (motion.rows[0][motion.column("time")?], motion.rows[motion.rows.len() - 1][motion.column("time")?]);
+    let span_motion = (
+        motion.rows[0][motion.column("time")?],
+        motion.rows[motion.rows.len() - 1][motion.column("time")?],
+    );
     let span = (span_motion.0.max(t[0]), span_motion.1.min(t[t.len() - 1]));
     if span.1 <= span.0 {
-        return Err(ReadError { file: forces_path.into(), line: None, column: Some("time".into()), message: format!("its time range does not overlap the motion's ({} to {} s)", span_motion.0, span_motion.1) });
+        return Err(ReadError {
+            file: forces_path.into(),
+            line: None,
+            column: Some("time".into()),
+            message: format!(
+                "its time range does not overlap the motion's ({} to {} s)",
+                span_motion.0, span_motion.1
+            ),
+        });
     }
     Ok(TabulatedGait {
         forces: [component(0), component(1), component(2)],
-        angles: [angles.next().expect("3"), angles.next().expect("3"), angles.next().expect("3")],
+        angles: [
+            angles.next().expect("3"),
+            angles.next().expect("3"),
+            angles.next().expect("3"),
+        ],
         spec: LoadSpec {
             convention: match options.on {
                 ForceBody::Femur => LoadConvention::JointReaction,
@@ -164,7 +209,9 @@ mod tests {
         assert_eq!(table.lines, [8, 9]);
         let err = parse_storage("ik.mot", "time\tx\n0\t1\n").unwrap_err().to_string();
         assert!(err.contains("endheader"), "{err}");
-        let err = parse_storage("ik.mot", "endheader\ntime\tx\n0\tabc\n").unwrap_err().to_string();
+        let err = parse_storage("ik.mot", "endheader\ntime\tx\n0\tabc\n")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("ik.mot, line 3, column `x`"), "{err}");
     }
 }
