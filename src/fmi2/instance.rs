@@ -286,7 +286,10 @@ impl Instance {
                 Box::new(host)
             }
         };
-        let model = HipModel::new(params, signal, window).map_err(|e| e.to_string())?;
+        let mut model = HipModel::new(params, signal, window).map_err(|e| e.to_string())?;
+        // The surface kernel uses every core of the machine: the sums are bit-identical for
+        // any thread count.
+        model.set_kernel_threads(std::thread::available_parallelism().map_or(1, |n| n.get()));
         self.current.last_successful_time = model.time();
         self.current.model = Some(model);
         self.damage_cache = None;

@@ -14,7 +14,7 @@ use crate::dynamics::{split_state, HeadBody, HeadDynamics};
 use crate::gait::conventions::resolve;
 use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
 use crate::params::{InputSource, ParamError, Params};
-use crate::surface::accumulate::accumulate;
+use crate::surface::accumulate::{accumulate, flush, Batch};
 use crate::surface::damage::damage_figures;
 use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh, DamageFigures, DamageSettings};
 
@@ -89,6 +89,8 @@ pub struct HipModel {
     stats: RunStats,
     time: f64,
     surface_enabled: bool,
+    batch: Batch,
+    kernel_threads: usize,
 }
 
 /// The input signal a parameter set asks for when it names a builtin one.
@@ -121,6 +123,8 @@ impl HipModel {
             stats: RunStats::default(),
             time: window.start,
             surface_enabled: true,
+            batch: Batch::default(),
+            kernel_threads: 1,
             params,
             signal,
             spec,
@@ -199,10 +203,12 @@ impl HipModel {
             if let Err(e) = self.dynamics.step(&self.body, self.signal.as_ref(), self.spec, limit) {
                 // The run is valid up to the last accepted step: outputs are read there.
                 self.time = self.dynamics.stepper.t.clamp(self.time, t);
+                self.flush_surface();
                 return Err(e.into());
             }
         }
         self.time = t;
+        self.flush_surface();
         Ok(())
     }
 
@@ -244,7 +250,11 @@ impl HipModel {
             self.params.dislocation_force_threshold,
         );
         if self.surface_enabled {
+            if self.batch.is_full() {
+                self.flush_surface();
+            }
             accumulate(
+                &mut self.batch,
                 &mut self.accumulators,
                 &self.mesh,
                 &self.cup,
@@ -260,6 +270,17 @@ impl HipModel {
     pub fn without_surface(mut self) -> HipModel {
         self.surface_enabled = false;
         self
+    }
+
+    /// Applies the samples taken but not yet added to the surface sums.
+    fn flush_surface(&mut self) {
+        flush(&mut self.batch, &mut self.accumulators, &self.mesh, self.kernel_threads);
+    }
+
+    /// Threads the surface kernel may use (1 by default; results are bit-identical for any
+    /// number).
+    pub fn set_kernel_threads(&mut self, threads: usize) {
+        self.kernel_threads = threads.max(1);
     }
 
     /// The cup mesh.
@@ -326,6 +347,8 @@ impl Clone for HipModel {
             stats: self.stats,
             time: self.time,
             surface_enabled: self.surface_enabled,
+            batch: Batch::default(),
+            kernel_threads: self.kernel_threads,
         }
     }
 }
@@ -433,6 +456,8 @@ impl HipModel {
             stats: s.stats,
             time: s.time,
             surface_enabled: s.surface_enabled,
+            batch: Batch::default(),
+            kernel_threads: 1,
         })
     }
 }

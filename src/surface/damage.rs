@@ -140,7 +140,7 @@ pub fn global_cross_shear(acc: &Accumulators, mesh: &CupMesh, model: CrossShearM
                 let t = acc.tensor(j);
                 if t.trace() > 0.0 {
                     let area = mesh.area(j);
-                    sum.add_scaled(&t, area);
+                    sum.add_scaled(&acc.tensor_in_cup_frame(j, mesh.col_trig[j % mesh.cols()]), area);
                     minor += area * t.lambda_min();
                     total += area * t.trace();
                 }

@@ -101,6 +101,8 @@ pub struct RunOptions {
     pub out: Option<PathBuf>,
     /// No progress bar.
     pub quiet: bool,
+    /// Threads of the surface kernel (all cores for `simulate`, 1 per design for `sweep`).
+    pub kernel_threads: usize,
 }
 
 /// What to run.
@@ -317,6 +319,11 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
             spec.parse(v).map_err(|e| format!("sweep axis {name}: {e}"))?;
         }
     }
+    let kernel_threads = if sweep {
+        1
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    };
     Ok((
         RunOptions {
             gait,
@@ -327,6 +334,7 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
             json,
             out,
             quiet,
+            kernel_threads,
         },
         axes,
         jobs,

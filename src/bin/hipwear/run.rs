@@ -90,7 +90,8 @@ pub fn prepare(o: &RunOptions) -> Result<Prepared, String> {
     ));
     debug_assert!(matches!(params.load_frame, LoadFrame::Pelvis | LoadFrame::Femur));
     let end = start + o.cycles * period;
-    let model = HipModel::new(params, signal, RunWindow { start, end: Some(end) }).map_err(|e| e.to_string())?;
+    let mut model = HipModel::new(params, signal, RunWindow { start, end: Some(end) }).map_err(|e| e.to_string())?;
+    model.set_kernel_threads(o.kernel_threads);
     Ok(Prepared {
         model,
         window: (start, end),
@@ -144,28 +145,25 @@ impl Progress {
 /// Interval of the recorded time series, s.
 pub const SERIES_INTERVAL: f64 = 1e-3;
 
-/// Runs the model to the end of its window, recording the time series when asked.
+/// Runs the model to the end of its window, recording the time series when asked (then in
+/// steps of [`SERIES_INTERVAL`]; else in hundredths of the run, for the progress bar only:
+/// the step sequence does not depend on them).
 pub fn run(p: &mut Prepared, record: bool, progress: &mut Progress) -> Result<Vec<Row>, ModelError> {
     let (start, end) = p.window;
     let mut rows = Vec::new();
-    let chunks = ((end - start) / SERIES_INTERVAL).round().max(1.0) as usize;
+    let interval = if record { SERIES_INTERVAL } else { (end - start) / 100.0 };
+    let chunks = ((end - start) / interval).round().max(1.0) as usize;
     if record {
         rows.push(timeseries::record(&p.model));
     }
     let label = p.label.clone();
     for k in 1..=chunks {
-        let t = if k == chunks {
-            end
-        } else {
-            start + k as f64 * SERIES_INTERVAL
-        };
+        let t = if k == chunks { end } else { start + k as f64 * interval };
         p.model.advance_to(t)?;
         if record {
             rows.push(timeseries::record(&p.model));
         }
-        if k % 50 == 0 {
-            progress.show(k as f64, chunks as f64, &label);
-        }
+        progress.show(k as f64, chunks as f64, &label);
     }
     progress.finish();
     Ok(rows)
