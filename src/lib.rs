@@ -16,3 +16,5 @@ pub mod params;
 pub mod report;
 pub mod summary;
 pub mod surface;
+#[cfg(test)]
+mod testing;

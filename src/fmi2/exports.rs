@@ -760,6 +760,22 @@ pub unsafe extern "C" fn fmi2DoStep(
     }
 }
 
+/// Writes a status query's answer through the host's pointer, or reports why not.
+///
+/// # Safety
+/// `value` must be NULL or writable.
+unsafe fn answer<T>(i: &mut Instance, function: &str, result: Result<T, Status>, value: *mut T) -> Status {
+    match result {
+        Ok(v) if !value.is_null() => {
+            // SAFETY: non-NULL and writable by the caller's contract.
+            unsafe { *value = v };
+            Status::Ok
+        }
+        Ok(_) => i.fail(Status::Error, &format!("{function}: the value pointer is NULL")),
+        Err(s) => s,
+    }
+}
+
 /// `fmi2GetStatus`.
 ///
 /// # Safety
@@ -767,13 +783,9 @@ pub unsafe extern "C" fn fmi2DoStep(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Status) -> Fmi2Status {
     unsafe {
-        with_instance(c, |i| match i.get_status(StatusKind::from_raw(kind)) {
-            Ok(s) if !value.is_null() => {
-                *value = s as Fmi2Status;
-                Status::Ok
-            }
-            Ok(_) => i.fail(Status::Error, "fmi2GetStatus: the value pointer is NULL"),
-            Err(s) => s,
+        with_instance(c, |i| {
+            let result = i.get_status(StatusKind::from_raw(kind)).map(|s| s as Fmi2Status);
+            answer(i, "fmi2GetStatus", result, value)
         })
     }
 }
@@ -785,13 +797,9 @@ pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: Fmi2StatusKind, v
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Real) -> Fmi2Status {
     unsafe {
-        with_instance(c, |i| match i.get_real_status(StatusKind::from_raw(kind)) {
-            Ok(v) if !value.is_null() => {
-                *value = v;
-                Status::Ok
-            }
-            Ok(_) => i.fail(Status::Error, "fmi2GetRealStatus: the value pointer is NULL"),
-            Err(s) => s,
+        with_instance(c, |i| {
+            let result = i.get_real_status(StatusKind::from_raw(kind));
+            answer(i, "fmi2GetRealStatus", result, value)
         })
     }
 }
@@ -826,13 +834,9 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     unsafe {
-        with_instance(c, |i| match i.get_boolean_status(StatusKind::from_raw(kind)) {
-            Ok(v) if !value.is_null() => {
-                *value = Fmi2Boolean::from(v);
-                Status::Ok
-            }
-            Ok(_) => i.fail(Status::Error, "fmi2GetBooleanStatus: the value pointer is NULL"),
-            Err(s) => s,
+        with_instance(c, |i| {
+            let result = i.get_boolean_status(StatusKind::from_raw(kind)).map(Fmi2Boolean::from);
+            answer(i, "fmi2GetBooleanStatus", result, value)
         })
     }
 }

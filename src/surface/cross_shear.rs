@@ -105,11 +105,7 @@ mod tests {
 
     #[test]
     fn tensor_pmo_equals_a_scan_of_eq_31() {
-        let mut seed = 12345u64;
-        let mut rand = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rand = crate::testing::uniform(12345);
         for _ in 0..20 {
             let samples: Vec<(f64, f64)> = (0..50).map(|_| (rand(), (rand() - 0.5) * 1.6 + 0.4)).collect();
             let t = tensor(&samples);

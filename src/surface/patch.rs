@@ -108,11 +108,7 @@ mod tests {
 
     #[test]
     fn the_search_finds_exactly_what_a_brute_force_scan_finds() {
-        let mut seed = 7u64;
-        let mut rand = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rand = crate::testing::uniform(7);
         for rho in [8, 36, 90, 180] {
             let mesh = CupMesh::new(rho, 0.01408, 80f64.to_radians() + 0.3 * PI / f64::from(rho));
             let mut cases: Vec<(f64, f64, f64)> = (0..40)

@@ -1,0 +1,13 @@
+//! Helpers shared by the unit tests.
+
+/// A seeded uniform generator on [0, 1) (a 64-bit linear congruential generator, Knuth's
+/// MMIX constants): reproducible random test cases without a dependency.
+pub fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
