@@ -345,6 +345,7 @@ impl Instance {
         let target = now + h;
         let (impacts, edge) = (model.dynamics().impacts, model.stats().edge_loading);
         let result = model.advance_to(target);
+        let warnings = model.take_warnings();
         let events = (model.dynamics().impacts - impacts, !edge && model.stats().edge_loading);
         self.current.run_time += started.elapsed().as_secs_f64();
         self.current.last_successful_time = model.time();
@@ -360,8 +361,12 @@ impl Instance {
                 "edge loading: the contact patch crossed the cup rim between {t} s and {target} s"
             ));
         }
+        for w in &warnings {
+            self.log.message(Status::Warning, "logStatusWarning", w);
+        }
         match result {
-            Ok(()) => Status::Ok,
+            Ok(()) if warnings.is_empty() => Status::Ok,
+            Ok(()) => Status::Warning,
             Err(e) => {
                 self.current.state = FmiState::StepFailed;
                 let text = format!(

@@ -1,6 +1,8 @@
 //! Log categories and the host's logger (FMI 2.0 section 2.1.5). Messages of status
-//! `fmi2Error` and `fmi2Fatal` always reach the logger, so that a failed call always says why;
-//! the other categories follow `fmi2Instantiate`'s `loggingOn` and `fmi2SetDebugLogging`.
+//! `fmi2Error` and `fmi2Fatal` always reach the logger, so that a failed call always says why.
+//! The status categories `logStatusWarning` and `logStatusDiscard` start on (a discarded step
+//! or a warning then says why even without debug logging); `logEvents` and `logAll` start as
+//! `fmi2Instantiate`'s `loggingOn` says; `fmi2SetDebugLogging` switches any of them.
 
 use super::instance::Status;
 use super::xml::LOG_CATEGORIES;
@@ -29,12 +31,14 @@ pub fn status_category(status: Status) -> &'static str {
 }
 
 impl Log {
-    /// A log with every category on or off; `logger` may be absent (a NULL callback).
+    /// A log with the status categories on and the others as `logging_on` says; `logger` may
+    /// be absent (a NULL callback).
     pub fn new(logger: Option<Box<dyn HostLogger>>, logging_on: bool) -> Log {
-        Log {
-            logger,
-            enabled: [logging_on; LOG_CATEGORIES.len()],
+        let mut enabled = [logging_on; LOG_CATEGORIES.len()];
+        for (on, (name, _)) in enabled.iter_mut().zip(LOG_CATEGORIES) {
+            *on |= name.starts_with("logStatus");
         }
+        Log { logger, enabled }
     }
 
     /// `fmi2SetDebugLogging`: no categories switches all; else the named ones. Returns the

@@ -2,10 +2,12 @@
 //! [`HipModel::advance_to`] and reads outputs from. It knows nothing of FMI.
 
 pub mod clock;
+pub mod limits;
 pub mod outputs;
 pub mod stats;
 
 pub use clock::{Sample, SampleClock};
+pub use limits::{LimitMonitor, Violation};
 pub use outputs::Outputs;
 pub use stats::RunStats;
 
@@ -38,6 +40,8 @@ pub enum ModelError {
     BadSnapshot(String),
     /// Host inputs were given to a model not driven by a host.
     NotHostDriven,
+    /// A validity limit was passed; the run is valid up to the step before.
+    Limit(Violation),
 }
 
 impl std::fmt::Display for ModelError {
@@ -53,6 +57,7 @@ impl std::fmt::Display for ModelError {
             ModelError::NotHostDriven => {
                 f.write_str("the model's input is not set by a host (input_source is not host)")
             }
+            ModelError::Limit(v) => v.fmt(f),
         }
     }
 }
@@ -91,6 +96,8 @@ pub struct HipModel {
     surface_enabled: bool,
     batch: Batch,
     kernel_threads: usize,
+    limits: LimitMonitor,
+    warnings: Vec<String>,
 }
 
 /// The input signal a parameter set asks for when it names a builtin one.
@@ -125,6 +132,8 @@ impl HipModel {
             surface_enabled: true,
             batch: Batch::default(),
             kernel_threads: 1,
+            limits: LimitMonitor::new(&params),
+            warnings: Vec::new(),
             params,
             signal,
             spec,
@@ -206,10 +215,45 @@ impl HipModel {
                 self.flush_surface();
                 return Err(e.into());
             }
+            if let Err(v) = self.check_limits() {
+                // The run is valid up to the start of this step.
+                self.time = self.dynamics.stepper.last_step().t0.clamp(self.time, t);
+                self.flush_surface();
+                return Err(ModelError::Limit(v));
+            }
         }
         self.time = t;
         self.flush_surface();
         Ok(())
+    }
+
+    /// Checks the validity limits at the end of the last accepted step; a warning episode's
+    /// first sentence is kept for [`HipModel::take_warnings`].
+    fn check_limits(&mut self) -> Result<(), Violation> {
+        let stepper = &self.dynamics.stepper;
+        let (x, v) = split_state(&stepper.y);
+        let forces = self.body.contact(&x, &v, None, self.dynamics.impact_speed);
+        let peak = self.body.law.peak_pressure(forces.penetration);
+        let t = stepper.t;
+        if let Some(w) = self.limits.check(
+            t,
+            peak,
+            forces.penetration,
+            &forces.normal,
+            forces.normal_force,
+            &self.cup,
+        )? {
+            if self.warnings.len() < 100 {
+                self.warnings.push(w);
+            }
+        }
+        Ok(())
+    }
+
+    /// The warnings since the last call (the first sentence of each episode above
+    /// `contact_pressure_warning`), emptied.
+    pub fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.warnings)
     }
 
     /// The contact state at time `t` inside the last accepted step (or at its end).
@@ -349,6 +393,8 @@ impl Clone for HipModel {
             surface_enabled: self.surface_enabled,
             batch: Batch::default(),
             kernel_threads: self.kernel_threads,
+            limits: self.limits,
+            warnings: self.warnings.clone(),
         }
     }
 }
@@ -364,6 +410,7 @@ struct Snapshot {
     stats: RunStats,
     time: f64,
     surface_enabled: bool,
+    limits: LimitMonitor,
 }
 
 /// Magic bytes and format version at the head of a serialized model.
@@ -414,6 +461,7 @@ impl HipModel {
             stats: self.stats,
             time: self.time,
             surface_enabled: self.surface_enabled,
+            limits: self.limits,
         };
         let mut bytes = SNAPSHOT_MAGIC.to_vec();
         bincode::serialize_into(&mut bytes, &snapshot).expect("serialising to memory cannot fail");
@@ -458,6 +506,8 @@ impl HipModel {
             surface_enabled: s.surface_enabled,
             batch: Batch::default(),
             kernel_threads: 1,
+            limits: s.limits,
+            warnings: Vec::new(),
         })
     }
 }

@@ -53,7 +53,9 @@ describe   lists every FMU variable and parameter with causality, unit, default,
   --html           print the FMU's documentation page (documentation/index.html)
 cycle      prints a builtin cycle as CSV at 1 ms (time, loads in N, angles in deg)
 
-Exit status: 0 success, 2 bad input (arguments, parameters, files), 1 a failed run.
+Exit status: 0 success, 2 bad input (arguments, parameters, files), 3 a run stopped at a
+validity limit (contact_pressure_limit, max_penetration_fraction, a dislocation), 1 another
+failed run. Warnings (pressure above contact_pressure_warning) go to standard error.
 ";
 
 /// What `hipwear describe` prints.

@@ -6,6 +6,7 @@ mod run;
 mod sweep;
 
 use args::{Command, DescribeFormat, RunOptions};
+use hipwear::model::ModelError;
 use hipwear::summary::Summary;
 use std::process::ExitCode;
 
@@ -13,6 +14,8 @@ use std::process::ExitCode;
 const EXIT_USAGE: u8 = 2;
 /// Exit status for a model run that failed (integration).
 const EXIT_RUN: u8 = 1;
+/// Exit status for a run stopped at a validity limit (pressure, penetration, dislocation).
+const EXIT_LIMIT: u8 = 3;
 
 fn main() -> ExitCode {
     let argv: Vec<String> = std::env::args().skip(1).collect();
@@ -60,8 +63,16 @@ fn simulate(o: &RunOptions) -> ExitCode {
         eprintln!("hipwear: warning: {w}");
     }
     let mut progress = run::Progress::new(!o.quiet && o.cycles > 2.0);
-    let series = match run::run(&mut prepared, o.out.is_some(), &mut progress) {
+    let result = run::run(&mut prepared, o.out.is_some(), &mut progress);
+    for w in prepared.model.take_warnings() {
+        eprintln!("hipwear: warning: {w}");
+    }
+    let series = match result {
         Ok(s) => s,
+        Err(ModelError::Limit(v)) => {
+            eprintln!("hipwear: {v}");
+            return ExitCode::from(EXIT_LIMIT);
+        }
         Err(e) => {
             eprintln!(
                 "hipwear: the simulation failed at t = {:.6} s: {e}",
@@ -106,9 +117,9 @@ fn sweep(axes: &[(String, Vec<String>)], o: &RunOptions, jobs: usize) -> ExitCod
     };
     let summaries = match sweep::run_all(&designs, jobs, o.quiet) {
         Ok(s) => s,
-        Err(e) => {
+        Err((status, e)) => {
             eprintln!("hipwear: {e}");
-            return ExitCode::from(EXIT_RUN);
+            return ExitCode::from(status);
         }
     };
     if let Some(dir) = &o.out {

@@ -57,11 +57,14 @@ fn describe(values: &[(String, String)]) -> String {
         .join(" ")
 }
 
+/// A design that failed: the exit status it calls for (1, or 3 for a validity limit) and why.
+pub type Failure = (u8, String);
+
 /// Runs every design on `jobs` threads; results in grid order.
-pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summary>, String> {
+pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summary>, Failure> {
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<Summary, String>>>> = Mutex::new((0..designs.len()).map(|_| None).collect());
+    let results: Mutex<Vec<Option<Result<Summary, Failure>>>> = Mutex::new((0..designs.len()).map(|_| None).collect());
     let progress = Mutex::new(Progress::new(!quiet));
     std::thread::scope(|scope| {
         for _ in 0..jobs.max(1).min(designs.len()) {
@@ -69,9 +72,15 @@ pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summa
                 let k = next.fetch_add(1, Ordering::Relaxed);
                 let Some(design) = designs.get(k) else { break };
                 let started = std::time::Instant::now();
-                let result = prepare(&design.options).and_then(|mut p| {
-                    run(&mut p, false, &mut Progress::new(false))
-                        .map_err(|e| format!("design {}: {e}", describe(&design.values)))?;
+                let result = prepare(&design.options).map_err(|e| (2, e)).and_then(|mut p| {
+                    run(&mut p, false, &mut Progress::new(false)).map_err(|e| {
+                        let status = if matches!(e, hipwear::model::ModelError::Limit(_)) {
+                            3
+                        } else {
+                            1
+                        };
+                        (status, format!("design {}: {e}", describe(&design.values)))
+                    })?;
                     Ok(Summary::of(&p.model, started.elapsed().as_secs_f64()))
                 });
                 results.lock().expect("no poisoned lock")[k] = Some(result);
