@@ -144,3 +144,21 @@ def test_log_messages_reach_pythons_logger(fmu, caplog):
     text = "\n".join(r.getMessage() for r in caplog.records)
     assert "[logEvents]" in text and "impact" in text, text
     assert "[logStatusError]" in text and "could not write the results" in text, text
+
+
+def _one_run(fmu, rho=16):
+    result = simulate_fmu(fmu, stop_time=0.3, step_size=1e-3, output_interval=1e-3,
+                          start_values={"input_source": 2, "mesh_resolution": rho}, output=OUTPUTS)
+    return result[-1].tolist()
+
+
+def test_threads_and_processes_give_bit_identical_results(fmu):
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+    sequential = [_one_run(fmu, 16 + 2 * k) for k in range(4)]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        threads = list(pool.map(lambda k: _one_run(fmu, 16 + 2 * k), range(4)))
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        processes = list(pool.map(_one_run, [fmu] * 4, [16 + 2 * k for k in range(4)]))
+    assert threads == sequential
+    assert processes == sequential

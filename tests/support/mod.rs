@@ -1,2 +1,3 @@
 //! Shared test support.
 pub mod fmu;
+pub mod fuzz;
