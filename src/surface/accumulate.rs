@@ -236,6 +236,14 @@ impl<'a> RowSums<'a> {
 fn accumulate_span(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTerms) {
     #[cfg(target_arch = "x86_64")]
     {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            #[allow(unsafe_code)]
+            // SAFETY: the CPU supports AVX-512F (checked just above), the only requirement of
+            // calling a function compiled with `target_feature(enable = "avx512f")`.
+            unsafe {
+                return accumulate_span_avx512(sums, mesh, span, t);
+            }
+        }
         if std::arch::is_x86_feature_detected!("avx2") {
             #[allow(unsafe_code)]
             // SAFETY: the CPU supports AVX2 (checked just above), the only requirement of
@@ -245,6 +253,12 @@ fn accumulate_span(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTer
             }
         }
     }
+    accumulate_span_portable(sums, mesh, span, t)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn accumulate_span_avx512(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTerms) {
     accumulate_span_portable(sums, mesh, span, t)
 }
 
@@ -468,6 +482,60 @@ pub fn flush(batch: &mut Batch, acc: &mut Accumulators, mesh: &CupMesh, threads:
 mod tests {
     use super::*;
     use crate::params::Params;
+
+    /// The kernel picked for this CPU (AVX-512, AVX2 or the baseline) and the baseline give
+    /// bit-identical sums, on a batch of walking-like samples.
+    #[test]
+    fn every_instruction_set_gives_the_same_bits() {
+        let p = Params {
+            mesh_resolution: 90,
+            ..Params::default()
+        };
+        let law = ContactLaw::from_params(&p);
+        let cup = CupFrame::from_params(&p);
+        let mesh = CupMesh::new(p.mesh_resolution, p.cup_radius(), p.cup_opening_angle);
+        let mut batch = Batch::default();
+        let mut acc = Accumulators::new(mesh.len());
+        let mut rand = crate::testing::uniform(3);
+        for k in 0..40 {
+            let normal = (cup.pole * 2.0 + Vector3::new(rand() - 0.5, rand() - 0.5, rand() - 0.5)).normalize();
+            let delta = 5e-6 + 2e-5 * rand();
+            let s = ContactSample {
+                time: k as f64 * 1e-4,
+                weight: 1e-4,
+                position: normal * (law.clearance + delta),
+                velocity: Vector3::new(rand() - 0.5, rand() - 0.5, rand() - 0.5) * 1e-3,
+                omega: Vector3::new(rand() - 0.5, rand() - 0.5, rand() - 0.5) * 4.0,
+                penetration: delta,
+                normal,
+                normal_force: 1000.0,
+                slip_velocity: Vector3::new(0.01, 0.0, 0.0),
+                drive: Vector3::zeros(),
+                force: Vector3::zeros(),
+                friction_moment: Vector3::zeros(),
+            };
+            accumulate(&mut batch, &mut acc, &mesh, &cup, &law, SlidingModel::Kinematic, &s);
+        }
+        let mut baseline = acc.clone();
+        {
+            let mut sums = RowSums::all(&mut baseline, mesh.cols());
+            for k in 0..batch.terms.len() {
+                for span in &batch.spans[batch.bounds[k]..batch.bounds[k + 1]] {
+                    accumulate_span_portable(&mut sums, &mesh, *span, &batch.terms[k]);
+                }
+            }
+        }
+        flush(&mut batch, &mut acc, &mesh, 2);
+        let bits = |a: &Accumulators| {
+            [&a.pressure_distance, &a.contact_time, &a.tensor_xy]
+                .map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+        };
+        assert!(acc.pressure_distance.iter().any(|x| *x > 0.0));
+        assert!(
+            bits(&acc) == bits(&baseline),
+            "the vector kernel differs from the baseline"
+        );
+    }
 
     /// The kernel's series form of Eq. 11 equals the contact law's chord form to round-off of
     /// delta, across the validated geometries.
