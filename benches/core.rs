@@ -50,5 +50,57 @@ fn maps(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, contact_law, dynamics, maps);
+/// The damage figures over the whole mesh after one cycle (what each read of a wear or creep
+/// output of the FMU costs).
+fn damage(c: &mut Criterion) {
+    let mut model = HipModel::builtin_walking(Params::default(), 1.0).unwrap();
+    model.advance_to(1.1).unwrap();
+    c.bench_function("damage/figures_rho360_1_thread", |b| b.iter(|| model.damage()));
+    model.set_kernel_threads(2);
+    c.bench_function("damage/figures_rho360_2_threads", |b| b.iter(|| model.damage()));
+}
+
+/// One cycle of `fmi2DoStep` at 1 ms through the C interface, builtin cycle, rho = 360.
+fn fmu_steps(c: &mut Criterion) {
+    use hipwear::fmi2::exports::*;
+    use std::ffi::CString;
+    let vr = |name: &str| {
+        hipwear::fmi2::variables::variables()
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap()
+            .value_reference
+    };
+    let name = CString::new("bench").unwrap();
+    let guid = CString::new(hipwear::fmi2::xml::guid()).unwrap();
+    let mut group = c.benchmark_group("fmu");
+    group.sample_size(10).measurement_time(Duration::from_secs(15));
+    group.bench_function("cycle_of_1100_do_steps", |b| {
+        b.iter(|| unsafe {
+            let inst = fmi2Instantiate(
+                name.as_ptr(),
+                1,
+                guid.as_ptr(),
+                std::ptr::null(),
+                std::ptr::null(),
+                0,
+                0,
+            );
+            fmi2SetInteger(inst, &vr("input_source"), 1, &2);
+            fmi2SetupExperiment(inst, 0, 0.0, 0.0, 1, 1.1);
+            fmi2EnterInitializationMode(inst);
+            fmi2ExitInitializationMode(inst);
+            for k in 0..1100 {
+                fmi2DoStep(inst, k as f64 * 1e-3, 1e-3, 1);
+            }
+            let mut v = 0.0;
+            fmi2GetReal(inst, &vr("annual_wear_volume"), 1, &mut v);
+            fmi2FreeInstance(inst);
+            v
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, contact_law, dynamics, maps, damage, fmu_steps);
 criterion_main!(benches);

@@ -17,7 +17,7 @@ use crate::gait::conventions::resolve;
 use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
 use crate::params::{InputSource, ParamError, Params};
 use crate::surface::accumulate::{accumulate, flush, Batch};
-use crate::surface::damage::damage_figures;
+use crate::surface::damage::damage_figures_threaded;
 use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh, DamageFigures, DamageSettings};
 
 /// Why a model could not be built or advanced.
@@ -345,7 +345,12 @@ impl HipModel {
 
     /// The surface figures after one year of service, from the samples so far.
     pub fn damage(&self) -> DamageFigures {
-        damage_figures(&self.accumulators, &self.mesh, &self.damage_settings())
+        damage_figures_threaded(
+            &self.accumulators,
+            &self.mesh,
+            &self.damage_settings(),
+            self.kernel_threads,
+        )
     }
 
     /// Changes `cycles_per_year` (a tunable parameter), 1/yr.

@@ -42,9 +42,14 @@ impl OrientationTensor {
 
     /// Cross-shear ratio `CS = lambda_min / trace` (Eq. 31 at the PMO), 1 (0 with no weight).
     pub fn cross_shear(&self) -> f64 {
+        self.cross_shear_from(self.lambda_min())
+    }
+
+    /// The cross-shear ratio given this tensor's `lambda_min` (computed once by the caller).
+    pub fn cross_shear_from(&self, lambda_min: f64) -> f64 {
         let trace = self.trace();
         if trace > 0.0 {
-            (self.lambda_min() / trace).min(0.5)
+            (lambda_min / trace).min(0.5)
         } else {
             0.0
         }

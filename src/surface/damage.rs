@@ -5,7 +5,7 @@
 use super::accumulate::Accumulators;
 use super::cross_shear::OrientationTensor;
 use super::mesh::CupMesh;
-use super::wear::{creep_strain, kang2008, kang2009, wear_factor};
+use super::wear::{creep_strain, kang_factors};
 use crate::params::{CrossShearModel, Params, WearLaw};
 
 /// What the damage figures are computed with.
@@ -99,24 +99,30 @@ pub fn law_index(law: WearLaw) -> usize {
 
 /// The damage of element `j`, given the cross-shear ratio of the global mode.
 pub fn element_damage(acc: &Accumulators, j: usize, global_cs: f64, s: &DamageSettings) -> ElementDamage {
+    let cross_shear = match s.cross_shear_model {
+        CrossShearModel::Element => acc.tensor(j).cross_shear(),
+        CrossShearModel::Global => global_cs,
+    };
+    damage_with_cross_shear(acc, j, cross_shear, s)
+}
+
+/// The damage of element `j` whose cross-shear ratio is already known.
+fn damage_with_cross_shear(acc: &Accumulators, j: usize, cross_shear: f64, s: &DamageSettings) -> ElementDamage {
     let contact_time = acc.contact_time[j];
     if contact_time <= 0.0 {
         return ElementDamage::default();
     }
     let mean_pressure = acc.pressure_time[j] / contact_time;
-    let cross_shear = match s.cross_shear_model {
-        CrossShearModel::Element => acc.tensor(j).cross_shear(),
-        CrossShearModel::Global => global_cs,
-    };
     let work = acc.pressure_distance[j] * s.year_factor;
-    let wear_kang2008 = kang2008(cross_shear) * work;
-    let wear_kang2009 = kang2009(cross_shear, mean_pressure) * work;
-    let wear_constant = s.constant_wear_factor * work;
+    // Each law's factor once; the selected one is reported as well.
+    let [k2008, k2009] = kang_factors(cross_shear, mean_pressure);
+    let factors = [k2008, k2009, s.constant_wear_factor];
+    let [wear_kang2008, wear_kang2009, wear_constant] = factors.map(|k| k * work);
     let wear = [wear_kang2008, wear_kang2009, wear_constant][law_index(s.wear_law)];
     let creep = creep_strain(contact_time * s.year_factor, mean_pressure) * s.liner_thickness;
     ElementDamage {
         cross_shear,
-        wear_factor: wear_factor(s.wear_law, cross_shear, mean_pressure, s.constant_wear_factor),
+        wear_factor: factors[law_index(s.wear_law)],
         wear_kang2008,
         wear_kang2009,
         wear_constant,
@@ -128,61 +134,184 @@ pub fn element_damage(acc: &Accumulators, j: usize, global_cs: f64, s: &DamageSe
     }
 }
 
-/// The global cross-shear and PMO (MODEL.md section 5): element mode from the area-weighted
-/// element tensors, global mode from the contact-path tensor.
-pub fn global_cross_shear(acc: &Accumulators, mesh: &CupMesh, model: CrossShearModel) -> (f64, f64) {
-    match model {
-        CrossShearModel::Global => (acc.path_tensor.cross_shear(), acc.path_tensor.pmo_angle()),
-        CrossShearModel::Element => {
-            let mut sum = OrientationTensor::default();
-            let (mut minor, mut total) = (0.0, 0.0);
-            for j in 0..mesh.len() {
-                let t = acc.tensor(j);
-                if t.trace() > 0.0 {
-                    let area = mesh.area(j);
-                    sum.add_scaled(&acc.tensor_in_cup_frame(j, mesh.col_trig[j % mesh.cols()]), area);
-                    minor += area * t.lambda_min();
-                    total += area * t.trace();
-                }
-            }
-            (if total > 0.0 { minor / total } else { 0.0 }, sum.pmo_angle())
+/// Sums and maxima over a run of elements; combined in a fixed order, so that the figures do
+/// not depend on how many threads computed them.
+#[derive(Debug, Clone, Copy, Default)]
+struct Partial {
+    linear_max: [f64; 3],
+    volume: [f64; 3],
+    creep_max: f64,
+    total_max: f64,
+    mean_pressure_max: f64,
+    distance_max: f64,
+    work: f64,
+    minor: f64,
+    trace: f64,
+    tensor: OrientationTensor,
+}
+
+impl Partial {
+    fn merge(mut self, o: &Partial) -> Partial {
+        for k in 0..3 {
+            self.linear_max[k] = self.linear_max[k].max(o.linear_max[k]);
+            self.volume[k] += o.volume[k];
         }
+        self.creep_max = self.creep_max.max(o.creep_max);
+        self.total_max = self.total_max.max(o.total_max);
+        self.mean_pressure_max = self.mean_pressure_max.max(o.mean_pressure_max);
+        self.distance_max = self.distance_max.max(o.distance_max);
+        self.work += o.work;
+        self.minor += o.minor;
+        self.trace += o.trace;
+        self.tensor.add_scaled(&o.tensor, 1.0);
+        self
     }
 }
 
-/// The surface figures after one year of service.
-pub fn damage_figures(acc: &Accumulators, mesh: &CupMesh, s: &DamageSettings) -> DamageFigures {
-    let (cross_shear, pmo_angle) = global_cross_shear(acc, mesh, s.cross_shear_model);
-    let global_cs = acc.path_tensor.cross_shear();
-    let mut f = DamageFigures {
-        cross_shear,
-        pmo_angle,
-        ..Default::default()
-    };
-    let mut work = 0.0;
-    for j in 0..mesh.len() {
-        f.distance_max = f.distance_max.max(acc.distance[j]);
+/// Elements per chunk of the damage evaluation (the unit of its fixed summation order).
+const CHUNK: usize = 4096;
+
+fn partial(
+    acc: &Accumulators,
+    mesh: &CupMesh,
+    s: &DamageSettings,
+    global_cs: f64,
+    range: std::ops::Range<usize>,
+) -> Partial {
+    let mut p = Partial::default();
+    for j in range {
+        p.distance_max = p.distance_max.max(acc.distance[j]);
         if acc.contact_time[j] <= 0.0 {
             continue;
         }
-        let d = element_damage(acc, j, global_cs, s);
         let area = mesh.area(j);
+        let t = acc.tensor(j);
+        let (lambda_min, trace) = (t.lambda_min(), t.trace());
+        if trace > 0.0 {
+            p.tensor
+                .add_scaled(&acc.tensor_in_cup_frame(j, mesh.col_trig[j % mesh.cols()]), area);
+            p.minor += area * lambda_min;
+            p.trace += area * trace;
+        }
+        let cross_shear = match s.cross_shear_model {
+            CrossShearModel::Element => t.cross_shear_from(lambda_min),
+            CrossShearModel::Global => global_cs,
+        };
+        let d = damage_with_cross_shear(acc, j, cross_shear, s);
         for (k, h) in [d.wear_kang2008, d.wear_kang2009, d.wear_constant]
             .into_iter()
             .enumerate()
         {
-            f.linear_wear[k] = f.linear_wear[k].max(h);
-            f.volumetric_wear[k] += h * area;
+            p.linear_max[k] = p.linear_max[k].max(h);
+            p.volume[k] += h * area;
         }
-        f.creep_max = f.creep_max.max(d.creep);
-        f.total_penetration_max = f.total_penetration_max.max(d.total);
-        f.mean_pressure_max = f.mean_pressure_max.max(d.mean_pressure);
-        work += area * acc.pressure_distance[j] * s.year_factor;
+        p.creep_max = p.creep_max.max(d.creep);
+        p.total_max = p.total_max.max(d.total);
+        p.mean_pressure_max = p.mean_pressure_max.max(d.mean_pressure);
+        p.work += area * acc.pressure_distance[j] * s.year_factor;
     }
-    f.wear_factor = if work > 0.0 {
-        f.volumetric_wear[law_index(s.wear_law)] / work
+    p
+}
+
+/// The surface figures after one year of service (MODEL.md sections 5-7), computed over
+/// chunks of elements on up to `threads` threads; the chunks are combined in order, so the
+/// result is the same for any thread count.
+pub fn damage_figures_threaded(
+    acc: &Accumulators,
+    mesh: &CupMesh,
+    s: &DamageSettings,
+    threads: usize,
+) -> DamageFigures {
+    let global_cs = acc.path_tensor.cross_shear();
+    let chunks: Vec<std::ops::Range<usize>> = (0..mesh.len())
+        .step_by(CHUNK)
+        .map(|a| a..(a + CHUNK).min(mesh.len()))
+        .collect();
+    let mut partials = vec![Partial::default(); chunks.len()];
+    let threads = threads.clamp(1, chunks.len().max(1));
+    if threads == 1 {
+        for (p, r) in partials.iter_mut().zip(&chunks) {
+            *p = partial(acc, mesh, s, global_cs, r.clone());
+        }
     } else {
-        0.0
+        // Chunks dealt round-robin (the contacted elements gather in a band of rows), each
+        // thread returning its chunks' partials by index.
+        let chunks = &chunks;
+        let results: Vec<Vec<(usize, Partial)>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..threads)
+                .map(|k| {
+                    scope.spawn(move || {
+                        (k..chunks.len())
+                            .step_by(threads)
+                            .map(|i| (i, partial(acc, mesh, s, global_cs, chunks[i].clone())))
+                            .collect()
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("a damage thread does not panic"))
+                .collect()
+        });
+        for (i, p) in results.into_iter().flatten() {
+            partials[i] = p;
+        }
+    }
+    let total = partials.iter().fold(Partial::default(), |a, p| a.merge(p));
+    let (cross_shear, pmo_angle) = match s.cross_shear_model {
+        CrossShearModel::Global => (acc.path_tensor.cross_shear(), acc.path_tensor.pmo_angle()),
+        CrossShearModel::Element => (
+            if total.trace > 0.0 {
+                total.minor / total.trace
+            } else {
+                0.0
+            },
+            total.tensor.pmo_angle(),
+        ),
     };
-    f
+    DamageFigures {
+        linear_wear: total.linear_max,
+        volumetric_wear: total.volume,
+        creep_max: total.creep_max,
+        total_penetration_max: total.total_max,
+        cross_shear,
+        pmo_angle,
+        wear_factor: if total.work > 0.0 {
+            total.volume[law_index(s.wear_law)] / total.work
+        } else {
+            0.0
+        },
+        mean_pressure_max: total.mean_pressure_max,
+        distance_max: total.distance_max,
+    }
+}
+
+/// The surface figures after one year of service, on one thread.
+pub fn damage_figures(acc: &Accumulators, mesh: &CupMesh, s: &DamageSettings) -> DamageFigures {
+    damage_figures_threaded(acc, mesh, s, 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::HipModel;
+    use crate::params::Params;
+
+    #[test]
+    fn the_figures_do_not_depend_on_the_thread_count() {
+        let mut model = HipModel::builtin_walking(
+            Params {
+                mesh_resolution: 90,
+                ..Params::default()
+            },
+            1.0,
+        )
+        .unwrap();
+        model.advance_to(0.6).unwrap();
+        let (acc, mesh, s) = (model.accumulators(), model.mesh(), model.damage_settings());
+        let one = damage_figures_threaded(acc, mesh, &s, 1);
+        assert_eq!(one, damage_figures_threaded(acc, mesh, &s, 2));
+        assert_eq!(one, damage_figures_threaded(acc, mesh, &s, 3));
+        assert!(one.volumetric_wear[0] > 0.0 && one.cross_shear > 0.0);
+    }
 }

@@ -18,6 +18,16 @@ pub fn kang2009(cross_shear: f64, mean_pressure: f64) -> f64 {
     (-13.1 + 0.19 * cross_shear.ln() - 0.29 * mean_pressure * 1e-6).exp() * MM3_PER_NM
 }
 
+/// Eq. 32 and Eq. 33 together, with one logarithm of the cross-shear ratio, m^3/(N m)
+/// (bit-identical to [`kang2008`] and [`kang2009`]). `mean_pressure` in Pa.
+pub fn kang_factors(cross_shear: f64, mean_pressure: f64) -> [f64; 2] {
+    let ln_cs = cross_shear.ln();
+    [
+        (3.28e-7 * ln_cs + 1.62e-6).max(0.0) * MM3_PER_NM,
+        (-13.1 + 0.19 * ln_cs - 0.29 * mean_pressure * 1e-6).exp() * MM3_PER_NM,
+    ]
+}
+
 /// The wear factor of `law` for a cross-shear ratio and a mean pressure (Pa), m^3/(N m).
 pub fn wear_factor(law: WearLaw, cross_shear: f64, mean_pressure: f64, constant: f64) -> f64 {
     match law {
@@ -63,6 +73,15 @@ mod tests {
         assert_eq!(kang2008(0.0), 0.0);
         assert_eq!(kang2009(0.0, 1e6), 0.0);
         assert_eq!(kang2008(1e-4), 0.0);
+    }
+
+    #[test]
+    fn the_paired_factors_are_the_single_laws() {
+        for cs in [0.0, 1e-6, 0.01, 0.1, 0.3, 0.5] {
+            for p in [0.0, 1e6, 5e6] {
+                assert_eq!(kang_factors(cs, p), [kang2008(cs), kang2009(cs, p)]);
+            }
+        }
     }
 
     #[test]
