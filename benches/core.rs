@@ -102,5 +102,35 @@ fn fmu_steps(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, contact_law, dynamics, maps, damage, fmu_steps);
+/// A sweep's throughput: four designs at rho = 90, one after the other or on two threads (one
+/// design per thread, as `hipwear sweep` runs them).
+fn sweep(c: &mut Criterion) {
+    let designs: Vec<Params> = [0.022, 0.028, 0.032, 0.036]
+        .iter()
+        .map(|&d| Params {
+            head_diameter: d,
+            mesh_resolution: 90,
+            ..Params::default()
+        })
+        .collect();
+    let mut group = c.benchmark_group("sweep_4_designs_rho90");
+    group.sample_size(10).measurement_time(Duration::from_secs(10));
+    group.bench_function("1_thread", |b| {
+        b.iter(|| designs.iter().map(|p| one_cycle(p.clone(), true)).sum::<f64>())
+    });
+    group.bench_function("2_threads", |b| {
+        b.iter(|| {
+            std::thread::scope(|scope| {
+                let halves: Vec<_> = designs
+                    .chunks(2)
+                    .map(|half| scope.spawn(move || half.iter().map(|p| one_cycle(p.clone(), true)).sum::<f64>()))
+                    .collect();
+                halves.into_iter().map(|h| h.join().unwrap()).sum::<f64>()
+            })
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, contact_law, dynamics, maps, damage, fmu_steps, sweep);
 criterion_main!(benches);
