@@ -11,18 +11,13 @@ const SPEC: LoadSpec = LoadSpec {
     frame: LoadFrame::Pelvis,
 };
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        self.0 >> 11
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
+mod support;
+
+use support::fuzz::Rng;
+
+/// A number in `0..n` as an index.
+fn below(rng: &mut Rng, n: usize) -> usize {
+    rng.below(n as u64) as usize
 }
 
 const CSV: &str = "time[s],hip_force_x[N],hip_force_y[N],hip_force_z[N],hip_flexion[deg],hip_adduction[deg],hip_rotation[deg]\n0,10,2000,-500,20,5,-4\n0.5,12,1800,-480,10,4,-3\n1.0,10,2000,-500,20,5,-4\n";
@@ -56,15 +51,15 @@ const PIECES: &[&str] = &[
 
 fn mutate(rng: &mut Rng, text: &str) -> String {
     let mut bytes: Vec<u8> = text.as_bytes().to_vec();
-    for _ in 0..1 + rng.below(6) {
-        let at = rng.below(bytes.len() + 1);
-        match rng.below(4) {
+    for _ in 0..1 + below(rng, 6) {
+        let at = below(rng, bytes.len() + 1);
+        match below(rng, 4) {
             0 if !bytes.is_empty() => {
-                let end = (at + rng.below(8)).min(bytes.len());
+                let end = (at + below(rng, 8)).min(bytes.len());
                 bytes.drain(at.min(end)..end);
             }
             1 => {
-                let piece = PIECES[rng.below(PIECES.len())];
+                let piece = PIECES[below(rng, PIECES.len())];
                 bytes.splice(at..at, piece.bytes());
             }
             2 if !bytes.is_empty() => {
@@ -78,10 +73,10 @@ fn mutate(rng: &mut Rng, text: &str) -> String {
 }
 
 fn random_text(rng: &mut Rng) -> String {
-    (0..rng.below(200))
-        .map(|_| PIECES[rng.below(PIECES.len())])
+    (0..below(rng, 200))
+        .map(|_| PIECES[below(rng, PIECES.len())])
         .collect::<Vec<_>>()
-        .join(if rng.below(2) == 0 { "" } else { "," })
+        .join(if below(rng, 2) == 0 { "" } else { "," })
 }
 
 fn no_panic(what: &str, input: &str, f: impl FnOnce()) {

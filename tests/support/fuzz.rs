@@ -42,17 +42,21 @@ pub struct Report {
     pub illegal: u64,
 }
 
-struct Rng(u64);
+/// A seeded 64-bit linear congruential generator (Knuth's MMIX constants): reproducible
+/// random cases without a dependency.
+pub struct Rng(pub u64);
 
 impl Rng {
-    fn next(&mut self) -> u64 {
+    /// The next 53 random bits.
+    pub fn next(&mut self) -> u64 {
         self.0 = self
             .0
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
         self.0 >> 11
     }
-    fn below(&mut self, n: u64) -> u64 {
+    /// A number in `0..n`.
+    pub fn below(&mut self, n: u64) -> u64 {
         self.next() % n.max(1)
     }
     fn pick<T: Copy>(&mut self, items: &[T]) -> T {
