@@ -5,6 +5,19 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# What the tests need beyond the Rust toolchain: rustfmt and clippy, and Debian's libclang-dev
+# for bindgen in fmi-sys (the test-side FMI importer). Python packages come from a pinned list
+# into .venv below.
+rustup component add rustfmt clippy >/dev/null 2>&1 || true
+if ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1; then
+  echo "== installing libclang-dev (Debian) for fmi-sys"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends libclang-dev >/dev/null
+fi
+
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy -D warnings"
