@@ -3,7 +3,7 @@
 
 use crate::model::HipModel;
 use crate::params::{Choice, Params, WearLaw};
-use crate::surface::damage::law_index;
+use crate::surface::damage::{law_index, yearly_constant_geometry};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -58,6 +58,30 @@ pub struct Summary {
     pub run_time_s: f64,
     /// Every parameter with its value.
     pub parameters: Params,
+    /// Year by year, when `service_years` > 1 (the paper's constant geometry).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yearly: Option<Vec<YearSummary>>,
+}
+
+/// One year of service in the `yearly` array.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct YearSummary {
+    /// The year, from 1.
+    pub year: u32,
+    /// Largest linear wear of an element in that year (selected law), mm.
+    pub linear_wear_mm: f64,
+    /// Volumetric wear in that year (selected law), mm^3.
+    pub volumetric_wear_mm3: f64,
+    /// Largest creep at the end of the year, mm.
+    pub creep_mm: f64,
+    /// Largest wear plus creep at the end of the year, mm.
+    pub total_penetration_mm: f64,
+    /// Peak contact pressure of the simulated cycle, MPa.
+    #[serde(rename = "peak_contact_pressure_MPa")]
+    pub peak_contact_pressure_mpa: f64,
+    /// Largest in-contact mean element pressure of the simulated cycle, MPa.
+    #[serde(rename = "mean_pressure_max_MPa")]
+    pub mean_pressure_max_mpa: f64,
 }
 
 impl Summary {
@@ -107,6 +131,21 @@ impl Summary {
             wear_law: p.wear_law.name().to_string(),
             run_time_s,
             parameters: p.clone(),
+            yearly: (p.service_years > 1).then(|| {
+                let settings = model.damage_settings();
+                yearly_constant_geometry(model.accumulators(), model.mesh(), &settings, p.service_years)
+                    .into_iter()
+                    .map(|y| YearSummary {
+                        year: y.year,
+                        linear_wear_mm: y.linear_wear * 1e3,
+                        volumetric_wear_mm3: y.volumetric_wear * 1e9,
+                        creep_mm: y.creep * 1e3,
+                        total_penetration_mm: y.total_penetration * 1e3,
+                        peak_contact_pressure_mpa: stats.peak_pressure * 1e-6,
+                        mean_pressure_max_mpa: damage.mean_pressure_max * 1e-6,
+                    })
+                    .collect()
+            }),
         }
     }
 }

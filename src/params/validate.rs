@@ -163,11 +163,20 @@ impl Params {
         non_negative("constant_wear_factor", self.constant_wear_factor, "m^3/(N m)")?;
         positive("cycles_per_year", self.cycles_per_year, "1/yr")?;
         positive("cycle_period", self.cycle_period, "s")?;
-        if self.service_years == 0 {
+        if self.service_years == 0 || self.service_years > 100 {
             return Err(ParamError {
                 name: "service_years",
-                value: "0".into(),
-                allowed: "an integer of at least 1".into(),
+                value: self.service_years.to_string(),
+                allowed: "an integer from 1 to 100".into(),
+            });
+        }
+        if self.geometry_update_cycles != 0 {
+            // The surface update (wear and creep reshaping the bearing surface) is not part of
+            // this version: refusing beats silently running the paper's method instead.
+            return Err(ParamError {
+                name: "geometry_update_cycles",
+                value: self.geometry_update_cycles.to_string(),
+                allowed: "0 (the paper's constant geometry): surface updates are not available in this version".into(),
             });
         }
         positive("contact_pressure_warning", self.contact_pressure_warning, "Pa")?;
@@ -218,6 +227,8 @@ mod tests {
         assert!(msg.contains("deg"), "{msg}");
         rejects(|p| p.wear_sample_interval = 0.0, "wear_sample_interval");
         rejects(|p| p.service_years = 0, "service_years");
+        let msg = rejects(|p| p.geometry_update_cycles = 250_000, "geometry_update_cycles");
+        assert!(msg.contains("not available"), "{msg}");
         rejects(|p| p.cycles_per_year = -1.0, "cycles_per_year");
     }
 }

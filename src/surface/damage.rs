@@ -291,6 +291,58 @@ pub fn damage_figures(acc: &Accumulators, mesh: &CupMesh, s: &DamageSettings) ->
     damage_figures_threaded(acc, mesh, s, 1)
 }
 
+/// One year of service under the paper's constant geometry (MODEL.md section 7).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct YearFigures {
+    /// The year, from 1.
+    pub year: u32,
+    /// Largest linear wear of an element in that year (selected law), m.
+    pub linear_wear: f64,
+    /// Volumetric wear in that year (selected law), m^3.
+    pub volumetric_wear: f64,
+    /// Largest creep at the end of the year, m.
+    pub creep: f64,
+    /// Largest wear plus creep of an element at the end of the year, m.
+    pub total_penetration: f64,
+}
+
+/// Year by year under the paper's method (no geometry update): every year wears like the
+/// first; creep follows Lee-Pienkowski's log law of the loaded time accumulated to the end of
+/// each year, at each element's in-contact mean pressure.
+pub fn yearly_constant_geometry(
+    acc: &Accumulators,
+    mesh: &CupMesh,
+    s: &DamageSettings,
+    years: u32,
+) -> Vec<YearFigures> {
+    let global_cs = acc.path_tensor.cross_shear();
+    let first = damage_figures(acc, mesh, s);
+    let law = law_index(s.wear_law);
+    (1..=years)
+        .map(|year| {
+            let n = f64::from(year);
+            let (mut creep, mut total) = (0.0f64, 0.0f64);
+            for j in 0..mesh.len() {
+                let contact_time = acc.contact_time[j];
+                if contact_time <= 0.0 {
+                    continue;
+                }
+                let d = element_damage(acc, j, global_cs, s);
+                let c = creep_strain(contact_time * s.year_factor * n, d.mean_pressure) * s.liner_thickness;
+                creep = creep.max(c);
+                total = total.max(n * d.wear + c);
+            }
+            YearFigures {
+                year,
+                linear_wear: first.linear_wear[law],
+                volumetric_wear: first.volumetric_wear[law],
+                creep,
+                total_penetration: total,
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
