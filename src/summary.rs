@@ -63,6 +63,21 @@ pub struct Summary {
     pub yearly: Option<Vec<YearSummary>>,
 }
 
+impl YearSummary {
+    /// The summary row of a year's figures.
+    pub fn of(y: &crate::surface::damage::YearFigures) -> YearSummary {
+        YearSummary {
+            year: y.year,
+            linear_wear_mm: y.linear_wear * 1e3,
+            volumetric_wear_mm3: y.volumetric_wear * 1e9,
+            creep_mm: y.creep * 1e3,
+            total_penetration_mm: y.total_penetration * 1e3,
+            peak_contact_pressure_mpa: y.peak_pressure * 1e-6,
+            mean_pressure_max_mpa: y.mean_pressure_max * 1e-6,
+        }
+    }
+}
+
 /// One year of service in the `yearly` array.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct YearSummary {
@@ -131,20 +146,16 @@ impl Summary {
             wear_law: p.wear_law.name().to_string(),
             run_time_s,
             parameters: p.clone(),
-            yearly: (p.service_years > 1).then(|| {
+            yearly: (p.service_years > 1 && p.geometry_update_cycles == 0).then(|| {
                 let settings = model.damage_settings();
-                yearly_constant_geometry(model.accumulators(), model.mesh(), &settings, p.service_years)
-                    .into_iter()
-                    .map(|y| YearSummary {
-                        year: y.year,
-                        linear_wear_mm: y.linear_wear * 1e3,
-                        volumetric_wear_mm3: y.volumetric_wear * 1e9,
-                        creep_mm: y.creep * 1e3,
-                        total_penetration_mm: y.total_penetration * 1e3,
-                        peak_contact_pressure_mpa: stats.peak_pressure * 1e-6,
-                        mean_pressure_max_mpa: damage.mean_pressure_max * 1e-6,
-                    })
-                    .collect()
+                let years = yearly_constant_geometry(
+                    model.accumulators(),
+                    model.mesh(),
+                    &settings,
+                    p.service_years,
+                    stats.peak_pressure,
+                );
+                years.iter().map(YearSummary::of).collect()
             }),
         }
     }

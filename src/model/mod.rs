@@ -2,6 +2,7 @@
 //! [`HipModel::advance_to`] and reads outputs from. It knows nothing of FMI.
 
 pub mod clock;
+pub mod evolution;
 pub mod limits;
 pub mod outputs;
 pub mod stats;
@@ -318,7 +319,13 @@ impl HipModel {
 
     /// Applies the samples taken but not yet added to the surface sums.
     fn flush_surface(&mut self) {
-        flush(&mut self.batch, &mut self.accumulators, &self.mesh, self.kernel_threads);
+        flush(
+            &mut self.batch,
+            &mut self.accumulators,
+            &self.mesh,
+            self.kernel_threads,
+            None,
+        );
     }
 
     /// Threads the surface kernel may use (1 by default; results are bit-identical for any

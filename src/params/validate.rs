@@ -171,8 +171,9 @@ impl Params {
             });
         }
         if self.geometry_update_cycles != 0 {
-            // The surface update (wear and creep reshaping the bearing surface) is not part of
-            // this version: refusing beats silently running the paper's method instead.
+            // Updating the surface with its wear and creep is experimental (model::evolution)
+            // and does not yet converge in the update interval: refusing beats a silent
+            // fallback to the paper's method.
             return Err(ParamError {
                 name: "geometry_update_cycles",
                 value: self.geometry_update_cycles.to_string(),

@@ -175,13 +175,17 @@ struct RowSums<'a> {
     tensor_xx: &'a mut [f64],
     tensor_xy: &'a mut [f64],
     tensor_yy: &'a mut [f64],
+    /// Depth of each element's surface below the original sphere (wear plus creep), m; `None`
+    /// on the paper's constant geometry.
+    depth: Option<&'a [f64]>,
 }
 
 impl<'a> RowSums<'a> {
-    fn all(acc: &'a mut Accumulators, cols: usize) -> RowSums<'a> {
+    fn all(acc: &'a mut Accumulators, cols: usize, depth: Option<&'a [f64]>) -> RowSums<'a> {
         RowSums {
             first: 0,
             cols,
+            depth,
             pressure_distance: &mut acc.pressure_distance,
             pressure_time: &mut acc.pressure_time,
             contact_time: &mut acc.contact_time,
@@ -202,10 +206,18 @@ impl<'a> RowSums<'a> {
         let (a4, b4) = self.tensor_xx.split_at_mut(at);
         let (a5, b5) = self.tensor_xy.split_at_mut(at);
         let (a6, b6) = self.tensor_yy.split_at_mut(at);
+        let (da, db) = match self.depth {
+            Some(d) => {
+                let (x, y) = d.split_at(at);
+                (Some(x), Some(y))
+            }
+            None => (None, None),
+        };
         (
             RowSums {
                 first: self.first,
                 cols: self.cols,
+                depth: da,
                 pressure_distance: a0,
                 pressure_time: a1,
                 contact_time: a2,
@@ -217,6 +229,7 @@ impl<'a> RowSums<'a> {
             RowSums {
                 first: row,
                 cols: self.cols,
+                depth: db,
                 pressure_distance: b0,
                 pressure_time: b1,
                 contact_time: b2,
@@ -268,10 +281,20 @@ fn accumulate_span_avx2(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &Samp
     accumulate_span_portable(sums, mesh, span, t)
 }
 
-/// One row's span of the kernel: pressure from Eq. 11 in its chord form, slip of the head
-/// surface, and the sums.
+/// One row's span of the kernel, on the paper's constant geometry or on an evolved surface.
 #[inline(always)]
 fn accumulate_span_portable(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTerms) {
+    if sums.depth.is_some() {
+        span_kernel::<true>(sums, mesh, span, t)
+    } else {
+        span_kernel::<false>(sums, mesh, span, t)
+    }
+}
+
+/// One row's span of the kernel: pressure from Eq. 11 (less the element's depth on an evolved
+/// surface), slip of the head surface, and the sums.
+#[inline(always)]
+fn span_kernel<const EVOLVED: bool>(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTerms) {
     let row = span.row as usize;
     let cols = span.start as usize..span.end as usize;
     let (st, ct) = mesh.row_trig[row];
@@ -284,6 +307,10 @@ fn accumulate_span_portable(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &
     let dist = &mut sums.distance[range.clone()];
     let txx = &mut sums.tensor_xx[range.clone()];
     let txy = &mut sums.tensor_xy[range.clone()];
+    let depth: &[f64] = match sums.depth {
+        Some(d) if EVOLVED => &d[range.clone()],
+        _ => &[],
+    };
     let tyy = &mut sums.tensor_yy[range];
     let (n, w, b) = (&t.normal, &t.omega, &t.offset);
     // Per row and sample, every per-element quantity is linear in (cos phi, sin phi):
@@ -298,7 +325,11 @@ fn accumulate_span_portable(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &
         // chord2 = |u - n|^2 = 2 (1 - u.n).
         let un = un_c * cp + un_s * sp + un_0;
         let chord2 = 2.0 * (1.0 - un);
-        let compression = compression_series(t, chord2);
+        let compression = if EVOLVED {
+            compression_series(t, chord2) - depth[k]
+        } else {
+            compression_series(t, chord2)
+        };
         let inside = compression > 0.0;
         let pressure = if inside { t.stiffness * compression } else { 0.0 };
         let (ds, work_xx, work_xy, work_yy) = match t.path {
@@ -437,7 +468,7 @@ fn apply_rows(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, rows: std::ops:
 }
 
 /// Applies the batch to the sums, on `threads` threads split by rows, and empties it.
-pub fn flush(batch: &mut Batch, acc: &mut Accumulators, mesh: &CupMesh, threads: usize) {
+pub fn flush(batch: &mut Batch, acc: &mut Accumulators, mesh: &CupMesh, threads: usize, depth: Option<&[f64]>) {
     let mut row_load = std::mem::take(&mut batch.row_load);
     if batch.is_empty() {
         return;
@@ -445,7 +476,7 @@ pub fn flush(batch: &mut Batch, acc: &mut Accumulators, mesh: &CupMesh, threads:
     let first = batch.spans.iter().map(|s| s.row as usize).min().unwrap_or(0);
     let last = batch.spans.iter().map(|s| s.row as usize + 1).max().unwrap_or(0);
     if first < last {
-        let mut sums = RowSums::all(acc, mesh.cols());
+        let mut sums = RowSums::all(acc, mesh.cols(), depth);
         if threads > 1 && last - first >= 8 {
             // Split where half of the batch's candidate elements lie on either side.
             let total: usize = batch.spans.iter().map(|s| (s.end - s.start) as usize).sum();
@@ -518,14 +549,14 @@ mod tests {
         }
         let mut baseline = acc.clone();
         {
-            let mut sums = RowSums::all(&mut baseline, mesh.cols());
+            let mut sums = RowSums::all(&mut baseline, mesh.cols(), None);
             for k in 0..batch.terms.len() {
                 for span in &batch.spans[batch.bounds[k]..batch.bounds[k + 1]] {
                     accumulate_span_portable(&mut sums, &mesh, *span, &batch.terms[k]);
                 }
             }
         }
-        flush(&mut batch, &mut acc, &mesh, 2);
+        flush(&mut batch, &mut acc, &mesh, 2, None);
         let bits = |a: &Accumulators| {
             [&a.pressure_distance, &a.contact_time, &a.tensor_xy]
                 .map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())

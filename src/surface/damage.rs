@@ -304,6 +304,10 @@ pub struct YearFigures {
     pub creep: f64,
     /// Largest wear plus creep of an element at the end of the year, m.
     pub total_penetration: f64,
+    /// Peak contact pressure over the year's simulated cycles, Pa.
+    pub peak_pressure: f64,
+    /// Largest in-contact mean element pressure over the year's simulated cycles, Pa.
+    pub mean_pressure_max: f64,
 }
 
 /// Year by year under the paper's method (no geometry update): every year wears like the
@@ -314,6 +318,7 @@ pub fn yearly_constant_geometry(
     mesh: &CupMesh,
     s: &DamageSettings,
     years: u32,
+    peak_pressure: f64,
 ) -> Vec<YearFigures> {
     let global_cs = acc.path_tensor.cross_shear();
     let first = damage_figures(acc, mesh, s);
@@ -338,6 +343,8 @@ pub fn yearly_constant_geometry(
                 volumetric_wear: first.volumetric_wear[law],
                 creep,
                 total_penetration: total,
+                peak_pressure,
+                mean_pressure_max: first.mean_pressure_max,
             }
         })
         .collect()

@@ -4,6 +4,7 @@
 pub mod accumulate;
 pub mod cross_shear;
 pub mod damage;
+pub mod evolved;
 pub mod frame;
 pub mod mesh;
 pub mod patch;
