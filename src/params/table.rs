@@ -264,7 +264,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     integer!(service_years, "years of service to predict"),
     integer!(
         geometry_update_cycles,
-        "cycles between updates of the cup surface (0: never)"
+        "cycles between updates of the cup surface (0: never; the only value this version takes)"
     ),
     real!(
         contact_pressure_warning,
