@@ -2,9 +2,12 @@
 //! **experimental and not reachable from the CLI or the FMU** (`geometry_update_cycles > 0`
 //! is refused by the parameter validation): the block update below does not yet converge in
 //! the update interval. Measured at rho 90, dt_w 7e-4 s, builtin cycle: creep after the first
-//! year 0.118, 0.095 and 0.082 mm for updates every 500,000, 250,000 and 125,000 cycles
-//! (the first block's creep, applied at once, dominates), and the quasi-static placement lost
-//! contact on the most worn surfaces in years 5-6 at 125,000. What is established and tested:
+//! year 0.110, 0.102, 0.094 and 0.077 mm for updates every 250,000, 125,000, 62,500 and 15,625
+//! cycles, while the first year's linear wear stays near 0.045 mm. Lee-Pienkowski's law is for
+//! a constant stress; with the mean pressure falling as the surface conforms, its value from
+//! the totals depends on when it is evaluated, and a time- or strain-hardening form is needed.
+//! The placement also lost contact on a strongly worn surface at 31,250. What is established
+//! and tested:
 //! on the original surface the quasi-static cycle reproduces the dynamic model's figures.
 //!
 //! the simulated cycle is repeated in blocks of `geometry_update_cycles` cycles; after each
