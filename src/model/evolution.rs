@@ -7,10 +7,10 @@
 //! a constant stress; with the mean pressure falling as the surface conforms, its value from
 //! the totals depends on when it is evaluated, and a time- or strain-hardening form is needed.
 //! The placement also lost contact on a strongly worn surface at 31,250. What is established
-//! and tested:
-//! on the original surface the quasi-static cycle reproduces the dynamic model's figures.
+//! and tested: on the original surface the quasi-static cycle reproduces the dynamic model's
+//! figures.
 //!
-//! the simulated cycle is repeated in blocks of `geometry_update_cycles` cycles; after each
+//! How it works: the simulated cycle is repeated in blocks of `geometry_update_cycles` cycles; after each
 //! block every element's depth (accumulated wear plus creep) is updated and the next block's
 //! cycle is simulated on the evolved surface.
 //!
