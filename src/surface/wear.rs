@@ -1,8 +1,6 @@
 //! Wear factor laws (Eqs. 32, 33), Archard wear (Eq. 23) and Lee-Pienkowski creep
 //! (Eq. 34 as MODEL.md section 6 reads it).
 
-use crate::params::WearLaw;
-
 /// One mm^3/(N m) in m^3/(N m): the literature's wear factor unit, converted once here.
 pub const MM3_PER_NM: f64 = 1e-9;
 
@@ -26,15 +24,6 @@ pub fn kang_factors(cross_shear: f64, mean_pressure: f64) -> [f64; 2] {
         (3.28e-7 * ln_cs + 1.62e-6).max(0.0) * MM3_PER_NM,
         (-13.1 + 0.19 * ln_cs - 0.29 * mean_pressure * 1e-6).exp() * MM3_PER_NM,
     ]
-}
-
-/// The wear factor of `law` for a cross-shear ratio and a mean pressure (Pa), m^3/(N m).
-pub fn wear_factor(law: WearLaw, cross_shear: f64, mean_pressure: f64, constant: f64) -> f64 {
-    match law {
-        WearLaw::Kang2008 => kang2008(cross_shear),
-        WearLaw::Kang2009 => kang2009(cross_shear, mean_pressure),
-        WearLaw::Constant => constant,
-    }
 }
 
 /// Creep strain of Lee & Pienkowski (Eq. 34 read as in MODEL.md section 6):
