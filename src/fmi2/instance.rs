@@ -109,6 +109,16 @@ pub struct Instance {
     pub(super) panic_armed: bool,
 }
 
+/// The host's input derivatives for the next step: all six (unset ones 0) if any was set, and
+/// whether the three angles' were all set (then they are the angle rates).
+fn host_slopes(set: &[Option<f64>; 6]) -> (Option<[f64; 6]>, bool) {
+    let any = set.iter().any(Option::is_some);
+    (
+        any.then(|| set.map(|s| s.unwrap_or(0.0))),
+        set[3..].iter().all(Option::is_some),
+    )
+}
+
 /// Tolerance on the communication point: `fmi2DoStep`'s `currentCommunicationPoint` must be
 /// the instance's time within this fraction of max(|t|, h), s/s.
 const TIME_MATCH: f64 = 1e-9;
@@ -279,10 +289,8 @@ impl Instance {
                     frame: params.load_frame,
                 };
                 let mut host = HostInput::new(window.start, spec);
-                let slopes = c.input_slopes.map(|s| s.unwrap_or(0.0));
-                let any_slope = c.input_slopes.iter().any(Option::is_some);
-                let angle_rates = c.input_slopes[3..].iter().all(Option::is_some);
-                host.advance(window.start, c.inputs, any_slope.then_some(slopes), angle_rates);
+                let (slopes, angle_rates) = host_slopes(&c.input_slopes);
+                host.advance(window.start, c.inputs, slopes, angle_rates);
                 Box::new(host)
             }
         };
@@ -329,14 +337,8 @@ impl Instance {
             return self.fail(Status::Error, &text);
         }
         if model.host_input().is_some() {
-            let slopes = self.current.input_slopes;
-            let any = slopes.iter().any(Option::is_some);
-            let angle_rates = slopes[3..].iter().all(Option::is_some);
-            if let Err(e) = model.set_host_input(
-                self.current.inputs,
-                any.then(|| slopes.map(|s| s.unwrap_or(0.0))),
-                angle_rates,
-            ) {
+            let (slopes, angle_rates) = host_slopes(&self.current.input_slopes);
+            if let Err(e) = model.set_host_input(self.current.inputs, slopes, angle_rates) {
                 return self.fail(Status::Error, &format!("fmi2DoStep: {e}"));
             }
         }

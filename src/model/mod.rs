@@ -376,11 +376,6 @@ impl HipModel {
         (sample, resolve(&sample, self.spec, self.body.side))
     }
 
-    /// The contact normal `n = x/|x|` at the current time (right-hip pelvis frame).
-    pub fn outputs_normal(&self) -> nalgebra::Vector3<f64> {
-        self.contact_at(self.time, 0.0).normal
-    }
-
     /// The outputs at the current time.
     pub fn outputs(&self) -> Outputs {
         let state = self.contact_at(self.time, 0.0);

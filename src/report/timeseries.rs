@@ -34,7 +34,9 @@ pub fn record(model: &HipModel) -> Row {
     let o = model.outputs();
     let (sample, drive) = model.input_now();
     let side = model.params().side;
-    let n = model.outputs_normal();
+    // The contact normal in the right-hip frame: the eccentricity, mirrored back.
+    let x = mirror_for_side(o.eccentricity, side);
+    let n = if x.norm() > 0.0 { x / x.norm() } else { x };
     let cup = model.cup().to_cup(&n);
     let point = mirror_for_side(n * model.body().law.cup_radius, side);
     let f = mirror_for_side(drive.force, side);
