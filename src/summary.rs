@@ -3,7 +3,7 @@
 
 use crate::model::HipModel;
 use crate::params::{Choice, Params, WearLaw};
-use crate::surface::damage::{law_index, yearly_constant_geometry};
+use crate::surface::damage::{law_index, mix_figures_threaded, yearly_constant_geometry, Activity, MAX_ACTIVITIES};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -61,6 +61,9 @@ pub struct Summary {
     /// Year by year, when `service_years` > 1 (the paper's constant geometry).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub yearly: Option<Vec<YearSummary>>,
+    /// Each activity's own summary, when the year is a mix of activities.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub activities: Option<Vec<ActivitySummary>>,
 }
 
 impl YearSummary {
@@ -99,16 +102,112 @@ pub struct YearSummary {
     pub mean_pressure_max_mpa: f64,
 }
 
+/// One activity of a mix in the `activities` array: its name and its own summary (its wear
+/// and creep as if it were the whole year, at its own cycles per year).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ActivitySummary {
+    /// The activity: `builtin_walking` or the gait file.
+    pub activity: String,
+    /// Its summary.
+    #[serde(flatten)]
+    pub summary: Summary,
+}
+
+/// One activity's run for [`Summary::of_mix`]: a name, the model after its run, and the wall
+/// time of that run, s.
+pub struct ActivityRun<'a> {
+    /// The activity's name (`builtin_walking` or the gait file).
+    pub name: String,
+    /// The model, run.
+    pub model: &'a HipModel,
+    /// Wall time of its run, s.
+    pub run_time_s: f64,
+}
+
+/// Whether two parameter sets describe the same implant and damage settings: equal but for
+/// what an activity sets (its cycles per year, cycle period and where its loads come from).
+fn same_implant(a: &Params, b: &Params) -> bool {
+    let activity_free = |p: &Params| Params {
+        cycles_per_year: 1.0,
+        cycle_period: 1.0,
+        input_source: Params::default().input_source,
+        load_convention: Params::default().load_convention,
+        load_frame: Params::default().load_frame,
+        ..p.clone()
+    };
+    activity_free(a) == activity_free(b)
+}
+
 impl Summary {
     /// The summary of a model's run so far; `run_time_s` is the driver's measurement.
     pub fn of(model: &HipModel, run_time_s: f64) -> Summary {
-        let p = model.params();
-        let stats = model.stats();
-        let damage = model.damage();
-        let per_cycle = if stats.sampled_time > 0.0 {
-            p.cycle_period / stats.sampled_time
-        } else {
-            0.0
+        Summary::combine(&[model], run_time_s, model.kernel_threads())
+    }
+
+    /// The summary of a year of service made of several activities (each a model run on the
+    /// same implant with its own gait and cycles per year): wear summed over the activities,
+    /// creep from the year's total loaded time and time-weighted mean pressure per element
+    /// (docs/coupling.md), the run figures combined as their keys say; `activities` holds each
+    /// activity's own summary. `run_time_s` is the whole mix's wall time, s.
+    pub fn of_mix(runs: &[ActivityRun], run_time_s: f64) -> Result<Summary, String> {
+        let Some(first) = runs.first() else {
+            return Err("an activity mix needs at least one activity".into());
+        };
+        if runs.len() > MAX_MIX {
+            return Err(format!(
+                "an activity mix takes at most {MAX_MIX} activities, not {}",
+                runs.len()
+            ));
+        }
+        if let Some(k) = runs
+            .iter()
+            .position(|r| !same_implant(r.model.params(), first.model.params()))
+        {
+            return Err(format!(
+                "activity {} ({}) has other implant parameters than the first; the activities of a mix share the implant",
+                k + 1,
+                runs[k].name
+            ));
+        }
+        let models: Vec<&HipModel> = runs.iter().map(|r| r.model).collect();
+        let mut total = Summary::combine(&models, run_time_s, first.model.kernel_threads());
+        total.activities = Some(
+            runs.iter()
+                .map(|r| ActivitySummary {
+                    activity: r.name.clone(),
+                    summary: Summary::of(r.model, r.run_time_s),
+                })
+                .collect(),
+        );
+        Ok(total)
+    }
+
+    /// The figures of a year made of the runs of `models` (one model: its own year).
+    fn combine(models: &[&HipModel], run_time_s: f64, threads: usize) -> Summary {
+        let activities: Vec<Activity> = models
+            .iter()
+            .map(|m| Activity::new(m.accumulators(), m.damage_settings()))
+            .collect();
+        let mesh = models[0].mesh();
+        let damage = mix_figures_threaded(&activities, mesh, threads);
+        let cycles_per_year: f64 = models.iter().map(|m| m.params().cycles_per_year).sum();
+        // Cycle-weighted means; with one model exactly its own values.
+        let mean_period: f64 = models
+            .iter()
+            .map(|m| m.params().cycles_per_year / cycles_per_year * m.params().cycle_period)
+            .sum();
+        let path_per_year: f64 = models
+            .iter()
+            .map(|m| m.stats().contact_path_length * m.damage_settings().year_factor)
+            .sum();
+        let stats: Vec<&crate::model::RunStats> = models.iter().map(|m| m.stats()).collect();
+        let max = |f: &dyn Fn(&crate::model::RunStats) -> f64| stats.iter().map(|s| f(s)).fold(0.0, f64::max);
+        let radius_min = stats.iter().map(|s| s.contact_radius_min).fold(f64::INFINITY, f64::min);
+        let peak_pressure = max(&|s| s.peak_pressure);
+        let p = Params {
+            cycles_per_year,
+            cycle_period: mean_period,
+            ..models[0].params().clone()
         };
         let mut laws = vec![WearLaw::Kang2008, WearLaw::Kang2009];
         if p.wear_law == WearLaw::Constant {
@@ -120,17 +219,13 @@ impl Summary {
                 .collect()
         };
         Summary {
-            peak_load_n: stats.peak_load,
-            peak_contact_pressure_mpa: stats.peak_pressure * 1e-6,
+            peak_load_n: max(&|s| s.peak_load),
+            peak_contact_pressure_mpa: peak_pressure * 1e-6,
             mean_pressure_max_mpa: damage.mean_pressure_max * 1e-6,
-            contact_radius_min_mm: if stats.contact_radius_min.is_finite() {
-                stats.contact_radius_min * 1e3
-            } else {
-                0.0
-            },
-            contact_radius_max_mm: stats.contact_radius_max * 1e3,
-            max_sliding_distance_mm: damage.distance_max * per_cycle * 1e3,
-            contact_path_length_mm: stats.contact_path_length * per_cycle * 1e3,
+            contact_radius_min_mm: if radius_min.is_finite() { radius_min * 1e3 } else { 0.0 },
+            contact_radius_max_mm: max(&|s| s.contact_radius_max) * 1e3,
+            max_sliding_distance_mm: damage.distance_per_cycle_max * 1e3,
+            contact_path_length_mm: path_per_year / cycles_per_year * 1e3,
             cross_shear_ratio: damage.cross_shear,
             pmo_angle_deg: damage.pmo_angle.to_degrees(),
             wear_factor_mm3_per_nm: damage.wear_factor * 1e9,
@@ -138,28 +233,27 @@ impl Summary {
             volumetric_wear_mm3_per_year: by_law(damage.volumetric_wear, 1e9),
             creep_mm: damage.creep_max * 1e3,
             total_penetration_mm: damage.total_penetration_max * 1e3,
-            edge_loading: stats.edge_loading,
-            rim_angle_max_deg: stats.rim_angle_max.to_degrees(),
-            cycles_per_year: p.cycles_per_year,
-            cycle_period_s: p.cycle_period,
-            simulated_time_s: stats.sampled_time,
+            edge_loading: stats.iter().any(|s| s.edge_loading),
+            rim_angle_max_deg: max(&|s| s.rim_angle_max).to_degrees(),
+            cycles_per_year,
+            cycle_period_s: mean_period,
+            simulated_time_s: stats.iter().map(|s| s.sampled_time).sum(),
             wear_law: p.wear_law.name().to_string(),
             run_time_s,
-            parameters: p.clone(),
             yearly: (p.service_years > 1 && p.geometry_update_cycles == 0).then(|| {
-                let settings = model.damage_settings();
-                let years = yearly_constant_geometry(
-                    model.accumulators(),
-                    model.mesh(),
-                    &settings,
-                    p.service_years,
-                    stats.peak_pressure,
-                );
-                years.iter().map(YearSummary::of).collect()
+                yearly_constant_geometry(&activities, mesh, p.service_years, peak_pressure)
+                    .iter()
+                    .map(YearSummary::of)
+                    .collect()
             }),
+            parameters: p,
+            activities: None,
         }
     }
 }
+
+/// Most activities in a mix.
+pub const MAX_MIX: usize = MAX_ACTIVITIES;
 
 /// The paper's published figures for one design (MODEL.md section 8); `None` where the paper
 /// gives none.

@@ -1,38 +1,10 @@
 //! The command line for studies: gait files, result files, sweeps, and clear errors that leave
 //! nothing behind.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod support;
 
-fn hipwear(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hipwear"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("hipwear-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn json(out: &Output) -> serde_json::Value {
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).expect("one JSON value on stdout")
-}
-
-fn figure(v: &serde_json::Value, path: &[&str]) -> f64 {
-    path.iter()
-        .fold(v, |v, k| &v[*k])
-        .as_f64()
-        .unwrap_or_else(|| panic!("{path:?}"))
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
-}
+use std::path::Path;
+use support::cli::{figure, hipwear, json, rel, scratch};
 
 const FIGURES: [&[&str]; 4] = [
     &["volumetric_wear_mm3_per_year", "kang2008"],

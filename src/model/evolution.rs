@@ -27,7 +27,7 @@ use crate::gait::{GaitSignal, LoadSpec};
 use crate::model::clock::SampleClock;
 use crate::params::Params;
 use crate::surface::accumulate::{accumulate, flush, Batch};
-use crate::surface::damage::{element_damage, DamageSettings, YearFigures};
+use crate::surface::damage::{element_damage, Activity, DamageSettings, YearFigures};
 use crate::surface::evolved::equilibrium;
 use crate::surface::wear::creep_strain;
 use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh};
@@ -132,13 +132,13 @@ pub fn evolve(s: &Setting) -> Vec<YearFigures> {
                 cycle.sampled_time,
             );
             let acc = &cycle.accumulators;
-            let global_cs = acc.path_tensor.cross_shear();
+            let activity = [Activity::new(acc, settings)];
             let per_cycle = settings.year_factor;
             for j in 0..n {
                 if acc.contact_time[j] <= 0.0 {
                     continue;
                 }
-                let d = element_damage(acc, j, global_cs, &settings);
+                let d = element_damage(&activity, j);
                 mean_max = mean_max.max(d.mean_pressure);
                 wear[j] += d.wear * cycles;
                 loaded[j] += acc.contact_time[j] * per_cycle * cycles;

@@ -334,6 +334,11 @@ impl HipModel {
         self.kernel_threads = threads.max(1);
     }
 
+    /// Threads the surface kernel and the damage evaluation use.
+    pub fn kernel_threads(&self) -> usize {
+        self.kernel_threads
+    }
+
     /// The cup mesh.
     pub fn mesh(&self) -> &CupMesh {
         &self.mesh

@@ -2,7 +2,8 @@
 //! (the cup surface as quads with the fields as cell data, for ParaView or meshio).
 
 use crate::model::HipModel;
-use crate::surface::damage::element_damage;
+use crate::surface::damage::{element_damage, Activity};
+use crate::surface::mesh::CupMesh;
 use std::fmt::Write;
 
 /// Per-element fields in display units (mm/yr, mm, MPa, s, 1, mm^3/(N m)).
@@ -19,8 +20,8 @@ pub struct ElementFields {
     pub total: Vec<f64>,
     /// In-contact mean pressure, MPa.
     pub mean_pressure: Vec<f64>,
-    /// Contact time over the run, s.
-    pub contact_time: Vec<f64>,
+    /// Loaded time in one year of service, s.
+    pub loaded_time: Vec<f64>,
     /// Cross-shear ratio, 1.
     pub cross_shear: Vec<f64>,
     /// Wear factor of the selected law, mm^3/(N m).
@@ -30,11 +31,18 @@ pub struct ElementFields {
 impl ElementFields {
     /// The fields of a model's run so far.
     pub fn of(model: &HipModel) -> ElementFields {
-        let acc = model.accumulators();
-        let settings = model.damage_settings();
-        let global_cs = acc.path_tensor.cross_shear();
-        let d: Vec<_> = (0..model.mesh().len())
-            .map(|j| element_damage(acc, j, global_cs, &settings))
+        ElementFields::of_mix(&[model])
+    }
+
+    /// The fields of a year made of the runs of `models` (an activity mix on one implant:
+    /// [`crate::summary::Summary::of_mix`]).
+    pub fn of_mix(models: &[&HipModel]) -> ElementFields {
+        let activities: Vec<Activity> = models
+            .iter()
+            .map(|m| Activity::new(m.accumulators(), m.damage_settings()))
+            .collect();
+        let d: Vec<_> = (0..models[0].mesh().len())
+            .map(|j| element_damage(&activities, j))
             .collect();
         let field = |f: &dyn Fn(&crate::surface::ElementDamage) -> f64| d.iter().map(f).collect::<Vec<f64>>();
         ElementFields {
@@ -44,7 +52,7 @@ impl ElementFields {
             creep: field(&|e| e.creep * 1e3),
             total: field(&|e| e.total * 1e3),
             mean_pressure: field(&|e| e.mean_pressure * 1e-6),
-            contact_time: field(&|e| e.contact_time),
+            loaded_time: field(&|e| e.loaded_time),
             cross_shear: field(&|e| e.cross_shear),
             wear_factor: field(&|e| e.wear_factor * 1e9),
         }
@@ -58,7 +66,7 @@ impl ElementFields {
             ("creep_mm", &self.creep),
             ("total_penetration_mm", &self.total),
             ("mean_pressure_MPa", &self.mean_pressure),
-            ("contact_time_s", &self.contact_time),
+            ("loaded_time_s_per_yr", &self.loaded_time),
             ("cross_shear", &self.cross_shear),
             ("wear_factor_mm3_per_Nm", &self.wear_factor),
         ]
@@ -67,11 +75,9 @@ impl ElementFields {
 
 /// The per-element map as CSV: one row per element of the cup mesh, after one year of
 /// service (MODEL.md sections 5-7); positions in the cup frame (e1, e2, p), mm.
-pub fn maps_csv(model: &HipModel) -> String {
-    let mesh = model.mesh();
-    let fields = ElementFields::of(model);
+pub fn maps_csv(mesh: &CupMesh, fields: &ElementFields) -> String {
     let mut out = String::with_capacity(mesh.len() * 160);
-    out.push_str("theta[deg],phi[deg],x[mm],y[mm],z[mm],area[mm2],wear_kang2008[mm/yr],wear_kang2009[mm/yr],wear_constant[mm/yr],creep[mm],total[mm],mean_pressure[MPa],contact_time[s],cross_shear[1],wear_factor[mm3/Nm]\n");
+    out.push_str("theta[deg],phi[deg],x[mm],y[mm],z[mm],area[mm2],wear_kang2008[mm/yr],wear_kang2009[mm/yr],wear_constant[mm/yr],creep[mm],total[mm],mean_pressure[MPa],loaded_time[s/yr],cross_shear[1],wear_factor[mm3/Nm]\n");
     for row in 0..mesh.rows() {
         for col in 0..mesh.cols() {
             let j = row * mesh.cols() + col;
@@ -98,8 +104,7 @@ pub fn maps_csv(model: &HipModel) -> String {
 /// The cup surface as a legacy VTK unstructured grid (read by ParaView, VTK and meshio):
 /// corner points in the cup frame (mm), one quad per element (the pole row's quads have two
 /// coincident corners), the fields as cell data.
-pub fn vtk(model: &HipModel, fields: &ElementFields) -> String {
-    let mesh = model.mesh();
+pub fn vtk(mesh: &CupMesh, fields: &ElementFields) -> String {
     let (rows, cols) = (mesh.rows(), mesh.cols());
     let mut out = String::with_capacity(mesh.len() * 200);
     out.push_str("# vtk DataFile Version 3.0\nhipwear cup surface after one year of service (cup frame e1, e2, pole; mm)\nASCII\nDATASET UNSTRUCTURED_GRID\n");

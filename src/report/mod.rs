@@ -38,57 +38,80 @@ pub fn write_results(dir: &Path, model: &HipModel, run_time_s: f64) -> std::io::
     std::fs::create_dir_all(dir)?;
     let summary = serde_json::to_string_pretty(&Summary::of(model, run_time_s)).map_err(std::io::Error::other)?;
     write_atomic(&dir.join("summary.json"), summary.as_bytes())?;
-    write_atomic(&dir.join("maps.csv"), maps_csv(model).as_bytes())
+    let fields = maps::ElementFields::of(model);
+    write_atomic(&dir.join("maps.csv"), maps_csv(model.mesh(), &fields).as_bytes())
 }
 
-/// Everything `hipwear simulate --out DIR` writes: `summary.json`, `timeseries.csv`,
-/// `maps.csv`, `maps.vtk` and the PNG maps of linear wear, creep, total penetration and mean
-/// pressure. Returns the files written.
-pub fn write_study(
-    dir: &Path,
-    model: &HipModel,
-    summary: &Summary,
-    series: &[timeseries::Row],
-) -> std::io::Result<Vec<String>> {
+/// One run of a study: the model after its run and its recorded time series.
+pub struct StudyRun<'a> {
+    /// The model, run.
+    pub model: &'a HipModel,
+    /// Its time series.
+    pub series: &'a [timeseries::Row],
+}
+
+/// Everything `hipwear simulate --out DIR` writes: `summary.json`, the time series, `maps.csv`,
+/// `maps.vtk` and the PNG maps of linear wear, creep, total penetration and mean pressure,
+/// with every run's contact path drawn. One run writes `timeseries.csv`; an activity mix
+/// writes `activity_K_timeseries.csv` for its K-th activity (from 1) and maps of the whole
+/// year. Returns the files written.
+pub fn write_study(dir: &Path, runs: &[StudyRun], summary: &Summary) -> std::io::Result<Vec<String>> {
     std::fs::create_dir_all(dir)?;
     let json = serde_json::to_string_pretty(summary).map_err(std::io::Error::other)? + "\n";
-    let fields = maps::ElementFields::of(model);
-    let path: Vec<(f64, f64)> = series
+    let models: Vec<&HipModel> = runs.iter().map(|r| r.model).collect();
+    let fields = maps::ElementFields::of_mix(&models);
+    let paths: Vec<Vec<(f64, f64)>> = runs
         .iter()
-        .filter(|r| r.penetration > 0.0)
-        .map(|r| (r.contact_polar, r.contact_azimuth))
+        .map(|run| {
+            run.series
+                .iter()
+                .filter(|r| r.penetration > 0.0)
+                .map(|r| (r.contact_polar, r.contact_azimuth))
+                .collect()
+        })
         .collect();
-    let mesh = model.mesh();
-    let law = model.params().wear_law;
+    let mesh = models[0].mesh();
+    let law = models[0].params().wear_law;
     let selected = match law {
         crate::params::WearLaw::Kang2008 => &fields.wear_kang2008,
         crate::params::WearLaw::Kang2009 => &fields.wear_kang2009,
         crate::params::WearLaw::Constant => &fields.wear_constant,
     };
     let wear_title = format!("linear wear, {law}");
-    let files: Vec<(&str, Vec<u8>)> = vec![
-        ("summary.json", json.into_bytes()),
-        ("timeseries.csv", timeseries::csv(series).into_bytes()),
-        ("maps.csv", maps_csv(model).into_bytes()),
-        ("maps.vtk", maps::vtk(model, &fields).into_bytes()),
-        ("wear.png", png::render_map(mesh, selected, &path, &wear_title, "mm/yr")),
-        (
-            "creep.png",
-            png::render_map(mesh, &fields.creep, &path, "creep after one year", "mm"),
-        ),
+    let mut files: Vec<(String, Vec<u8>)> = vec![("summary.json".into(), json.into_bytes())];
+    for (k, run) in runs.iter().enumerate() {
+        let name = if runs.len() == 1 {
+            "timeseries.csv".to_string()
+        } else {
+            format!("activity_{}_timeseries.csv", k + 1)
+        };
+        files.push((name, timeseries::csv(run.series).into_bytes()));
+    }
+    let maps: [(&str, &[f64], &str, &str); 4] = [
+        ("wear.png", selected, &wear_title, "mm/yr"),
+        ("creep.png", &fields.creep, "creep after one year", "mm"),
         (
             "total_penetration.png",
-            png::render_map(mesh, &fields.total, &path, "total penetration, one year", "mm"),
+            &fields.total,
+            "total penetration, one year",
+            "mm",
         ),
         (
             "mean_pressure.png",
-            png::render_map(mesh, &fields.mean_pressure, &path, "mean contact pressure", "MPa"),
+            &fields.mean_pressure,
+            "mean contact pressure",
+            "MPa",
         ),
     ];
+    files.push(("maps.csv".into(), maps_csv(mesh, &fields).into_bytes()));
+    files.push(("maps.vtk".into(), maps::vtk(mesh, &fields).into_bytes()));
+    for (name, values, title, unit) in maps {
+        files.push((name.into(), png::render_map(mesh, values, &paths, title, unit)));
+    }
     let mut written = Vec::new();
     for (name, bytes) in files {
-        write_atomic(&dir.join(name), &bytes)?;
-        written.push(name.to_string());
+        write_atomic(&dir.join(&name), &bytes)?;
+        written.push(name);
     }
     Ok(written)
 }

@@ -68,9 +68,9 @@ fn line(image: &mut [u8], a: (f64, f64), b: (f64, f64), c: [u8; 3]) {
     }
 }
 
-/// Renders `values` (one per element, in `unit`) as a PNG with `title`, the contact path
-/// `path` given as (polar angle, azimuth) pairs in rad.
-pub fn render_map(mesh: &CupMesh, values: &[f64], path: &[(f64, f64)], title: &str, unit: &str) -> Vec<u8> {
+/// Renders `values` (one per element, in `unit`) as a PNG with `title` and the contact paths
+/// `paths` (one per activity), each given as (polar angle, azimuth) pairs in rad.
+pub fn render_map(mesh: &CupMesh, values: &[f64], paths: &[Vec<(f64, f64)>], title: &str, unit: &str) -> Vec<u8> {
     let mut image = vec![255u8; WIDTH * HEIGHT * 3];
     let opening = mesh.row_bounds.last().map_or(1.0, |b| b.1);
     let max = values.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max);
@@ -108,7 +108,7 @@ pub fn render_map(mesh: &CupMesh, values: &[f64], path: &[(f64, f64)], title: &s
             [0, 0, 0],
         );
     }
-    for w in path.windows(2) {
+    for w in paths.iter().flat_map(|path| path.windows(2)) {
         line(
             &mut image,
             plot_point(w[0].0, w[0].1, opening),

@@ -1,3 +1,6 @@
 //! Shared test support.
+/// Only in the test targets, where cargo names the binary.
+#[cfg(test)]
+pub mod cli;
 pub mod fmu;
 pub mod fuzz;

@@ -9,8 +9,8 @@ pub const USAGE: &str = "\
 hipwear: polyethylene wear and creep of a metal-on-polyethylene hip (Askari & Andersen 2019)
 
 USAGE:
-    hipwear simulate [GAIT] [--cycles N] [--period T] [--params FILE] [--set NAME=VALUE]...
-                     [--json] [--out DIR] [--quiet]
+    hipwear simulate [GAIT | --activity GAIT:CYCLES_PER_YEAR...] [--cycles N] [--period T]
+                     [--params FILE] [--set NAME=VALUE]... [--json] [--out DIR] [--quiet]
     hipwear sweep NAME=V1,V2,... [NAME=V1,...]... [--set NAME=VALUE]... [--params FILE]
                   [--json] [--out DIR] [--jobs N] [--quiet]
     hipwear describe [--xml | --html]
@@ -31,6 +31,13 @@ simulate   runs a gait (default: the builtin walking cycle, MODEL.md section 9) 
   --force-frame ground|pelvis|femur   their frame (default femur; ground uses the pelvis
                    orientation pelvis_tilt, pelvis_list, pelvis_rotation of the motion)
   --force-on femur|pelvis   the body they act on (default femur: the pelvis on the femur)
+  --activity GAIT:CYCLES_PER_YEAR
+                   one activity of a year of service (repeatable, up to 16): GAIT is
+                   builtin_walking, FILE.csv or MOTION.mot+FORCES.sto (with the force options
+                   above), e.g. --activity builtin_walking:1.2e6 --activity stairs.csv:5e4;
+                   wear adds up over the activities, creep follows the year's total loaded
+                   time and time-weighted mean pressure (docs/coupling.md); the summary has
+                   the total and `activities`, one summary per activity
   --cycles N       cycles to simulate (default 1); a file with N > 1 repeats as a cycle
   --period T       the file's cycle period in s (default: its time span)
   --json           print the summary as one JSON object on stdout, nothing else
@@ -84,11 +91,24 @@ pub enum GaitChoice {
     },
 }
 
+/// One activity of an activity mix (`--activity GAIT:CYCLES_PER_YEAR`).
+#[derive(Clone)]
+pub struct ActivityChoice {
+    /// Its gait.
+    pub gait: GaitChoice,
+    /// Its name in the summary: `builtin_walking` or the gait file(s).
+    pub name: String,
+    /// Its cycles per year, 1/yr.
+    pub cycles_per_year: f64,
+}
+
 /// Options shared by `simulate` and `sweep`.
 #[derive(Clone)]
 pub struct RunOptions {
     /// The gait.
     pub gait: GaitChoice,
+    /// The activities of a mix (empty: one run of `gait`).
+    pub activities: Vec<ActivityChoice>,
     /// Number of cycles.
     pub cycles: f64,
     /// The file's cycle period, if given, s.
@@ -201,6 +221,7 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
     let (mut csv, mut motion, mut forces, mut columns) = (None, None, None, None);
     let (mut frame, mut on) = (ForceFrame::Femur, ForceBody::Femur);
     let mut sets: Vec<(String, String)> = Vec::new();
+    let mut activities: Vec<(String, String, f64)> = Vec::new();
     let mut axes: Vec<(String, Vec<String>)> = Vec::new();
     let mut it = rest.iter();
     while let Some(arg) = it.next() {
@@ -256,6 +277,11 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
                     &[("femur", ForceBody::Femur), ("pelvis", ForceBody::Pelvis)],
                 )?
             }
+            "--activity" if !sweep => {
+                let text = value("--activity")?;
+                let (gait, n) = parse_activity(&text)?;
+                activities.push((text, gait, n));
+            }
             "--jobs" if sweep => {
                 let text = value("--jobs")?;
                 jobs = text
@@ -297,18 +323,50 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
             .map_err(|e| format!("--set {name}={v}: {e}"))?;
     }
     params.validate().map_err(|e| e.to_string())?;
+    let opensim_options = |side| OpenSimOptions {
+        side,
+        force_columns: columns.clone(),
+        frame,
+        on,
+    };
+    let activities = activities
+        .into_iter()
+        .map(|(text, gait, cycles_per_year)| {
+            let (name, gait) = activity_gait(&text, &gait, opensim_options(params.side))?;
+            Ok(ActivityChoice {
+                gait,
+                name,
+                cycles_per_year,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    if !activities.is_empty() {
+        if csv.is_some() || motion.is_some() || forces.is_some() {
+            return Err("give the gaits either as `--activity` or as `--gait`/`--motion`, not both".into());
+        }
+        if sets.iter().any(|(n, _)| n == "cycles_per_year") {
+            return Err(
+                "with `--activity` each activity gives its own cycles per year; drop `--set cycles_per_year`".into(),
+            );
+        }
+        if period.is_some() {
+            return Err("with `--activity` each gait file is one cycle over its time span; drop `--period`".into());
+        }
+        if activities.len() > hipwear::summary::MAX_MIX {
+            return Err(format!(
+                "an activity mix takes at most {} activities, not {}",
+                hipwear::summary::MAX_MIX,
+                activities.len()
+            ));
+        }
+    }
     let gait = match (csv, motion, forces) {
         (None, None, None) => GaitChoice::Builtin,
         (Some(path), None, None) => GaitChoice::Csv(path),
         (None, Some(motion), Some(forces)) => GaitChoice::OpenSim {
             motion,
             forces,
-            options: OpenSimOptions {
-                side: params.side,
-                force_columns: columns,
-                frame,
-                on,
-            },
+            options: opensim_options(params.side),
         },
         (None, Some(_), None) => return Err("`--motion` needs `--forces FILE.sto` with the hip loads".into()),
         (None, None, Some(_)) => return Err("`--forces` needs `--motion FILE.mot` with the hip angles".into()),
@@ -329,6 +387,7 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
     Ok((
         RunOptions {
             gait,
+            activities,
             cycles,
             period,
             params,
@@ -340,5 +399,44 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
         },
         axes,
         jobs,
+    ))
+}
+
+/// Splits `--activity GAIT:CYCLES_PER_YEAR` at its last colon; the number must be positive.
+fn parse_activity(text: &str) -> Result<(String, f64), String> {
+    let (gait, n) = text.rsplit_once(':').ok_or_else(|| {
+        format!("`--activity {text}` must have the form GAIT:CYCLES_PER_YEAR, e.g. builtin_walking:1.2e6")
+    })?;
+    let cycles = n
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|c| c.is_finite() && *c > 0.0)
+        .ok_or_else(|| format!("`--activity {text}`: the cycles per year must be a number > 0, not `{n}`"))?;
+    Ok((gait.trim().to_string(), cycles))
+}
+
+/// The gait of an activity: `builtin_walking`, `FILE.csv` or `MOTION.mot+FORCES.sto`.
+fn activity_gait(text: &str, gait: &str, options: OpenSimOptions) -> Result<(String, GaitChoice), String> {
+    if gait == "builtin_walking" {
+        return Ok((gait.into(), GaitChoice::Builtin));
+    }
+    if gait.ends_with(".csv") {
+        return Ok((gait.into(), GaitChoice::Csv(gait.into())));
+    }
+    if let Some((motion, forces)) = gait.split_once('+') {
+        if motion.ends_with(".mot") && forces.ends_with(".sto") {
+            return Ok((
+                gait.into(),
+                GaitChoice::OpenSim {
+                    motion: motion.into(),
+                    forces: forces.into(),
+                    options,
+                },
+            ));
+        }
+    }
+    Err(format!(
+        "`--activity {text}`: the gait must be builtin_walking, a FILE.csv or MOTION.mot+FORCES.sto, not `{gait}`"
     ))
 }

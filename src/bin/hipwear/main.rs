@@ -53,43 +53,125 @@ fn usage_error(message: &str) -> ExitCode {
     ExitCode::from(EXIT_USAGE)
 }
 
-fn simulate(o: &RunOptions) -> ExitCode {
+/// One run that ended, with its wall time, s.
+struct Finished {
+    prepared: run::Prepared,
+    series: Vec<hipwear::report::timeseries::Row>,
+    run_time_s: f64,
+}
+
+/// Prepares and runs `o`'s gait; an error is the exit status to return.
+fn run_one(o: &RunOptions, progress_label: Option<&str>) -> Result<Finished, ExitCode> {
     let started = std::time::Instant::now();
-    let mut prepared = match run::prepare(o) {
-        Ok(p) => p,
-        Err(e) => return usage_error(&e),
-    };
+    let mut prepared = run::prepare(o).map_err(|e| usage_error(&e))?;
     if let Some(w) = &prepared.warning {
-        eprintln!("hipwear: warning: {w}");
+        eprintln!(
+            "hipwear: warning: {}{w}",
+            progress_label.map(|l| format!("{l}: ")).unwrap_or_default()
+        );
     }
     let mut progress = run::Progress::new(!o.quiet && o.cycles > 2.0);
     let result = run::run(&mut prepared, o.out.is_some(), &mut progress);
     for w in prepared.model.take_warnings() {
         eprintln!("hipwear: warning: {w}");
     }
-    let series = match result {
+    let series = result.map_err(|e| {
+        let place = progress_label.map(|l| format!(" in {l}")).unwrap_or_default();
+        match e {
+            ModelError::Limit(v) => {
+                eprintln!("hipwear: {v}{place}");
+                ExitCode::from(EXIT_LIMIT)
+            }
+            e => {
+                eprintln!(
+                    "hipwear: the simulation{place} failed at t = {:.6} s: {e}",
+                    prepared.model.time()
+                );
+                ExitCode::from(EXIT_RUN)
+            }
+        }
+    })?;
+    Ok(Finished {
+        prepared,
+        series,
+        run_time_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// Runs every activity of a mix (each checked before any runs) and reports the year.
+fn simulate_mix(o: &RunOptions) -> ExitCode {
+    let started = std::time::Instant::now();
+    let options: Vec<RunOptions> = o
+        .activities
+        .iter()
+        .map(|a| {
+            let mut one = o.clone();
+            one.gait = a.gait.clone();
+            one.activities.clear();
+            one.params.cycles_per_year = a.cycles_per_year;
+            one
+        })
+        .collect();
+    if let Some(e) = options.iter().find_map(|one| run::prepare(one).err()) {
+        return usage_error(&e);
+    }
+    let mut finished = Vec::with_capacity(options.len());
+    for (one, activity) in options.iter().zip(&o.activities) {
+        match run_one(one, Some(&format!("activity {}", activity.name))) {
+            Ok(f) => finished.push(f),
+            Err(status) => return status,
+        }
+    }
+    let runs: Vec<hipwear::summary::ActivityRun> = finished
+        .iter()
+        .zip(&o.activities)
+        .map(|(f, a)| hipwear::summary::ActivityRun {
+            name: a.name.clone(),
+            model: &f.prepared.model,
+            run_time_s: f.run_time_s,
+        })
+        .collect();
+    let summary = match Summary::of_mix(&runs, started.elapsed().as_secs_f64()) {
         Ok(s) => s,
-        Err(ModelError::Limit(v)) => {
-            eprintln!("hipwear: {v}");
-            return ExitCode::from(EXIT_LIMIT);
-        }
-        Err(e) => {
-            eprintln!(
-                "hipwear: the simulation failed at t = {:.6} s: {e}",
-                prepared.model.time()
-            );
-            return ExitCode::from(EXIT_RUN);
-        }
+        Err(e) => return usage_error(&e),
     };
-    let summary = Summary::of(&prepared.model, started.elapsed().as_secs_f64());
+    let study: Vec<hipwear::report::StudyRun> = finished
+        .iter()
+        .map(|f| hipwear::report::StudyRun {
+            model: &f.prepared.model,
+            series: &f.series,
+        })
+        .collect();
+    report_summary(o, &summary, &study, &format!("activity mix of {}", o.activities.len()))
+}
+
+fn simulate(o: &RunOptions) -> ExitCode {
+    if !o.activities.is_empty() {
+        return simulate_mix(o);
+    }
+    let started = std::time::Instant::now();
+    let finished = match run_one(o, None) {
+        Ok(f) => f,
+        Err(status) => return status,
+    };
+    let summary = Summary::of(&finished.prepared.model, started.elapsed().as_secs_f64());
+    let study = [hipwear::report::StudyRun {
+        model: &finished.prepared.model,
+        series: &finished.series,
+    }];
+    report_summary(o, &summary, &study, &finished.prepared.label)
+}
+
+/// Writes the output folder (if asked) and prints the summary as JSON or as the table.
+fn report_summary(o: &RunOptions, summary: &Summary, study: &[hipwear::report::StudyRun], label: &str) -> ExitCode {
     if let Some(dir) = &o.out {
-        if let Err(e) = hipwear::report::write_study(dir, &prepared.model, &summary, &series) {
+        if let Err(e) = hipwear::report::write_study(dir, study, summary) {
             eprintln!("hipwear: could not write the results to {}: {e}", dir.display());
             return ExitCode::from(EXIT_RUN);
         }
     }
     if o.json {
-        match serde_json::to_string_pretty(&summary) {
+        match serde_json::to_string_pretty(summary) {
             Ok(text) => emit(&(text + "\n")),
             Err(e) => {
                 eprintln!("hipwear: could not write the summary as JSON: {e}");
@@ -97,7 +179,7 @@ fn simulate(o: &RunOptions) -> ExitCode {
             }
         }
     } else {
-        emit(&report::table(&summary, o.cycles, &prepared.label))
+        emit(&report::table(summary, o.cycles, label))
     }
 }
 

@@ -16,13 +16,22 @@ fn paper_range(value: Option<(f64, f64)>, digits: usize) -> String {
 /// The summary as a table, with the paper's figures where it has them.
 pub fn table(s: &Summary, cycles: f64, gait: &str) -> String {
     let p = &s.parameters;
-    let fig = paper_figures(p).unwrap_or_default();
+    // A mix is no design of the paper's tables: no paper column.
+    let fig = if s.activities.is_some() {
+        Default::default()
+    } else {
+        paper_figures(p).unwrap_or_default()
+    };
     let law = |map: &std::collections::BTreeMap<String, f64>, key: &str| map.get(key).copied().unwrap_or(0.0);
     let mut out = String::new();
+    let length = if s.activities.is_some() {
+        format!("{cycles} cycle(s) of each")
+    } else {
+        format!("{cycles} cycle(s) of {:.3} s", s.cycle_period_s)
+    };
     let _ = writeln!(
         out,
-        "HipWear: {gait}, {cycles} cycle(s) of {:.3} s; head {:.1} mm, clearance {:.0} um, liner {:.1} mm; wear law {}",
-        s.cycle_period_s,
+        "HipWear: {gait}, {length}; head {:.1} mm, clearance {:.0} um, liner {:.1} mm; wear law {}",
         p.head_diameter * 1e3,
         p.radial_clearance * 1e6,
         p.liner_thickness * 1e3,
@@ -74,7 +83,8 @@ pub fn table(s: &Summary, cycles: f64, gait: &str) -> String {
         "wear factor (selected law)",
         "mm3/Nm",
         format!("{:.3e}", s.wear_factor_mm3_per_nm),
-        paper(fig.wear_factor_mm3_per_nm.map(|v| v * 1e6), 2) + "e-6",
+        fig.wear_factor_mm3_per_nm
+            .map_or_else(|| "-".to_string(), |v| format!("{:.2}e-6", v * 1e6)),
     );
     row(
         "linear wear, Eq. 32 (kang2008)",
@@ -132,8 +142,50 @@ pub fn table(s: &Summary, cycles: f64, gait: &str) -> String {
         "cycles per year {:.3e}; run time {:.3} s",
         s.cycles_per_year, s.run_time_s
     );
+    if let Some(activities) = &s.activities {
+        out.push_str(&activity_table(activities, &s.wear_law));
+    }
     if fig.linear_wear_mm_per_year.is_some() {
         let _ = writeln!(out, "paper: Askari & Andersen 2019, in vivo loads (Bergmann 2001); HipWear's builtin cycle is a stand-in, so compare magnitude and trend.");
+    }
+    out
+}
+
+/// One row per activity of a mix: its share of the year and its own figures (each as if it
+/// were the whole year at its cycles per year).
+fn activity_table(activities: &[hipwear::summary::ActivitySummary], law: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "\nactivities (each alone, at its cycles per year; wear law {law}):\n{:<32}{:>12}{:>10}{:>11}{:>13}{:>14}{:>11}",
+        "activity", "cycles/yr", "period", "peak [N]", "wear [mm/yr]", "vol. [mm3/yr]", "creep [mm]"
+    );
+    for a in activities {
+        let s = &a.summary;
+        let mut name = a.activity.clone();
+        if name.chars().count() > 31 {
+            name = format!(
+                "...{}",
+                name.chars()
+                    .rev()
+                    .take(28)
+                    .collect::<Vec<_>>()
+                    .into_iter()
+                    .rev()
+                    .collect::<String>()
+            );
+        }
+        let _ = writeln!(
+            out,
+            "{:<32}{:>12.3e}{:>10.3}{:>11.1}{:>13.4}{:>14.2}{:>11.4}",
+            name,
+            s.cycles_per_year,
+            s.cycle_period_s,
+            s.peak_load_n,
+            s.linear_wear_mm_per_year.get(law).copied().unwrap_or(0.0),
+            s.volumetric_wear_mm3_per_year.get(law).copied().unwrap_or(0.0),
+            s.creep_mm
+        );
     }
     out
 }
