@@ -43,3 +43,51 @@ def builtin_table(fmu_path):
 
 def rel(a, b):
     return abs(a - b) / abs(b)
+
+
+def rotation(a, b, c):
+    """Body-fixed Z-X-Y: Rz(a) Rx(b) Ry(c) (written out here, independent of OpenSim's)."""
+    ca, sa, cb, sb, cc, sc = np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(c), np.sin(c)
+    rz = np.array([[ca, -sa, 0], [sa, ca, 0], [0, 0, 1]])
+    rx = np.array([[1, 0, 0], [0, cb, -sb], [0, sb, cb]])
+    ry = np.array([[cc, 0, sc], [0, 1, 0], [-sc, 0, cc]])
+    return rz @ rx @ ry
+
+
+def write_table(path, times, columns, in_degrees=None):
+    """A .mot/.sto file written by OpenSim's own STOFileAdapter."""
+    import opensim as osim
+
+    table = osim.TimeSeriesTable()
+    table.setColumnLabels(list(columns))
+    for k, t in enumerate(times):
+        table.appendRow(float(t), osim.RowVector([float(columns[c][k]) for c in columns]))
+    if in_degrees is not None:
+        table.addTableMetaDataString("inDegrees", "yes" if in_degrees else "no")
+    osim.STOFileAdapter.write(table, str(path))
+
+
+GROUND_COLUMNS = [f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz"]
+
+
+def write_builtin_as_opensim(fmu_path, directory):
+    """The builtin cycle as OpenSim would give it, written by OpenSim's writer: `ik.mot` (hip
+    angles in degrees, a pelvis tilted in ground by 8, -4, 3 deg) and `jr.sto` (the joint
+    reaction on the femur, in ground, on a 2 ms time base). Returns the two paths."""
+    cycle = builtin_table(fmu_path)  # loads in N (drive, pelvis frame), angles in rad, at 1 ms
+    pelvis = np.radians([8.0, -4.0, 3.0])
+    motion = {
+        "pelvis_tilt": np.full(len(cycle), np.degrees(pelvis[0])),
+        "pelvis_list": np.full(len(cycle), np.degrees(pelvis[1])),
+        "pelvis_rotation": np.full(len(cycle), np.degrees(pelvis[2])),
+        "hip_flexion_r": np.degrees(cycle["hip_flexion"]),
+        "hip_adduction_r": np.degrees(cycle["hip_adduction"]),
+        "hip_rotation_r": np.degrees(cycle["hip_rotation"]),
+    }
+    motion_path, forces_path = os.path.join(directory, "ik.mot"), os.path.join(directory, "jr.sto")
+    write_table(motion_path, cycle["time"], motion, in_degrees=True)
+    every = slice(None, None, 2)
+    drive = np.stack([cycle["hip_force_x"], cycle["hip_force_y"], cycle["hip_force_z"]])[:, every]
+    ground = -(rotation(*pelvis) @ drive)
+    write_table(forces_path, cycle["time"][every], dict(zip(GROUND_COLUMNS, ground)))
+    return motion_path, forces_path

@@ -1,0 +1,263 @@
+#!/usr/bin/env python3
+"""Drive hipwear.fmu with an OpenSim inverse-kinematics motion and a JointReaction storage.
+
+    python examples/opensim_to_hipwear.py --motion ik.mot --forces jr.sto \\
+        --force-columns hip_r_on_femur_r_in_ground_fx,hip_r_on_femur_r_in_ground_fy,hip_r_on_femur_r_in_ground_fz \\
+        --force-frame ground --force-on femur --side right --out hip.png
+
+OpenSim's own Python API (the `opensim` package) reads both files (`TimeSeriesTable`, with
+the motion's `inDegrees` header honoured) and turns a ground-frame force into the pelvis frame
+with the pelvis orientation of the motion (`pelvis_tilt`, `pelvis_list`, `pelvis_rotation`,
+a body-fixed Z-X-Y `Rotation`, as OpenSim's gait models define the pelvis). The six FMU inputs
+are then the hip angles `hip_flexion_<s>`, `hip_adduction_<s>`, `hip_rotation_<s>` (rad) and
+the force in the pelvis or femur frame; a force on the femur is a joint reaction
+(`load_convention = joint_reaction`), a force on the pelvis the drive (`drive`). Both files are
+sampled on the communication grid (linear between their own samples, each on its own time
+base), and every step sets the inputs at its start with their slopes over the step
+(`fmi2SetRealInputDerivatives`), so the FMU sees the same piecewise-linear gait as a
+first-order hold. The run covers the time both files share, as one cycle of that span
+(`cycle_period`), like `hipwear simulate --motion ... --forces ...`.
+
+The plot shows the contact force and the wear volume accumulated so far against the gait
+cycle; the summary (annual linear and volumetric wear, creep after a year) is printed, and
+written as JSON with --json. Conventions and frames: docs/coupling.md.
+"""
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
+INPUTS = ["hip_force_x", "hip_force_y", "hip_force_z", "hip_flexion", "hip_adduction", "hip_rotation"]
+OUTPUTS = ["contact_force", "wear_volume", "annual_wear_depth", "annual_wear_volume", "annual_creep_depth",
+           "annual_total_penetration", "mean_pressure_max", "edge_loading"]
+
+
+class InputError(Exception):
+    """A problem with the user's files or arguments, stated in one sentence."""
+
+
+def read_table(path):
+    """A .mot/.sto file through OpenSim's TimeSeriesTable: (times, {label: column}, metadata)."""
+    import opensim as osim
+
+    if not os.path.isfile(path):
+        raise InputError(f"{path}: no such file")
+    try:
+        table = osim.TimeSeriesTable(path)
+    except Exception as e:  # OpenSim raises its own exception types through SWIG
+        raise InputError(f"{path}: OpenSim cannot read it ({str(e).strip().splitlines()[0]})") from None
+    times = np.array(table.getIndependentColumn(), dtype=float)
+    if len(times) < 2 or np.any(np.diff(times) <= 0):
+        raise InputError(f"{path}: needs at least two rows with increasing times")
+    labels = list(table.getColumnLabels())
+    columns = {name: table.getDependentColumn(name).to_numpy().astype(float) for name in labels}
+    meta = {key: table.getTableMetaDataAsString(key) for key in table.getTableMetaDataKeys()}
+    return times, columns, meta
+
+
+def column(columns, name, path):
+    if name not in columns:
+        raise InputError(f"{path}: no column `{name}` (it has {', '.join(sorted(columns)) or 'none'})")
+    values = columns[name]
+    if not np.all(np.isfinite(values)):
+        raise InputError(f"{path}: column `{name}` holds a value that is not a finite number")
+    return values
+
+
+def pelvis_rotations(tilt, list_, rotation):
+    """The pelvis orientation in ground at each sample (OpenSim's body-fixed Z-X-Y), 3x3."""
+    import opensim as osim
+
+    out = np.empty((len(tilt), 3, 3))
+    z, x, y = osim.CoordinateAxis(2), osim.CoordinateAxis(0), osim.CoordinateAxis(1)
+    for k, (a, b, c) in enumerate(zip(tilt, list_, rotation)):
+        r = osim.Rotation(osim.BodyRotationSequence, float(a), z, float(b), x, float(c), y)
+        out[k] = [[r.get(i, j) for j in range(3)] for i in range(3)]
+    return out
+
+
+def fmu_inputs(motion, forces, side, force_columns, frame, on):
+    """The FMU's inputs on the motion's and the force file's own time bases.
+
+    Returns (angle_times, angles[3][n] in rad, force_times, forces[3][m] in N, parameters)."""
+    s = "r" if side == "right" else "l"
+    t_motion, motion_cols, meta = read_table(motion)
+    t_forces, force_cols, _ = read_table(forces)
+    in_degrees = meta.get("inDegrees", "no").strip().lower() == "yes"
+    to_rad = np.radians if in_degrees else (lambda v: v)
+    angles = [to_rad(column(motion_cols, f"hip_{n}_{s}", motion)) for n in ("flexion", "adduction", "rotation")]
+    if force_columns is None:
+        force_columns = [f"hip_{s}_on_femur_{s}_in_femur_{s}_f{a}" for a in "xyz"]
+    force = np.stack([column(force_cols, name, forces) for name in force_columns])
+    load_frame = frame
+    if frame == "ground":
+        pelvis = [to_rad(column(motion_cols, f"pelvis_{n}", motion)) for n in ("tilt", "list", "rotation")]
+        # The pelvis orientation at the force samples, then F_pelvis = R^T F_ground.
+        pelvis = [np.interp(t_forces, t_motion, p) for p in pelvis]
+        rotations = pelvis_rotations(*pelvis)
+        force = np.einsum("kji,jk->ik", rotations, force)
+        load_frame = "pelvis"
+    parameters = {
+        "side": side,
+        "load_frame": load_frame,
+        "load_convention": "joint_reaction" if on == "femur" else "drive",
+    }
+    return t_motion, angles, t_forces, force, parameters
+
+
+def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur", on="femur", step=1e-3,
+        start_values=None):
+    """Drives the FMU step by step over the files' shared time; returns (times, outputs)."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    t_motion, angles, t_forces, force, parameters = fmu_inputs(motion, forces, side, force_columns, frame, on)
+    start, stop = max(t_motion[0], t_forces[0]), min(t_motion[-1], t_forces[-1])
+    if stop - start < 10 * step:
+        raise InputError(f"{motion} and {forces} share only {max(stop - start, 0):.4g} s of time")
+    steps = int(round((stop - start) / step))
+    grid = start + (stop - start) * np.arange(steps + 1) / steps
+    signals = np.vstack([np.interp(grid, t_forces, f) for f in force] + [np.interp(grid, t_motion, a) for a in angles])
+    slopes = np.diff(signals, axis=1) / np.diff(grid)
+
+    md = read_model_description(fmu_path)
+    refs = {v.name: v for v in md.modelVariables}
+    values = {"cycle_period": stop - start, **parameters, **(start_values or {})}
+    directory = extract(fmu_path)
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=directory, modelIdentifier=md.coSimulation.modelIdentifier,
+                      instanceName="hip")
+    slave.instantiate()
+    try:
+        slave.setupExperiment(startTime=start)
+        slave.enterInitializationMode()
+        for name, value in values.items():
+            if name not in refs:
+                raise InputError(f"the FMU has no parameter `{name}`")
+            set_start_value(slave, refs[name], value)
+        input_refs = [refs[n].valueReference for n in INPUTS]
+        slave.setReal(input_refs, list(signals[:, 0]))
+        slave.exitInitializationMode()
+        output_refs = [refs[n].valueReference for n in OUTPUTS]
+        real_outputs = [r for r, n in zip(output_refs, OUTPUTS) if refs[n].type == "Real"]
+        history = np.zeros((steps + 1, len(real_outputs)))
+        history[0] = slave.getReal(real_outputs)
+        for k in range(steps):
+            slave.setReal(input_refs, list(signals[:, k]))
+            slave.setRealInputDerivatives(input_refs, [1] * len(INPUTS), list(slopes[:, k]))
+            slave.doStep(currentCommunicationPoint=grid[k], communicationStepSize=grid[k + 1] - grid[k])
+            history[k + 1] = slave.getReal(real_outputs)
+        edge = slave.getBoolean([refs["edge_loading"].valueReference])[0]
+        slave.terminate()
+    finally:
+        slave.freeInstance()
+    names = [n for n in OUTPUTS if refs[n].type == "Real"]
+    outputs = {n: history[:, i] for i, n in enumerate(names)}
+    outputs["edge_loading"] = bool(edge)
+    return grid, outputs
+
+
+def set_start_value(slave, variable, value):
+    """Sets a parameter by its FMI type (Enumerations by item name)."""
+    ref = [variable.valueReference]
+    if variable.type == "Real":
+        slave.setReal(ref, [float(value)])
+    elif variable.type in ("Integer", "Enumeration"):
+        if isinstance(value, str):
+            items = {item.name: int(item.value) for item in variable.declaredType.items}
+            if value not in items:
+                raise InputError(f"{variable.name} takes one of {', '.join(items)}, not `{value}`")
+            value = items[value]
+        slave.setInteger(ref, [int(value)])
+    elif variable.type == "Boolean":
+        slave.setBoolean(ref, [bool(value)])
+    else:
+        slave.setString(ref, [str(value)])
+
+
+def summary(outputs):
+    """The year's figures at the end of the run, in the CLI's units."""
+    return {
+        "linear_wear_mm_per_year": float(outputs["annual_wear_depth"][-1] * 1e3),
+        "volumetric_wear_mm3_per_year": float(outputs["annual_wear_volume"][-1] * 1e9),
+        "creep_mm": float(outputs["annual_creep_depth"][-1] * 1e3),
+        "total_penetration_mm": float(outputs["annual_total_penetration"][-1] * 1e3),
+        "mean_pressure_max_MPa": float(outputs["mean_pressure_max"][-1] * 1e-6),
+        "peak_contact_force_N": float(outputs["contact_force"].max()),
+        "edge_loading": outputs["edge_loading"],
+    }
+
+
+def plot(times, outputs, path, title):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cycle = 100 * (times - times[0]) / (times[-1] - times[0])
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
+    top.plot(cycle, outputs["contact_force"])
+    top.set_ylabel("contact force [N]")
+    bottom.plot(cycle, outputs["wear_volume"] * 1e9)
+    bottom.set_ylabel("wear volume so far [mm$^3$]")
+    bottom.set_xlabel("gait cycle [%]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--motion", required=True, help="OpenSim inverse-kinematics motion (.mot)")
+    parser.add_argument("--forces", required=True, help="OpenSim JointReaction storage (.sto)")
+    parser.add_argument("--side", choices=["right", "left"], default="right", help="which hip (default right)")
+    parser.add_argument("--force-columns", help="X,Y,Z force columns (default hip_r_on_femur_r_in_femur_r_fx,...)")
+    parser.add_argument("--force-frame", choices=["ground", "pelvis", "femur"], default="femur",
+                        help="frame of the force columns (default femur)")
+    parser.add_argument("--force-on", choices=["femur", "pelvis"], default="femur",
+                        help="body the force acts on (default femur: the joint reaction on the femur)")
+    parser.add_argument("--fmu", default=DEFAULT_FMU, help="hipwear.fmu (default target/fmu/hipwear.fmu)")
+    parser.add_argument("--step", type=float, default=1e-3, help="communication step, s (default 1e-3)")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="an FMU parameter, SI units or an item name (repeatable)")
+    parser.add_argument("--out", default="opensim_to_hipwear.png", help="plot file")
+    parser.add_argument("--json", help="also write the summary to this JSON file")
+    args = parser.parse_args(argv)
+
+    start_values = {}
+    for item in args.set:
+        name, sep, value = item.partition("=")
+        if not sep:
+            parser.error(f"--set {item} must have the form NAME=VALUE")
+        try:
+            start_values[name] = float(value)
+        except ValueError:
+            start_values[name] = value
+    columns = None
+    if args.force_columns:
+        columns = [c.strip() for c in args.force_columns.split(",")]
+        if len(columns) != 3:
+            parser.error(f"--force-columns needs three names X,Y,Z, not `{args.force_columns}`")
+    if not os.path.isfile(args.fmu):
+        sys.exit(f"opensim_to_hipwear: {args.fmu} is missing: run `bash fmu/build.sh`")
+    try:
+        times, outputs = run(args.fmu, args.motion, args.forces, args.side, columns, args.force_frame,
+                             args.force_on, args.step, start_values)
+    except InputError as e:
+        sys.exit(f"opensim_to_hipwear: {e}")
+    result = summary(outputs)
+    plot(times, outputs, args.out, f"hipwear.fmu driven by {os.path.basename(args.motion)}")
+    for key, value in result.items():
+        print(f"{key:32} {value}")
+    print(f"plot: {args.out}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(result, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()
