@@ -6,15 +6,15 @@
 
 The gait is a CSV table with a header of names and units, as `hipwear cycle builtin_walking`
 writes it: time[s], hip_force_x[N], hip_force_y[N], hip_force_z[N] (the drive on the head in
-the pelvis frame, unless --set load_convention/load_frame say otherwise), hip_flexion[deg],
-hip_adduction[deg], hip_rotation[deg]. The FMU receives the six inputs in N and rad at every
+the pelvis frame), hip_flexion[deg], hip_adduction[deg], hip_rotation[deg]; columns in any
+order, times in s or ms, forces in N, kN or %BW (of --body-mass), angles in deg or rad
+(docs/studies.md). The FMU receives the six inputs in N and rad at every
 communication step and returns the contact force and the wear accumulated so far.
 """
 import argparse
-import csv
-import io
 import os
 import sys
+import tempfile
 import zipfile
 
 import matplotlib
@@ -25,28 +25,27 @@ import numpy as np  # noqa: E402
 from fmpy import simulate_fmu  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from hipwear_fmu import INPUTS, InputError, read_gait_csv  # noqa: E402
+
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
-INPUTS = ["hip_force_x", "hip_force_y", "hip_force_z", "hip_flexion", "hip_adduction", "hip_rotation"]
 
 
-def read_gait(path, fmu):
+def read_gait(path, fmu, body_mass):
     """The gait table as FMPy's structured input array (N and rad)."""
-    if path:
-        with open(path, newline="") as f:
-            text = f.read()
-    else:
+    if not path:
         with zipfile.ZipFile(fmu) as z:
-            text = z.read("resources/builtin_walking.csv").decode()
-    rows = list(csv.reader(io.StringIO(text)))
-    header = [h.strip() for h in rows[0]]
-    expected = ["time[s]"] + [f"{n}[N]" for n in INPUTS[:3]] + [f"{n}[deg]" for n in INPUTS[3:]]
-    if header != expected:
-        sys.exit(f"{path or 'the builtin cycle'}: the header must be {','.join(expected)}")
-    data = np.array([[float(x) for x in r] for r in rows[1:] if r], dtype=float)
-    signals = np.zeros(len(data), dtype=[("time", float)] + [(n, float) for n in INPUTS])
-    signals["time"] = data[:, 0]
-    for k, name in enumerate(INPUTS):
-        signals[name] = data[:, k + 1] if k < 3 else np.radians(data[:, k + 1])
+            with tempfile.TemporaryDirectory() as scratch:
+                path = z.extract("resources/builtin_walking.csv", scratch)
+                return read_gait(path, fmu, body_mass)
+    try:
+        times, values = read_gait_csv(path, body_mass)
+    except InputError as e:
+        sys.exit(f"drive_fmu: {e}")
+    signals = np.zeros(len(times), dtype=[("time", float)] + [(n, float) for n in INPUTS])
+    signals["time"] = times
+    for name, column in zip(INPUTS, values):
+        signals[name] = column
     return signals
 
 
@@ -56,10 +55,11 @@ def main(argv=None):
     parser.add_argument("--gait", help="gait CSV (default: the FMU's builtin walking cycle)")
     parser.add_argument("--step", type=float, default=1e-3, help="communication step, s")
     parser.add_argument("--mesh", type=int, default=360, help="mesh_resolution")
+    parser.add_argument("--body-mass", type=float, default=85.0, help="body mass for loads in %%BW, kg (default 85)")
     parser.add_argument("--out", default="hipwear_fmu.png", help="plot file")
     args = parser.parse_args(argv)
 
-    signals = read_gait(args.gait, args.fmu)
+    signals = read_gait(args.gait, args.fmu, args.body_mass)
     stop = float(signals["time"][-1])
     result = simulate_fmu(
         args.fmu,
@@ -67,7 +67,7 @@ def main(argv=None):
         step_size=args.step,
         output_interval=args.step,
         input=signals,
-        start_values={"mesh_resolution": args.mesh, "cycle_period": stop},
+        start_values={"mesh_resolution": args.mesh, "cycle_period": stop, "body_mass": args.body_mass},
         output=["contact_force", "wear_volume", "annual_wear_depth", "annual_wear_volume", "annual_creep_depth"],
     )
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))

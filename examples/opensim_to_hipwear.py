@@ -29,15 +29,10 @@ import sys
 
 import numpy as np
 
+from hipwear_fmu import InputError, Session
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
-INPUTS = ["hip_force_x", "hip_force_y", "hip_force_z", "hip_flexion", "hip_adduction", "hip_rotation"]
-OUTPUTS = ["contact_force", "wear_volume", "annual_wear_depth", "annual_wear_volume", "annual_creep_depth",
-           "annual_total_penetration", "mean_pressure_max", "edge_loading"]
-
-
-class InputError(Exception):
-    """A problem with the user's files or arguments, stated in one sentence."""
 
 
 def read_table(path):
@@ -111,10 +106,7 @@ def fmu_inputs(motion, forces, side, force_columns, frame, on):
 
 def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur", on="femur", step=1e-3,
         start_values=None):
-    """Drives the FMU step by step over the files' shared time; returns (times, outputs)."""
-    from fmpy import extract, read_model_description
-    from fmpy.fmi2 import FMU2Slave
-
+    """Drives the FMU step by step over the files' shared time; returns (times, outputs, flags)."""
     t_motion, angles, t_forces, force, parameters = fmu_inputs(motion, forces, side, force_columns, frame, on)
     start, stop = max(t_motion[0], t_forces[0]), min(t_motion[-1], t_forces[-1])
     if stop - start < 10 * step:
@@ -122,63 +114,11 @@ def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur
     steps = int(round((stop - start) / step))
     grid = start + (stop - start) * np.arange(steps + 1) / steps
     signals = np.vstack([np.interp(grid, t_forces, f) for f in force] + [np.interp(grid, t_motion, a) for a in angles])
-    slopes = np.diff(signals, axis=1) / np.diff(grid)
-
-    md = read_model_description(fmu_path)
-    refs = {v.name: v for v in md.modelVariables}
     values = {"cycle_period": stop - start, **parameters, **(start_values or {})}
-    directory = extract(fmu_path)
-    slave = FMU2Slave(guid=md.guid, unzipDirectory=directory, modelIdentifier=md.coSimulation.modelIdentifier,
-                      instanceName="hip")
-    slave.instantiate()
-    try:
-        slave.setupExperiment(startTime=start)
-        slave.enterInitializationMode()
-        for name, value in values.items():
-            if name not in refs:
-                raise InputError(f"the FMU has no parameter `{name}`")
-            set_start_value(slave, refs[name], value)
-        input_refs = [refs[n].valueReference for n in INPUTS]
-        slave.setReal(input_refs, list(signals[:, 0]))
-        slave.exitInitializationMode()
-        output_refs = [refs[n].valueReference for n in OUTPUTS]
-        real_outputs = [r for r, n in zip(output_refs, OUTPUTS) if refs[n].type == "Real"]
-        history = np.zeros((steps + 1, len(real_outputs)))
-        history[0] = slave.getReal(real_outputs)
-        for k in range(steps):
-            slave.setReal(input_refs, list(signals[:, k]))
-            slave.setRealInputDerivatives(input_refs, [1] * len(INPUTS), list(slopes[:, k]))
-            slave.doStep(currentCommunicationPoint=grid[k], communicationStepSize=grid[k + 1] - grid[k])
-            history[k + 1] = slave.getReal(real_outputs)
-        edge = slave.getBoolean([refs["edge_loading"].valueReference])[0]
-        slave.terminate()
-    finally:
-        slave.freeInstance()
-    names = [n for n in OUTPUTS if refs[n].type == "Real"]
-    outputs = {n: history[:, i] for i, n in enumerate(names)}
-    outputs["edge_loading"] = bool(edge)
-    return grid, outputs
+    return Session(fmu_path).run(values, start, stop, grid_signals=(grid, signals))
 
 
-def set_start_value(slave, variable, value):
-    """Sets a parameter by its FMI type (Enumerations by item name)."""
-    ref = [variable.valueReference]
-    if variable.type == "Real":
-        slave.setReal(ref, [float(value)])
-    elif variable.type in ("Integer", "Enumeration"):
-        if isinstance(value, str):
-            items = {item.name: int(item.value) for item in variable.declaredType.items}
-            if value not in items:
-                raise InputError(f"{variable.name} takes one of {', '.join(items)}, not `{value}`")
-            value = items[value]
-        slave.setInteger(ref, [int(value)])
-    elif variable.type == "Boolean":
-        slave.setBoolean(ref, [bool(value)])
-    else:
-        slave.setString(ref, [str(value)])
-
-
-def summary(outputs):
+def summary(outputs, flags):
     """The year's figures at the end of the run, in the CLI's units."""
     return {
         "linear_wear_mm_per_year": float(outputs["annual_wear_depth"][-1] * 1e3),
@@ -187,7 +127,7 @@ def summary(outputs):
         "total_penetration_mm": float(outputs["annual_total_penetration"][-1] * 1e3),
         "mean_pressure_max_MPa": float(outputs["mean_pressure_max"][-1] * 1e-6),
         "peak_contact_force_N": float(outputs["contact_force"].max()),
-        "edge_loading": outputs["edge_loading"],
+        "edge_loading": flags["edge_loading"],
     }
 
 
@@ -242,14 +182,12 @@ def main(argv=None):
         columns = [c.strip() for c in args.force_columns.split(",")]
         if len(columns) != 3:
             parser.error(f"--force-columns needs three names X,Y,Z, not `{args.force_columns}`")
-    if not os.path.isfile(args.fmu):
-        sys.exit(f"opensim_to_hipwear: {args.fmu} is missing: run `bash fmu/build.sh`")
     try:
-        times, outputs = run(args.fmu, args.motion, args.forces, args.side, columns, args.force_frame,
+        times, outputs, flags = run(args.fmu, args.motion, args.forces, args.side, columns, args.force_frame,
                              args.force_on, args.step, start_values)
     except InputError as e:
         sys.exit(f"opensim_to_hipwear: {e}")
-    result = summary(outputs)
+    result = summary(outputs, flags)
     plot(times, outputs, args.out, f"hipwear.fmu driven by {os.path.basename(args.motion)}")
     for key, value in result.items():
         print(f"{key:32} {value}")

@@ -1,0 +1,212 @@
+"""Helpers the Python examples share: driving hipwear.fmu step by step through FMPy, setting
+its parameters by name (Enumerations by item name), and reading the CSV gait format of
+`hipwear cycle builtin_walking` (docs/studies.md).
+
+    from hipwear_fmu import Session, read_gait_csv
+    with Session(fmu_bytes) as fmu:
+        times, outputs = fmu.run({"mesh_resolution": 180, "input_source": "builtin_walking"},
+                                 start=0.0, stop=1.1, step=1e-3)
+"""
+import csv
+import hashlib
+import io
+import os
+import shutil
+import tempfile
+import zipfile
+
+import numpy as np
+
+INPUTS = ["hip_force_x", "hip_force_y", "hip_force_z", "hip_flexion", "hip_adduction", "hip_rotation"]
+#: Outputs read after every step (Real) and at the end (Boolean).
+REAL_OUTPUTS = ["contact_force", "wear_volume", "annual_wear_depth", "annual_wear_volume", "annual_creep_depth",
+                "annual_total_penetration", "mean_pressure_max", "cross_shear_ratio", "wear_factor"]
+
+
+class InputError(Exception):
+    """A problem with the user's files, arguments or parameters, stated in one sentence."""
+
+
+def extracted(fmu_bytes):
+    """The FMU unpacked once per machine into the temporary folder (keyed by its hash), so
+    that workers on other machines can be sent the bytes; returns the folder."""
+    digest = hashlib.sha256(fmu_bytes).hexdigest()[:16]
+    folder = os.path.join(tempfile.gettempdir(), f"hipwear-fmu-{digest}")
+    if not os.path.isdir(folder):
+        staging = tempfile.mkdtemp(prefix=f"hipwear-fmu-{digest}-")
+        with zipfile.ZipFile(io.BytesIO(fmu_bytes)) as z:
+            z.extractall(staging)
+        try:
+            os.rename(staging, folder)
+        except OSError:  # another process got there first
+            shutil.rmtree(staging, ignore_errors=True)
+    return folder
+
+
+def collecting_callbacks(messages):
+    """FMI 2.0 callbacks whose logger appends the FMU's error messages to `messages` (the
+    ctypes objects are kept alive on the returned structure's owner by the caller)."""
+    from fmpy import calloc, free
+    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
+                           fmi2CallbackLoggerTYPE)
+    from fmpy.logging import addLoggerProxy
+    from ctypes import byref
+
+    def logger(component, instance, status, category, message):
+        if status >= 3:  # fmi2Error, fmi2Fatal
+            messages.append(message.decode("utf-8", "replace"))
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(callbacks))
+    return callbacks
+
+
+class Session:
+    """One FMU instance at a time from an unpacked FMU (bytes or a path to the .fmu); the
+    FMU's error messages become the sentence of an InputError."""
+
+    def __init__(self, fmu):
+        from fmpy import read_model_description
+
+        if isinstance(fmu, (str, os.PathLike)):
+            if not os.path.isfile(fmu):
+                raise InputError(f"{fmu}: no such FMU (build it with `bash fmu/build.sh`)")
+            with open(fmu, "rb") as f:
+                fmu = f.read()
+        self.directory = extracted(fmu)
+        self.md = read_model_description(os.path.join(self.directory, "modelDescription.xml"))
+        self.variables = {v.name: v for v in self.md.modelVariables}
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def set_value(self, slave, name, value):
+        """Sets a variable by its FMI type; Enumerations take their item names too."""
+        variable = self.variables.get(name)
+        if variable is None:
+            raise InputError(f"the FMU has no variable `{name}`")
+        ref = [variable.valueReference]
+        if variable.type == "Real":
+            slave.setReal(ref, [float(value)])
+        elif variable.type in ("Integer", "Enumeration"):
+            if isinstance(value, str):
+                items = {item.name: int(item.value) for item in variable.declaredType.items}
+                if value not in items:
+                    raise InputError(f"{name} takes one of {', '.join(items)}, not `{value}`")
+                value = items[value]
+            slave.setInteger(ref, [int(value)])
+        elif variable.type == "Boolean":
+            slave.setBoolean(ref, [bool(value)])
+        else:
+            slave.setString(ref, [str(value)])
+
+    def run(self, parameters, start, stop, step=1e-3, grid_signals=None, record=True):
+        """Runs one instance from `start` to `stop` s in steps of about `step` s with
+        `parameters` (name -> value). `grid_signals` = (grid, signals[6][n]) gives the host's
+        inputs (N, rad) on the communication grid; every step sets them at its start with their
+        slopes over the step (a first-order hold through `fmi2SetRealInputDerivatives`).
+        Without it the grid is uniform and no inputs are set (the builtin cycle). Returns
+        (grid, {output: values at the grid points}, {"edge_loading": bool}); with `record`
+        false only the last point is read (reading a wear output evaluates the whole mesh),
+        and the values are (start, end) pairs."""
+        from fmpy.fmi1 import FMICallException
+        from fmpy.fmi2 import FMU2Slave
+
+        if grid_signals is None:
+            steps = max(int(round((stop - start) / step)), 1)
+            grid, signals = start + (stop - start) * np.arange(steps + 1) / steps, None
+        else:
+            grid, signals = grid_signals
+        slopes = None if signals is None else np.diff(signals, axis=1) / np.diff(grid)
+        slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.directory,
+                          modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="hip")
+        messages = []
+        callbacks = collecting_callbacks(messages)
+        slave.instantiate(callbacks=callbacks)
+        try:
+            slave.setupExperiment(startTime=float(grid[0]))
+            slave.enterInitializationMode()
+            for name, value in parameters.items():
+                self.set_value(slave, name, value)
+            input_refs = [self.variables[n].valueReference for n in INPUTS]
+            if signals is not None:
+                slave.setReal(input_refs, list(signals[:, 0]))
+            slave.exitInitializationMode()
+            refs = [self.variables[n].valueReference for n in REAL_OUTPUTS]
+            history = np.zeros((len(grid) if record else 2, len(refs)))
+            history[0] = slave.getReal(refs)
+            for k in range(len(grid) - 1):
+                if signals is not None:
+                    slave.setReal(input_refs, list(signals[:, k]))
+                    slave.setRealInputDerivatives(input_refs, [1] * len(INPUTS), list(slopes[:, k]))
+                slave.doStep(currentCommunicationPoint=float(grid[k]),
+                             communicationStepSize=float(grid[k + 1] - grid[k]))
+                if record:
+                    history[k + 1] = slave.getReal(refs)
+            if not record:
+                history[1] = slave.getReal(refs)
+            flags = {"edge_loading": bool(slave.getBoolean([self.variables["edge_loading"].valueReference])[0])}
+            slave.terminate()
+        except FMICallException as e:
+            raise InputError(messages[-1] if messages else f"the FMU refused the run: {e}") from None
+        finally:
+            slave.freeInstance()
+        return grid, {n: history[:, i] for i, n in enumerate(REAL_OUTPUTS)}, flags
+
+
+#: Units of the CSV gait format, to SI (forces in %BW need the body weight).
+TIME_UNITS = {"s": 1.0, "ms": 1e-3}
+FORCE_UNITS = {"N": 1.0, "kN": 1e3}
+ANGLE_UNITS = {"deg": np.pi / 180, "rad": 1.0}
+
+
+def read_gait_csv(path, body_mass=None):
+    """A CSV gait (docs/studies.md: `time[s]`, `hip_force_x[N]`... in any order, `#` comments)
+    as (times in s, signals[6][n] in N and rad). Forces in %BW need `body_mass` (kg)."""
+    if not os.path.isfile(path):
+        raise InputError(f"{path}: no such file")
+    with open(path, newline="") as f:
+        rows = [r for r in csv.reader(line for line in f if not line.lstrip().startswith("#")) if r]
+    if len(rows) < 3:
+        raise InputError(f"{path}: needs a header and at least two rows")
+    header = {}
+    for k, cell in enumerate(rows[0]):
+        name, _, unit = cell.strip().partition("[")
+        header[name.strip()] = (k, unit.rstrip("]").strip())
+    try:
+        data = np.array([[float(x) for x in r] for r in rows[1:]], dtype=float)
+    except ValueError:
+        raise InputError(f"{path}: a cell is not a number") from None
+    if data.shape[1] != len(rows[0]) or not np.all(np.isfinite(data)):
+        raise InputError(f"{path}: every row needs {len(rows[0])} finite numbers")
+
+    def scaled(name, units):
+        if name not in header:
+            raise InputError(f"{path}: no column `{name}`")
+        k, unit = header[name]
+        if unit == "%BW" and units is FORCE_UNITS:
+            if body_mass is None:
+                raise InputError(f"{path}: `{name}` is in %BW, which needs a body mass")
+            return data[:, k] * 0.01 * body_mass * 9.81
+        if unit not in units:
+            raise InputError(f"{path}: `{name}` has the unit `{unit}`, not one of {', '.join(units)}")
+        return data[:, k] * units[unit]
+
+    times = scaled("time", TIME_UNITS)
+    if np.any(np.diff(times) <= 0):
+        raise InputError(f"{path}: the times must increase")
+    signals = np.vstack([scaled(n, FORCE_UNITS) for n in INPUTS[:3]] + [scaled(n, ANGLE_UNITS) for n in INPUTS[3:]])
+    return times, signals
+
+
+def on_grid(times, signals, step):
+    """The signals sampled linearly on a uniform grid of about `step` s over their span."""
+    steps = max(int(round((times[-1] - times[0]) / step)), 1)
+    grid = times[0] + (times[-1] - times[0]) * np.arange(steps + 1) / steps
+    return grid, np.vstack([np.interp(grid, times, s) for s in signals])

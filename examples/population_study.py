@@ -1,0 +1,420 @@
+#!/usr/bin/env python3
+"""A population study of virtual patients and implant designs, run as FMU simulations on Dask.
+
+    python examples/population_study.py --patients 200 --seed 1 --out study/
+    python examples/population_study.py --patients 2000 --scheduler tcp://10.0.0.5:8786 --out study/
+    python examples/population_study.py --patients 100 --design thin:liner_thickness=0.006 \\
+        --design paper: --activity builtin_walking:0.95 --activity stairs.csv:0.05 --out study/
+
+Each virtual patient is drawn, from `--seed`, from the distributions below; every patient is
+run with every design (`--design LABEL:NAME=VALUE,...`, FMU parameters in SI units or item
+names; default one design `paper` with the paper's implant). A patient's year is the mix of
+`--activity GAIT:SHARE` (GAIT `builtin_walking` or a CSV gait, SHARE its part of the patient's
+cycles per year; default all walking). One Dask task is one patient with one design: it runs
+the FMU once per activity and combines the activities as `hipwear simulate --activity` does
+(docs/coupling.md): wear adds up element by element, creep is Eq. 34 of the year's total loaded
+time at the time-weighted mean pressure, from the maps the FMU writes at fmi2Terminate.
+
+By default the tasks run on a `LocalCluster` of this machine (`--workers`, one thread each);
+`--scheduler ADDRESS` uses an existing cluster instead (the FMU and the gaits are sent to the
+workers, which need Python with FMPy, NumPy and Dask; nothing is read from a shared disk).
+
+Distributions (MODEL.md parameter names; clipped to the ranges given):
+  body_mass        normal, mean 80 kg, sd 15 kg, in [45, 150] kg
+  activity level   log-normal cycles per year, median 1.0e6, sigma 0.5, in [2e5, 4e6]
+  cup_inclination  normal, mean 45 deg, sd 7 deg, in [25, 65] deg
+  cup_anteversion  normal, mean 15 deg, sd 8 deg, in [-5, 35] deg
+  head_diameter    28 mm (45%), 32 mm (35%), 36 mm (20%)
+  radial_clearance normal, mean 80 um, sd 20 um, in [30, 150] um
+
+Output (with --out DIR): population.csv (one row per patient and design: the drawn values and
+the annual linear wear, volumetric wear, creep and total penetration), population.json (the
+same with the distributions and the summary), population.png (histograms of the annual linear
+wear, the volume and the creep per design, with the threshold), and a table on stdout: per
+design the median and 5-95% range of each figure and the share of patients above
+`--threshold` mm/yr of linear wear (default 0.1, a common osteolysis threshold).
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import hipwear_fmu  # noqa: E402
+from hipwear_fmu import InputError, Session, on_grid, read_gait_csv  # noqa: E402
+
+DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
+BUILTIN = "builtin_walking"
+BUILTIN_PERIOD = 1.1
+HEADS = ([0.028, 0.032, 0.036], [0.45, 0.35, 0.20])
+WEAR_LAWS = ["kang2008", "kang2009", "constant"]
+#: The patient's drawn values and their FMU parameter names.
+PATIENT_PARAMETERS = ["body_mass", "cup_inclination", "cup_anteversion", "head_diameter", "radial_clearance"]
+
+
+def draw_patients(n, seed):
+    """`n` virtual patients from the stated distributions, reproducible from `seed`."""
+    rng = np.random.default_rng(seed)
+    clip = np.clip
+    patients = {
+        "body_mass": clip(rng.normal(80.0, 15.0, n), 45.0, 150.0),
+        "cycles_per_year": clip(1.0e6 * np.exp(rng.normal(0.0, 0.5, n)), 2e5, 4e6),
+        "cup_inclination": np.radians(clip(rng.normal(45.0, 7.0, n), 25.0, 65.0)),
+        "cup_anteversion": np.radians(clip(rng.normal(15.0, 8.0, n), -5.0, 35.0)),
+        "head_diameter": rng.choice(HEADS[0], size=n, p=HEADS[1]),
+        "radial_clearance": clip(rng.normal(80e-6, 20e-6, n), 30e-6, 150e-6),
+    }
+    return [{key: float(values[k]) for key, values in patients.items()} | {"patient": k + 1} for k in range(n)]
+
+
+def parse_value(text):
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def parse_design(text):
+    """`LABEL:NAME=VALUE,...` -> (label, {name: value})."""
+    label, sep, rest = text.partition(":")
+    if not sep or not label.strip():
+        raise InputError(f"--design {text} must have the form LABEL:NAME=VALUE,... (e.g. thin:liner_thickness=0.006)")
+    values = {}
+    for item in filter(None, (x.strip() for x in rest.split(","))):
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise InputError(f"--design {text}: `{item}` must have the form NAME=VALUE")
+        values[name.strip()] = parse_value(value.strip())
+    return label.strip(), values
+
+
+def parse_activity(text):
+    """`GAIT:SHARE` -> (gait, share)."""
+    gait, sep, share = text.rpartition(":")
+    try:
+        share = float(share)
+    except ValueError:
+        share = -1.0
+    if not sep or not gait or not (share > 0 and np.isfinite(share)):
+        raise InputError(f"--activity {text} must have the form GAIT:SHARE with a share > 0 (e.g. builtin_walking:0.95)")
+    if gait != BUILTIN and not gait.endswith(".csv"):
+        raise InputError(f"--activity {text}: the gait must be {BUILTIN} or a CSV file")
+    return gait, share
+
+
+def load_activities(specs):
+    """The activities as (name, share, gait table or None for the builtin cycle); shares are
+    normalised to sum 1. Gait files are read here, once, and sent to the workers."""
+    parsed = [parse_activity(s) for s in specs] or [(BUILTIN, 1.0)]
+    total = sum(share for _, share in parsed)
+    activities = []
+    for gait, share in parsed:
+        table = None
+        if gait != BUILTIN:
+            if not os.path.isfile(gait):
+                raise InputError(f"{gait}: no such file")
+            with open(gait) as f:
+                table = f.read()
+        activities.append((gait, share / total, table))
+    return activities
+
+
+def lee_pienkowski_strain(loaded_time, mean_pressure):
+    """Eq. 34 as MODEL.md section 6 reads it: loaded time in s, mean pressure in Pa."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        strain = (3.491e-3 + 7.996e-4 * (np.log10(loaded_time / 60.0) - 4.0)) * mean_pressure * 1e-6
+    return np.where(loaded_time > 0, np.maximum(strain, 0.0), 0.0)
+
+
+def read_maps(path):
+    """maps.csv written by the FMU (one row per element): {column name without unit: values}."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    names = [h.partition("[")[0] for h in rows[0]]
+    data = np.array(rows[1:], dtype=float)
+    return {n: data[:, k] for k, n in enumerate(names)}
+
+
+def combine(maps, wear_law, liner_thickness):
+    """The year of a mix from each activity's maps (each at its own cycles per year): wear
+    summed per element, creep from the summed loaded time at the time-weighted mean pressure.
+    Returns the figures in mm, mm^3 and MPa."""
+    area = maps[0]["area"]
+    wear = {law: sum(m[f"wear_{law}"] for m in maps) for law in WEAR_LAWS}
+    loaded = sum(m["loaded_time"] for m in maps)
+    pressure_time = sum(m["mean_pressure"] * m["loaded_time"] for m in maps)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        mean_pressure = np.where(loaded > 0, pressure_time / loaded, 0.0)
+    creep = lee_pienkowski_strain(loaded, mean_pressure * 1e6) * liner_thickness * 1e3
+    return {
+        "linear_wear_mm_per_year": float(wear[wear_law].max()),
+        "volumetric_wear_mm3_per_year": float((wear[wear_law] * area).sum()),
+        "creep_mm": float(creep.max()),
+        "total_penetration_mm": float((wear[wear_law] + creep).max()),
+        "mean_pressure_max_MPa": float(mean_pressure.max()),
+    }
+
+
+def simulate_patient(fmu_bytes, patient, design, activities, common, step):
+    """One task: a patient with a design, every activity through the FMU, combined into the
+    year. Runs on a Dask worker; returns the patient's row."""
+    label, overrides = design
+    parameters = {name: patient[name] for name in PATIENT_PARAMETERS} | common | overrides
+    wear_law = parameters.get("wear_law", "kang2008")
+    liner = float(parameters.get("liner_thickness", 0.008))
+    row = dict(patient) | {"design": label}
+    session = Session(fmu_bytes)
+    maps, single = [], None
+    with tempfile.TemporaryDirectory(prefix="hipwear-patient-") as scratch:
+        for k, (gait, share, table) in enumerate(activities):
+            values = dict(parameters, cycles_per_year=share * patient["cycles_per_year"])
+            if len(activities) > 1:
+                values["results_dir"] = os.path.join(scratch, str(k))
+            if table is None:
+                values |= {"input_source": BUILTIN, "cycle_period": BUILTIN_PERIOD}
+                # No host inputs: the whole cycle is one communication step.
+                _, outputs, flags = session.run(values, 0.0, BUILTIN_PERIOD, BUILTIN_PERIOD, record=False)
+            else:
+                path = os.path.join(scratch, f"gait{k}.csv")
+                with open(path, "w") as f:
+                    f.write(table)
+                try:
+                    times, signals = read_gait_csv(path, patient["body_mass"])
+                except InputError as e:
+                    raise InputError(str(e).replace(path, gait)) from None
+                grid, signals = on_grid(times, signals, step)
+                values["cycle_period"] = float(grid[-1] - grid[0])
+                _, outputs, flags = session.run(values, grid[0], grid[-1], step, (grid, signals), record=False)
+            row["edge_loading"] = row.get("edge_loading", False) or flags["edge_loading"]
+            if len(activities) == 1:
+                single = outputs
+            else:
+                maps.append(read_maps(os.path.join(values["results_dir"], "maps.csv")))
+        if single is not None:
+            row |= {
+                "linear_wear_mm_per_year": float(single["annual_wear_depth"][-1] * 1e3),
+                "volumetric_wear_mm3_per_year": float(single["annual_wear_volume"][-1] * 1e9),
+                "creep_mm": float(single["annual_creep_depth"][-1] * 1e3),
+                "total_penetration_mm": float(single["annual_total_penetration"][-1] * 1e3),
+                "mean_pressure_max_MPa": float(single["mean_pressure_max"][-1] * 1e-6),
+            }
+        else:
+            row |= combine(maps, wear_law, liner)
+    return row
+
+
+FIGURES = [("linear_wear_mm_per_year", "annual linear wear [mm/yr]"),
+           ("volumetric_wear_mm3_per_year", "annual volumetric wear [mm$^3$/yr]"),
+           ("creep_mm", "creep after one year [mm]")]
+
+
+def summarise(rows, designs, threshold):
+    """Per design: median and 5-95% range of each figure, the share above the threshold."""
+    out = {}
+    for label, _ in designs:
+        mine = [r for r in rows if r["design"] == label]
+        entry = {"patients": len(mine)}
+        for key, _ in FIGURES + [("total_penetration_mm", "")]:
+            values = np.array([r[key] for r in mine])
+            entry[key] = {"median": float(np.median(values)), "p05": float(np.percentile(values, 5)),
+                          "p95": float(np.percentile(values, 95))}
+        linear = np.array([r["linear_wear_mm_per_year"] for r in mine])
+        entry["share_above_threshold"] = float(np.mean(linear > threshold))
+        entry["edge_loading_share"] = float(np.mean([r["edge_loading"] for r in mine]))
+        out[label] = entry
+    return out
+
+
+def summary_table(summary, threshold):
+    lines = [f"{'design':<14}{'n':>6}{'linear wear [mm/yr]':>28}{'volume [mm3/yr]':>26}{'creep [mm]':>26}"
+             f"{f'> {threshold} mm/yr':>14}{'edge':>7}"]
+    for label, e in summary.items():
+        cells = "".join(f"{e[k]['median']:>10.4f} ({e[k]['p05']:.4f}-{e[k]['p95']:.4f})".rjust(28 if i == 0 else 26)
+                        for i, (k, _) in enumerate(FIGURES))
+        lines.append(f"{label:<14}{e['patients']:>6}{cells}{100 * e['share_above_threshold']:>13.1f}%"
+                     f"{100 * e['edge_loading_share']:>6.0f}%")
+    lines.append("median (5th-95th percentile) over the patients; edge: share of patients with edge loading")
+    return "\n".join(lines)
+
+
+def plot(rows, designs, threshold, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    for ax, (key, title) in zip(axes, FIGURES):
+        everything = [r[key] for r in rows]
+        bins = np.histogram_bin_edges(everything, bins=max(5, min(40, len(everything) // (3 * len(designs)))))
+        for label, _ in designs:
+            values = [r[key] for r in rows if r["design"] == label]
+            share = np.mean(np.array([r["linear_wear_mm_per_year"] for r in rows if r["design"] == label]) > threshold)
+            name = f"{label} ({100 * share:.0f}% > {threshold})" if key == "linear_wear_mm_per_year" else label
+            ax.hist(values, bins=bins, alpha=0.6, label=name)
+        ax.set_xlabel(title)
+        ax.set_ylabel("patients")
+        if key == "linear_wear_mm_per_year":
+            ax.axvline(threshold, color="k", linestyle="--", label=f"{threshold} mm/yr")
+    axes[0].legend()
+    fig.suptitle(f"HipWear population study: {len({r['patient'] for r in rows})} patients")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def write_outputs(out, rows, summary, meta, designs, threshold):
+    """population.csv, population.json and population.png, each written atomically."""
+    os.makedirs(out, exist_ok=True)
+    keys = ["patient", "design", "body_mass", "cycles_per_year", "cup_inclination", "cup_anteversion", "head_diameter",
+            "radial_clearance", "linear_wear_mm_per_year", "volumetric_wear_mm3_per_year", "creep_mm",
+            "total_penetration_mm", "mean_pressure_max_MPa", "edge_loading"]
+
+    def atomic(name, write):
+        temporary = os.path.join(out, f".{os.getpid()}.tmp.{name}")
+        try:
+            write(temporary)
+            os.replace(temporary, os.path.join(out, name))
+        finally:
+            if os.path.exists(temporary):
+                os.remove(temporary)
+
+    def write_csv(path):
+        with open(path, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=keys)
+            w.writeheader()
+            for r in rows:
+                w.writerow({k: r[k] for k in keys})
+
+    def write_json(path):
+        with open(path, "w") as f:
+            json.dump(meta | {"summary": summary, "patients": rows}, f, indent=1)
+
+    atomic("population.csv", write_csv)
+    atomic("population.json", write_json)
+    atomic("population.png", lambda p: plot(rows, designs, threshold, p))
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter,
+                                     epilog="\n".join(__doc__.splitlines()[1:]))
+    parser.add_argument("--patients", type=int, default=50, help="virtual patients (default 50)")
+    parser.add_argument("--seed", type=int, default=1, help="seed of the draws (default 1)")
+    parser.add_argument("--design", action="append", default=[], metavar="LABEL:NAME=VALUE,...",
+                        help="an implant design (repeatable; default paper:)")
+    parser.add_argument("--activity", action="append", default=[], metavar="GAIT:SHARE",
+                        help="an activity and its share of the cycles (repeatable; default builtin_walking:1)")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="an FMU parameter for every run, e.g. mesh_resolution=180 (repeatable)")
+    parser.add_argument("--threshold", type=float, default=0.1, help="clinical threshold, mm/yr (default 0.1)")
+    parser.add_argument("--fmu", default=DEFAULT_FMU, help="hipwear.fmu (default target/fmu/hipwear.fmu)")
+    parser.add_argument("--step", type=float, default=1e-3, help="communication step, s (default 1e-3)")
+    parser.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a LocalCluster)")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="workers of the LocalCluster (default: the number of cores)")
+    parser.add_argument("--out", help="folder for population.csv, population.json and population.png")
+    parser.add_argument("--quiet", action="store_true", help="no progress on standard error")
+    args = parser.parse_args(argv)
+
+    try:
+        if args.patients < 1:
+            raise InputError(f"--patients needs at least 1, not {args.patients}")
+        if args.workers < 1:
+            raise InputError(f"--workers needs at least 1, not {args.workers}")
+        designs = [parse_design(d) for d in args.design] or [("paper", {})]
+        if len({label for label, _ in designs}) != len(designs):
+            raise InputError("two designs share a label")
+        common = {}
+        for item in args.set:
+            name, sep, value = item.partition("=")
+            if not sep:
+                raise InputError(f"--set {item} must have the form NAME=VALUE")
+            common[name.strip()] = parse_value(value.strip())
+        for name in ("cycles_per_year", "input_source", "results_dir", "cycle_period"):
+            if name in common or any(name in d for _, d in designs):
+                raise InputError(f"{name} is set by the study itself; drop it from --set and --design")
+        activities = load_activities(args.activity)
+        if not os.path.isfile(args.fmu):
+            raise InputError(f"{args.fmu}: no such FMU (build it with `bash fmu/build.sh`)")
+        with open(args.fmu, "rb") as f:
+            fmu_bytes = f.read()
+        # Every design's parameters checked once here before any task runs.
+        for _, overrides in designs:
+            check = {"input_source": BUILTIN} | common | overrides
+            Session(fmu_bytes).run(check, 0.0, 2 * args.step, args.step)
+        for gait, _, table in activities:
+            if table is not None:
+                with tempfile.NamedTemporaryFile("w", suffix=".csv") as f:
+                    f.write(table)
+                    f.flush()
+                    try:
+                        read_gait_csv(f.name, 80.0)
+                    except InputError as e:
+                        raise InputError(str(e).replace(f.name, gait)) from None
+    except InputError as e:
+        sys.exit(f"population_study: {e}")
+
+    from dask.distributed import Client, LocalCluster, as_completed
+    import cloudpickle
+
+    cloudpickle.register_pickle_by_value(hipwear_fmu)  # the workers need not have the helpers
+    patients = draw_patients(args.patients, args.seed)
+    started = time.time()
+    cluster = None
+    if args.scheduler:
+        client = Client(args.scheduler)
+    else:
+        cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        client = Client(cluster)
+    try:
+        fmu_future = client.scatter(fmu_bytes, broadcast=True)
+        futures = [client.submit(simulate_patient, fmu_future, p, d, activities, common, args.step, pure=False)
+                   for p in patients for d in designs]
+        rows, done = [], 0
+        tty = not args.quiet and sys.stderr.isatty()
+
+        def progress(done, total):
+            """A counter on a terminal; else a line at every tenth of the work."""
+            if args.quiet:
+                return
+            if tty:
+                print(f"\r{done}/{total} simulations", end="", file=sys.stderr, flush=True)
+            elif done * 10 // total != (done - 1) * 10 // total:
+                print(f"{done}/{total} simulations done", file=sys.stderr, flush=True)
+
+        for future in as_completed(futures):
+            try:
+                rows.append(future.result())
+            except Exception as e:
+                # The workers' InputError is a copy of the class (sent by value): match by name.
+                if type(e).__name__ != "InputError":
+                    raise
+                sys.exit(f"population_study: {e}")
+            done += 1
+            progress(done, len(futures))
+        if tty:
+            print(file=sys.stderr)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    rows.sort(key=lambda r: (r["patient"], [label for label, _ in designs].index(r["design"])))
+    summary = summarise(rows, designs, args.threshold)
+    print(summary_table(summary, args.threshold))
+    print(f"{len(rows)} simulations in {time.time() - started:.1f} s")
+    if args.out:
+        meta = {"seed": args.seed, "threshold_mm_per_year": args.threshold, "designs": dict(designs),
+                "activities": [{"gait": g, "share": s} for g, s, _ in activities], "common": common}
+        write_outputs(args.out, rows, summary, meta, designs, args.threshold)
+        print(f"written: {os.path.join(args.out, 'population.csv')}, population.json, population.png")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,149 @@
+"""examples/population_study.py: virtual patients on a Dask LocalCluster of 2 workers give the
+figures of single CLI runs with the same parameters; an activity mix gives the CLI's mix; the
+combination of the FMU's maps is the CLI's; the draws follow the stated distributions."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import CLI, ROOT, rel
+
+EXAMPLES = os.path.join(ROOT, "examples")
+STUDY = os.path.join(EXAMPLES, "population_study.py")
+sys.path.insert(0, EXAMPLES)
+import population_study  # noqa: E402
+
+FIGURES = ["linear_wear_mm_per_year", "volumetric_wear_mm3_per_year", "creep_mm", "total_penetration_mm"]
+RHO = "mesh_resolution=90"
+
+
+def study(fmu, out, *args):
+    run = subprocess.run([sys.executable, STUDY, "--fmu", fmu, "--workers", "2", "--set", RHO, "--out", str(out), *args],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    with open(out / "population.json") as f:
+        return json.load(f), run
+
+
+def cli(*args):
+    run = subprocess.run([CLI, "simulate", "--json", "--set", RHO, *args], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    return json.loads(run.stdout)
+
+
+def patient_sets(row, with_cycles=True):
+    names = population_study.PATIENT_PARAMETERS + (["cycles_per_year"] if with_cycles else [])
+    return [a for n in names for a in ("--set", f"{n}={row[n]!r}")]
+
+
+def heavier_slower_cycle(path):
+    """The builtin cycle with 1.25 times its loads over 1.4 s, as a CSV gait in %BW (so that it
+    scales with each patient's body mass)."""
+    walk = subprocess.run([CLI, "cycle", "builtin_walking"], capture_output=True, text=True, check=True).stdout
+    lines = walk.strip().splitlines()
+    header = lines[0].replace("[N]", "[%BW]")
+    rows = [header]
+    for line in lines[1:]:
+        v = [float(x) for x in line.split(",")]
+        rows.append(",".join(f"{x:.9f}" for x in [v[0] * 1.4 / 1.1] + [f * 1.25 / 833.85 * 100 for f in v[1:4]] + v[4:]))
+    path.write_text("\n".join(rows) + "\n")
+    return str(path)
+
+
+def test_two_workers_give_the_single_runs(fmu, tmp_path):
+    result, run = study(fmu, tmp_path / "out", "--patients", "3", "--seed", "7", "--design", "paper:",
+                        "--design", "thin:liner_thickness=0.006,wear_law=kang2009")
+    rows = result["patients"]
+    assert len(rows) == 6 and {r["design"] for r in rows} == {"paper", "thin"}
+    assert "simulations done" in run.stderr and "paper" in run.stdout
+    for row in rows:
+        design = ["--set", "liner_thickness=0.006", "--set", "wear_law=kang2009"] if row["design"] == "thin" else []
+        single = cli(*patient_sets(row), *design)
+        law = single["wear_law"]
+        assert rel(row["linear_wear_mm_per_year"], single["linear_wear_mm_per_year"][law]) < 1e-6
+        assert rel(row["volumetric_wear_mm3_per_year"], single["volumetric_wear_mm3_per_year"][law]) < 1e-6
+        assert rel(row["creep_mm"], single["creep_mm"]) < 1e-6
+        assert rel(row["total_penetration_mm"], single["total_penetration_mm"]) < 1e-6
+        assert row["edge_loading"] == single["edge_loading"]
+    # The summary's share above the threshold is the rows' share.
+    paper = [r["linear_wear_mm_per_year"] for r in rows if r["design"] == "paper"]
+    assert result["summary"]["paper"]["share_above_threshold"] == np.mean(np.array(paper) > 0.1)
+    for name in ("population.csv", "population.png"):
+        assert os.path.getsize(tmp_path / "out" / name) > 100
+
+
+def test_an_activity_mix_gives_the_cli_mix(fmu, tmp_path):
+    stairs = heavier_slower_cycle(tmp_path / "stairs.csv")
+    result, _ = study(fmu, tmp_path / "out", "--patients", "2", "--seed", "3", "--quiet",
+                      "--activity", "builtin_walking:0.95", "--activity", f"{stairs}:0.05")
+    for row in result["patients"]:
+        n = row["cycles_per_year"]
+        mix = cli(*patient_sets(row, with_cycles=False), "--activity", f"builtin_walking:{0.95 * n!r}",
+                  "--activity", f"{stairs}:{0.05 * n!r}")
+        # The FMU gets the file as a first-order hold at 1 ms, the CLI as splines: measured
+        # within 3e-6 (the maps' 7 digits and the interpolation).
+        assert rel(row["linear_wear_mm_per_year"], mix["linear_wear_mm_per_year"]["kang2008"]) < 1e-4
+        assert rel(row["volumetric_wear_mm3_per_year"], mix["volumetric_wear_mm3_per_year"]["kang2008"]) < 1e-4
+        assert rel(row["creep_mm"], mix["creep_mm"]) < 1e-4
+        assert rel(row["total_penetration_mm"], mix["total_penetration_mm"]) < 1e-4
+
+
+def test_the_combination_of_maps_is_the_clis_mix(tmp_path):
+    stairs = heavier_slower_cycle(tmp_path / "stairs.csv")
+    for name, args in [("walk", ["--set", "cycles_per_year=1.1e6"]), ("stairs", ["--gait", stairs, "--set", "cycles_per_year=6e4"])]:
+        cli(*args, "--out", str(tmp_path / name))
+    mix = cli("--activity", "builtin_walking:1.1e6", "--activity", f"{stairs}:6e4")
+    maps = [population_study.read_maps(tmp_path / n / "maps.csv") for n in ("walk", "stairs")]
+    for law in ("kang2008", "kang2009"):
+        combined = population_study.combine(maps, law, 0.008)
+        assert rel(combined["linear_wear_mm_per_year"], mix["linear_wear_mm_per_year"][law]) < 1e-5
+        assert rel(combined["volumetric_wear_mm3_per_year"], mix["volumetric_wear_mm3_per_year"][law]) < 1e-5
+        assert rel(combined["creep_mm"], mix["creep_mm"]) < 1e-5
+        assert rel(combined["mean_pressure_max_MPa"], mix["mean_pressure_max_MPa"]) < 1e-5
+    # Creep is not the sum of the activities' creep: it restarts no log law.
+    alone = [cli(*a)["creep_mm"] for a in (["--set", "cycles_per_year=1.1e6"], ["--gait", stairs, "--set", "cycles_per_year=6e4"])]
+    assert mix["creep_mm"] < sum(alone)
+
+
+def test_the_draws_follow_the_stated_distributions():
+    patients = population_study.draw_patients(20000, seed=11)
+    assert patients == population_study.draw_patients(20000, seed=11)
+    column = {k: np.array([p[k] for p in patients]) for k in patients[0]}
+    assert abs(column["body_mass"].mean() - 80.0) < 0.5 and abs(column["body_mass"].std() - 15.0) < 0.5
+    assert abs(np.median(column["cycles_per_year"]) - 1e6) < 2e4
+    assert abs(np.degrees(column["cup_inclination"]).mean() - 45.0) < 0.2
+    assert abs(np.degrees(column["cup_anteversion"]).mean() - 15.0) < 0.3
+    assert abs(np.mean(column["head_diameter"] == 0.028) - 0.45) < 0.02
+    assert 30e-6 <= column["radial_clearance"].min() and column["radial_clearance"].max() <= 150e-6
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["--design", "thin"], "LABEL:NAME=VALUE"),
+    (["--design", "x:no_such_parameter=1"], "no variable `no_such_parameter`"),
+    (["--design", "x:liner_thickness=-1"], "liner_thickness"),
+    (["--activity", "stairs.csv:0.1"], "stairs.csv: no such file"),
+    (["--set", "cycles_per_year=5"], "set by the study itself"),
+    (["--patients", "0"], "at least 1"),
+])
+def test_bad_input_is_one_sentence_and_writes_nothing(fmu, tmp_path, args, needle):
+    out = tmp_path / "out"
+    run = subprocess.run([sys.executable, STUDY, "--fmu", fmu, "--out", str(out), *args], capture_output=True, text=True)
+    assert run.returncode != 0
+    assert needle in run.stderr, run.stderr
+    assert len(run.stderr.strip().splitlines()) == 1, run.stderr
+    assert not out.exists()
+
+
+def test_an_existing_cluster_gives_the_same_study(fmu, tmp_path):
+    from dask.distributed import LocalCluster
+
+    local, _ = study(fmu, tmp_path / "local", "--patients", "2", "--seed", "5", "--quiet")
+    # Workers started here know nothing of the example's modules: the task and its helpers
+    # travel by value, the FMU as scattered bytes.
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        remote, _ = study(fmu, tmp_path / "remote", "--patients", "2", "--seed", "5", "--quiet",
+                          "--scheduler", cluster.scheduler_address)
+    assert remote["patients"] == local["patients"]
