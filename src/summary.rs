@@ -58,7 +58,8 @@ pub struct Summary {
     pub run_time_s: f64,
     /// Every parameter with its value.
     pub parameters: Params,
-    /// Year by year, when `service_years` > 1 (the paper's constant geometry).
+    /// Year by year: with `service_years` > 1 under the paper's constant geometry, or with
+    /// `geometry_update_cycles` > 0 on the updated surface ([`Summary::with_evolution`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub yearly: Option<Vec<YearSummary>>,
     /// Each activity's own summary, when the year is a mix of activities.
@@ -139,6 +140,13 @@ fn same_implant(a: &Params, b: &Params) -> bool {
 }
 
 impl Summary {
+    /// This summary with the years of an updated cup surface
+    /// ([`crate::model::HipModel::evolve_service`]) as its `yearly` array.
+    pub fn with_evolution(mut self, years: &[crate::surface::damage::YearFigures]) -> Summary {
+        self.yearly = Some(years.iter().map(YearSummary::of).collect());
+        self
+    }
+
     /// The summary of a model's run so far; `run_time_s` is the driver's measurement.
     pub fn of(model: &HipModel, run_time_s: f64) -> Summary {
         Summary::combine(&[model], run_time_s, model.kernel_threads())

@@ -400,3 +400,20 @@ fn results_are_written_at_terminate() {
     assert!(fmu.errors().iter().any(|m| m.contains("could not write")));
     assert!(fmu.real("contact_force").is_finite());
 }
+
+#[test]
+fn the_fmu_refuses_surface_updates_with_a_sentence() {
+    let fmu = Fmu::ours();
+    assert_eq!(fmu.set_integer("geometry_update_cycles", 250_000), OK);
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(fmu.c), OK);
+        assert_eq!(fmi2ExitInitializationMode(fmu.c), ERROR);
+    }
+    let errors = fmu.errors();
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(
+        errors[0].contains("geometry_update_cycles = 250000") && errors[0].contains("hipwear simulate"),
+        "{errors:?}"
+    );
+}

@@ -274,6 +274,12 @@ impl Instance {
         if let Some(tol) = c.experiment.tolerance {
             params.relative_tolerance = tol;
         }
+        if params.geometry_update_cycles != 0 {
+            return Err(format!(
+                "geometry_update_cycles = {} asks for the multi-year run on an updated cup surface, which repeats a whole gait cycle that an FMU stepped by its host does not have; keep it 0 here and run `hipwear simulate --set service_years=N --set geometry_update_cycles=M`",
+                params.geometry_update_cycles
+            ));
+        }
         let window = RunWindow {
             start: c.experiment.start,
             end: c.experiment.stop,

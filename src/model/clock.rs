@@ -20,6 +20,11 @@ pub struct SampleClock {
 }
 
 impl SampleClock {
+    /// The first sample's time, s.
+    pub fn start(&self) -> f64 {
+        self.start
+    }
+
     /// Samples of `interval` s from `start` s, up to `end` s if known.
     pub fn new(start: f64, interval: f64, end: Option<f64>) -> SampleClock {
         SampleClock {

@@ -1,26 +1,29 @@
-//! Years of service with the bearing surface updated by its own wear and creep (issue 9),
-//! **experimental and not reachable from the CLI or the FMU** (`geometry_update_cycles > 0`
-//! is refused by the parameter validation): the block update below does not yet converge in
-//! the update interval. Measured at rho 90, dt_w 7e-4 s, builtin cycle: creep after the first
-//! year 0.110, 0.102, 0.094 and 0.077 mm for updates every 250,000, 125,000, 62,500 and 15,625
-//! cycles, while the first year's linear wear stays near 0.045 mm. Lee-Pienkowski's law is for
-//! a constant stress; with the mean pressure falling as the surface conforms, its value from
-//! the totals depends on when it is evaluated, and a time- or strain-hardening form is needed.
-//! The placement also lost contact on a strongly worn surface at 31,250. What is established
-//! and tested: on the original surface the quasi-static cycle reproduces the dynamic model's
-//! figures.
+//! Years of service with the bearing surface updated by its own wear and creep (beyond the
+//! paper, whose section 3.3 names the constant geometry as its limitation): docs/multiyear.md.
 //!
-//! How it works: the simulated cycle is repeated in blocks of `geometry_update_cycles` cycles; after each
-//! block every element's depth (accumulated wear plus creep) is updated and the next block's
-//! cycle is simulated on the evolved surface.
+//! The simulated cycle is repeated in blocks; after each block every element's depth (its
+//! accumulated wear plus creep, m) is updated, and the next block's cycle is simulated on the
+//! evolved surface, whose contact is the numerical elastic foundation of
+//! [`crate::surface::evolved`]. Blocks double from [`FIRST_BLOCK_CYCLES`] up to
+//! `geometry_update_cycles` and then stay there: Eq. 34 is a log law of loaded time, so most of
+//! the first year's creep appears in its first thousands of cycles, and uniform blocks would
+//! put it all into the first update (measured: without the doubling, creep after a year ran
+//! from 0.110 to 0.077 mm as the interval fell from 250,000 to 15,625 cycles; with it the
+//! result converges, docs/multiyear.md).
 //!
 //! On the evolved surface the head is placed quasi-statically at each wear sample
 //! ([`crate::surface::evolved::equilibrium`]): the contact's natural period (about 1e-4 s)
 //! is far below the time over which the walking load changes (0.05 s), so inertia and damping
 //! are negligible there; the dynamics' impact transients do not recur in a periodic gait.
-//! Creep is computed from the loaded time accumulated in service and the time-weighted mean
-//! pressure over all of it (Lee-Pienkowski's log law), never by multiplication.
+//! On the original surface this reproduces the dynamic model's wear, creep and peak pressure
+//! within 1% (tested).
+//!
+//! Creep (Eq. 34) comes from each element's loaded time accumulated in service and its
+//! time-weighted mean pressure over all of it ([`CreepForm::Totals`], as the issue asks),
+//! never decreasing (no recovery, MODEL.md section 6); [`CreepForm::TimeHardening`] is the
+//! alternative that integrates the law's rate at the current pressure.
 
+use super::{HipModel, ModelError};
 use crate::dynamics::{slip_velocity, HeadBody};
 use crate::gait::conventions::resolve;
 use crate::gait::{GaitSignal, LoadSpec};
@@ -32,6 +35,63 @@ use crate::surface::evolved::equilibrium;
 use crate::surface::wear::creep_strain;
 use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh};
 use nalgebra::Vector3;
+
+/// Cycles in the first block of a run with surface updates: Eq. 34 is 0 below 26 s of loaded
+/// time, about 33 walking cycles, so the updates start there.
+pub const FIRST_BLOCK_CYCLES: f64 = 32.0;
+
+/// Growth of the blocks until they reach `geometry_update_cycles`.
+pub const BLOCK_GROWTH: f64 = 2.0;
+
+/// How creep grows under a pressure that changes as the surface conforms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CreepForm {
+    /// Eq. 34 of the total loaded time at the time-weighted mean pressure over all of it,
+    /// never decreasing (no recovery). The default.
+    Totals,
+    /// Time hardening: each block adds Eq. 34's increase over its loaded time at its own mean
+    /// pressure, `f(t + dt, p) - f(t, p)`; the same as Eq. 34 under a constant pressure.
+    TimeHardening,
+}
+
+/// When the surface is updated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Schedule {
+    /// The first block, cycles.
+    pub first: f64,
+    /// Factor from one block to the next until `interval`.
+    pub growth: f64,
+    /// The largest block (`geometry_update_cycles`), cycles.
+    pub interval: f64,
+}
+
+impl Schedule {
+    /// The schedule of `geometry_update_cycles` with the default first block and growth.
+    pub fn new(interval: f64) -> Schedule {
+        Schedule {
+            first: FIRST_BLOCK_CYCLES,
+            growth: BLOCK_GROWTH,
+            interval,
+        }
+    }
+
+    /// The block sizes, cycles, from `done` cycles in service to `done + cycles`: each block
+    /// is `(growth - 1)` times the cycles done before it, at least `first`, at most
+    /// `interval`, and the last one ends the span.
+    pub fn blocks(&self, done: f64, cycles: f64) -> Vec<f64> {
+        let mut out = Vec::new();
+        let (mut at, end) = (done, done + cycles);
+        while at < end {
+            let size = (at * (self.growth - 1.0))
+                .max(self.first)
+                .min(self.interval)
+                .min(end - at);
+            out.push(size);
+            at += size;
+        }
+        out
+    }
+}
 
 /// One simulated cycle on a surface: its sums and peak pressure.
 pub struct SurfaceCycle {
@@ -51,28 +111,46 @@ pub struct Setting<'a> {
     pub signal: &'a dyn GaitSignal,
     /// How to read its loads.
     pub spec: LoadSpec,
+    /// Start of the cycle, s.
+    pub start: f64,
     /// The cup mesh.
     pub mesh: &'a CupMesh,
     /// Threads of the surface kernel.
     pub threads: usize,
 }
 
-/// One cycle `[0, cycle_period]` on the surface of depth `depth` (m per element), the head in
-/// quasi-static equilibrium at every wear sample.
-pub fn cycle_on_surface(s: &Setting, depth: &[f64]) -> SurfaceCycle {
+/// The head found no equilibrium on the evolved surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlacementFailure {
+    /// Time in the cycle, s.
+    pub time: f64,
+    /// The force left unbalanced, N.
+    pub residual: f64,
+}
+
+/// One cycle `[start, start + cycle_period]` on the surface of depth `depth` (m per element),
+/// the head in quasi-static equilibrium at every wear sample.
+pub fn cycle_on_surface(s: &Setting, depth: &[f64]) -> Result<SurfaceCycle, PlacementFailure> {
     let p = s.params;
     let body = HeadBody::from_params(p);
     let cup = CupFrame::from_params(p);
     let to_pelvis = |v: &Vector3<f64>| cup.e1 * v.x + cup.e2 * v.y + cup.pole * v.z;
     let mut acc = Accumulators::new(s.mesh.len());
     let mut batch = Batch::default();
-    let mut clock = SampleClock::new(0.0, p.wear_sample_interval, Some(p.cycle_period));
-    let (mut x_cup, mut previous): (Vector3<f64>, Option<(f64, Vector3<f64>)>) = (Vector3::zeros(), None);
+    let mut clock = SampleClock::new(s.start, p.wear_sample_interval, Some(s.start + p.cycle_period));
+    // The last two placements (cup frame), for a linearly extrapolated start.
+    let (mut x_cup, mut x_before): (Vector3<f64>, Option<Vector3<f64>>) = (Vector3::zeros(), None);
+    let mut previous: Option<(f64, Vector3<f64>)> = None;
     let (mut peak, mut sampled) = (0.0f64, 0.0);
     while let Some(sample) = clock.next_until(f64::INFINITY) {
         let drive = resolve(&s.signal.sample(sample.time), s.spec, p.side);
         let load = cup.to_cup(&(drive.force + body.gravity * body.mass));
-        let (x, contact) = equilibrium(s.mesh, &body.law, depth, &load, &x_cup);
+        let guess = x_before.map_or(x_cup, |b| 2.0 * x_cup - b);
+        let (x, contact) = equilibrium(s.mesh, &body.law, depth, &load, &guess).map_err(|e| PlacementFailure {
+            time: sample.time,
+            residual: e.residual,
+        })?;
+        x_before = Some(x_cup).filter(|b| b.norm() > 0.0);
         x_cup = x;
         let position = to_pelvis(&x);
         let velocity = previous.map_or(Vector3::zeros(), |(t, xp)| (position - xp) / (sample.time - t));
@@ -102,78 +180,135 @@ pub fn cycle_on_surface(s: &Setting, depth: &[f64]) -> SurfaceCycle {
         accumulate(&mut batch, &mut acc, s.mesh, &cup, &body.law, p.sliding_model, &state);
     }
     flush(&mut batch, &mut acc, s.mesh, s.threads, Some(depth));
-    SurfaceCycle {
+    Ok(SurfaceCycle {
         accumulators: acc,
         peak_pressure: peak,
         sampled_time: sampled,
+    })
+}
+
+/// The state of the surface in service: per element, m, s and Pa s.
+struct SurfaceState {
+    wear: Vec<f64>,
+    creep: Vec<f64>,
+    loaded_time: Vec<f64>,
+    pressure_time: Vec<f64>,
+    depth: Vec<f64>,
+}
+
+impl SurfaceState {
+    fn new(n: usize) -> SurfaceState {
+        SurfaceState {
+            wear: vec![0.0; n],
+            creep: vec![0.0; n],
+            loaded_time: vec![0.0; n],
+            pressure_time: vec![0.0; n],
+            depth: vec![0.0; n],
+        }
+    }
+
+    /// Adds `cycles` repetitions of `cycle`; returns the largest mean element pressure of it.
+    fn add(&mut self, cycle: &SurfaceCycle, cycles: f64, p: &Params, form: CreepForm) -> f64 {
+        // Per-cycle damage: the year factor of one cycle.
+        let settings = DamageSettings::new(
+            &Params {
+                cycles_per_year: 1.0,
+                ..p.clone()
+            },
+            cycle.sampled_time,
+        );
+        let acc = &cycle.accumulators;
+        let activity = [Activity::new(acc, settings)];
+        let per_cycle = settings.year_factor;
+        let mut mean_max = 0.0f64;
+        for j in 0..self.depth.len() {
+            if acc.contact_time[j] > 0.0 {
+                let d = element_damage(&activity, j);
+                mean_max = mean_max.max(d.mean_pressure);
+                self.wear[j] += d.wear * cycles;
+                let dt = acc.contact_time[j] * per_cycle * cycles;
+                if form == CreepForm::TimeHardening {
+                    let t = self.loaded_time[j];
+                    let increase = creep_strain(t + dt, d.mean_pressure) - creep_strain(t, d.mean_pressure);
+                    self.creep[j] += increase.max(0.0) * p.liner_thickness;
+                }
+                self.loaded_time[j] += dt;
+                self.pressure_time[j] += acc.pressure_time[j] * per_cycle * cycles;
+            }
+            if form == CreepForm::Totals && self.loaded_time[j] > 0.0 {
+                // No recovery (MODEL.md section 6): as pressures fall on the conforming
+                // surface the log law's value may drop, the deformation does not.
+                let mean = self.pressure_time[j] / self.loaded_time[j];
+                let c = creep_strain(self.loaded_time[j], mean) * p.liner_thickness;
+                self.creep[j] = self.creep[j].max(c);
+            }
+            self.depth[j] = self.wear[j] + self.creep[j];
+        }
+        mean_max
     }
 }
 
-/// Year by year with the surface updated every `geometry_update_cycles` cycles.
-pub fn evolve(s: &Setting) -> Vec<YearFigures> {
+/// Year by year with the surface updated on `schedule`, creep in `form`; `service_years`,
+/// `cycles_per_year` and the gait from `s`.
+pub fn evolve(s: &Setting, schedule: &Schedule, form: CreepForm) -> Result<Vec<YearFigures>, ModelError> {
     let p = s.params;
-    let n = s.mesh.len();
-    let block = f64::from(p.geometry_update_cycles.max(1));
-    let (mut depth, mut wear, mut loaded, mut pressure_time) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    let mut creep: Vec<f64> = vec![0.0; n];
+    let mut state = SurfaceState::new(s.mesh.len());
     let mut years = Vec::new();
+    let mut done = 0.0;
     for year in 1..=p.service_years {
-        let wear_at_start = wear.clone();
-        let (mut remaining, mut peak, mut mean_max) = (p.cycles_per_year, 0.0f64, 0.0f64);
-        while remaining > 0.0 {
-            let cycles = block.min(remaining);
-            let cycle = cycle_on_surface(s, &depth);
-            // Per-cycle damage: the year factor of one cycle.
-            let settings = DamageSettings::new(
-                &Params {
-                    cycles_per_year: 1.0,
-                    ..p.clone()
-                },
-                cycle.sampled_time,
-            );
-            let acc = &cycle.accumulators;
-            let activity = [Activity::new(acc, settings)];
-            let per_cycle = settings.year_factor;
-            for j in 0..n {
-                if acc.contact_time[j] <= 0.0 {
-                    continue;
-                }
-                let d = element_damage(&activity, j);
-                mean_max = mean_max.max(d.mean_pressure);
-                wear[j] += d.wear * cycles;
-                loaded[j] += acc.contact_time[j] * per_cycle * cycles;
-                pressure_time[j] += acc.pressure_time[j] * per_cycle * cycles;
-            }
-            for j in 0..n {
-                if loaded[j] > 0.0 {
-                    // No recovery (MODEL.md section 6): as pressures fall on the conforming
-                    // surface the log law's value may drop, the deformation does not.
-                    let c = creep_strain(loaded[j], pressure_time[j] / loaded[j]) * p.liner_thickness;
-                    creep[j] = creep[j].max(c);
-                }
-                depth[j] = wear[j] + creep[j];
-            }
+        let wear_at_start = state.wear.clone();
+        let (mut peak, mut mean_max) = (0.0f64, 0.0f64);
+        for cycles in schedule.blocks(done, p.cycles_per_year) {
+            let cycle = cycle_on_surface(s, &state.depth).map_err(|f| ModelError::NoEquilibrium {
+                year,
+                time: f.time,
+                residual: f.residual,
+            })?;
+            mean_max = mean_max.max(state.add(&cycle, cycles, p, form));
             peak = peak.max(cycle.peak_pressure);
-            remaining -= cycles;
+            done += cycles;
         }
-        let increments = wear.iter().zip(&wear_at_start).map(|(a, b)| a - b);
+        let increments = state.wear.iter().zip(&wear_at_start).map(|(a, b)| a - b);
         years.push(YearFigures {
             year,
             linear_wear: increments.clone().fold(0.0, f64::max),
             volumetric_wear: increments.enumerate().map(|(j, h)| h * s.mesh.area(j)).sum(),
-            creep: creep.iter().copied().fold(0.0, f64::max),
-            total_penetration: depth.iter().copied().fold(0.0, f64::max),
+            creep: state.creep.iter().copied().fold(0.0, f64::max),
+            total_penetration: state.depth.iter().copied().fold(0.0, f64::max),
             peak_pressure: peak,
             mean_pressure_max: mean_max,
         });
     }
-    years
+    Ok(years)
+}
+
+impl HipModel {
+    /// Year by year over `service_years` with the cup surface updated by its wear and creep
+    /// every `geometry_update_cycles` cycles (log-spaced blocks first), repeating the gait
+    /// cycle this model was built with from its start over `cycle_period`.
+    pub fn evolve_service(&self, form: CreepForm) -> Result<Vec<YearFigures>, ModelError> {
+        let p = self.params();
+        let (signal, spec) = self.signal();
+        let setting = Setting {
+            params: p,
+            signal,
+            spec,
+            start: self.start_time(),
+            mesh: self.mesh(),
+            threads: self.kernel_threads(),
+        };
+        evolve(
+            &setting,
+            &Schedule::new(f64::from(p.geometry_update_cycles.max(1))),
+            form,
+        )
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{builtin_signal, HipModel};
+    use crate::model::builtin_signal;
 
     /// On the original surface the quasi-static cycle gives the dynamic model's damage.
     #[test]
@@ -190,10 +325,11 @@ mod tests {
             params: &p,
             signal: signal.as_ref(),
             spec: signal.load_spec(),
+            start: 0.0,
             mesh: dynamic.mesh(),
             threads: 1,
         };
-        let cycle = cycle_on_surface(&setting, &vec![0.0; dynamic.mesh().len()]);
+        let cycle = cycle_on_surface(&setting, &vec![0.0; dynamic.mesh().len()]).unwrap();
         let settings = DamageSettings::new(&p, cycle.sampled_time);
         let quasi = crate::surface::damage::damage_figures(&cycle.accumulators, dynamic.mesh(), &settings);
         let exact = dynamic.damage();
@@ -207,5 +343,17 @@ mod tests {
         assert!(rel(quasi.linear_wear[0], exact.linear_wear[0]) < 0.01);
         assert!(rel(quasi.creep_max, exact.creep_max) < 0.01);
         assert!(rel(cycle.peak_pressure, dynamic.stats().peak_pressure) < 0.01);
+    }
+
+    #[test]
+    fn blocks_double_to_the_interval_and_fill_the_year() {
+        let s = Schedule::new(250_000.0);
+        let year = s.blocks(0.0, 1e6);
+        assert_eq!(&year[..4], &[32.0, 32.0, 64.0, 128.0]);
+        assert!(year.windows(2).all(|w| w[1] >= w[0] || w[1] < 250_000.0));
+        assert_eq!(year.iter().sum::<f64>(), 1e6);
+        assert!(year.iter().all(|&b| b <= 250_000.0));
+        // The second year: uniform blocks.
+        assert_eq!(s.blocks(1e6, 1e6), vec![250_000.0; 4]);
     }
 }

@@ -43,6 +43,15 @@ pub enum ModelError {
     NotHostDriven,
     /// A validity limit was passed; the run is valid up to the step before.
     Limit(Violation),
+    /// The head found no quasi-static equilibrium on the evolved cup surface.
+    NoEquilibrium {
+        /// Year of service, from 1.
+        year: u32,
+        /// Time in the gait cycle, s.
+        time: f64,
+        /// Force left unbalanced, N.
+        residual: f64,
+    },
 }
 
 impl std::fmt::Display for ModelError {
@@ -54,6 +63,10 @@ impl std::fmt::Display for ModelError {
                 write!(f, "cannot advance the model from t = {now} s back to t = {requested} s")
             }
             ModelError::NonFiniteTime => f.write_str("the requested time is not a finite number"),
+            ModelError::NoEquilibrium { year, time, residual } => write!(
+                f,
+                "in year {year} of service the head found no equilibrium on the worn cup surface at t = {time:.4} s of the cycle ({residual:.3e} N unbalanced)"
+            ),
             ModelError::BadSnapshot(why) => write!(f, "the saved model state cannot be read: {why}"),
             ModelError::NotHostDriven => {
                 f.write_str("the model's input is not set by a host (input_source is not host)")
@@ -332,6 +345,16 @@ impl HipModel {
     /// number).
     pub fn set_kernel_threads(&mut self, threads: usize) {
         self.kernel_threads = threads.max(1);
+    }
+
+    /// Start of the run window, s.
+    pub fn start_time(&self) -> f64 {
+        self.clock.start()
+    }
+
+    /// The gait signal and how its loads are read.
+    pub fn signal(&self) -> (&dyn GaitSignal, LoadSpec) {
+        (self.signal.as_ref(), self.spec)
     }
 
     /// Threads the surface kernel and the damage evaluation use.

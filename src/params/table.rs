@@ -264,7 +264,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     integer!(service_years, "years of service to predict"),
     integer!(
         geometry_update_cycles,
-        "cycles between updates of the cup surface (0: never; the only value this version takes)"
+        "largest number of cycles between updates of the cup surface by its wear and creep (0: never, the paper's method; else 1000 to 1e7, CLI only)"
     ),
     real!(
         contact_pressure_warning,

@@ -85,6 +85,12 @@ fn degrees(name: &'static str, value: f64, ok: bool, allowed: &str) -> Result<()
 /// Largest accepted mesh resolution `rho` (a hemisphere then has 2 rho^2 = 8.3e6 elements).
 pub const MAX_MESH_RESOLUTION: u32 = 2048;
 
+/// Fewest cycles between updates of the cup surface (0 aside: never), 1.
+pub const MIN_UPDATE_CYCLES: u32 = 1000;
+
+/// Most cycles between updates of the cup surface, 1.
+pub const MAX_UPDATE_CYCLES: u32 = 10_000_000;
+
 impl Params {
     /// Checks every parameter; the first one out of range is reported.
     pub fn validate(&self) -> Result<(), ParamError> {
@@ -170,14 +176,17 @@ impl Params {
                 allowed: "an integer from 1 to 100".into(),
             });
         }
-        if self.geometry_update_cycles != 0 {
-            // Updating the surface with its wear and creep is experimental (model::evolution)
-            // and does not yet converge in the update interval: refusing beats a silent
-            // fallback to the paper's method.
+        if self.geometry_update_cycles != 0
+            && !(MIN_UPDATE_CYCLES..=MAX_UPDATE_CYCLES).contains(&self.geometry_update_cycles)
+        {
+            // Each update simulates a cycle on the new surface: below a thousand cycles a year
+            // takes over a thousand of them.
             return Err(ParamError {
                 name: "geometry_update_cycles",
                 value: self.geometry_update_cycles.to_string(),
-                allowed: "0 (the paper's constant geometry): surface updates are not available in this version".into(),
+                allowed: format!(
+                    "0 (the paper's constant geometry) or {MIN_UPDATE_CYCLES} to {MAX_UPDATE_CYCLES} cycles"
+                ),
             });
         }
         positive("contact_pressure_warning", self.contact_pressure_warning, "Pa")?;
@@ -228,8 +237,15 @@ mod tests {
         assert!(msg.contains("deg"), "{msg}");
         rejects(|p| p.wear_sample_interval = 0.0, "wear_sample_interval");
         rejects(|p| p.service_years = 0, "service_years");
-        let msg = rejects(|p| p.geometry_update_cycles = 250_000, "geometry_update_cycles");
-        assert!(msg.contains("not available"), "{msg}");
+        let msg = rejects(|p| p.geometry_update_cycles = 999, "geometry_update_cycles");
+        assert!(msg.contains("1000 to 10000000"), "{msg}");
+        rejects(|p| p.geometry_update_cycles = 10_000_001, "geometry_update_cycles");
+        assert!(Params {
+            geometry_update_cycles: 250_000,
+            ..Params::default()
+        }
+        .validate()
+        .is_ok());
         rejects(|p| p.cycles_per_year = -1.0, "cycles_per_year");
     }
 }

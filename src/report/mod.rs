@@ -2,6 +2,7 @@
 //! each written atomically (to a temporary name in the same folder, then renamed), so nothing
 //! is ever half-written.
 
+pub mod chart;
 pub mod font;
 pub mod maps;
 pub mod png;
@@ -52,7 +53,8 @@ pub struct StudyRun<'a> {
 
 /// Everything `hipwear simulate --out DIR` writes: `summary.json`, the time series, `maps.csv`,
 /// `maps.vtk` and the PNG maps of linear wear, creep, total penetration and mean pressure,
-/// with every run's contact path drawn. One run writes `timeseries.csv`; an activity mix
+/// with every run's contact path drawn, and `yearly.png` when the summary has a `yearly`
+/// array. One run writes `timeseries.csv`; an activity mix
 /// writes `activity_K_timeseries.csv` for its K-th activity (from 1) and maps of the whole
 /// year. Returns the files written.
 pub fn write_study(dir: &Path, runs: &[StudyRun], summary: &Summary) -> std::io::Result<Vec<String>> {
@@ -103,6 +105,18 @@ pub fn write_study(dir: &Path, runs: &[StudyRun], summary: &Summary) -> std::io:
             "MPa",
         ),
     ];
+    if let Some(years) = &summary.yearly {
+        let p = models[0].params();
+        let method = if p.geometry_update_cycles > 0 {
+            format!("surface updated every {} cycles", p.geometry_update_cycles)
+        } else {
+            "constant geometry".to_string()
+        };
+        files.push((
+            "yearly.png".into(),
+            chart::yearly_png(years, &format!("years of service, {method}")),
+        ));
+    }
     files.push(("maps.csv".into(), maps_csv(mesh, &fields).into_bytes()));
     files.push(("maps.vtk".into(), maps::vtk(mesh, &fields).into_bytes()));
     for (name, values, title, unit) in maps {

@@ -26,7 +26,8 @@ fn colour(x: f64) -> [u8; 3] {
     std::array::from_fn(|c| (STOPS[k][c] + f * (STOPS[k + 1][c] - STOPS[k][c])).round() as u8)
 }
 
-fn label(v: f64) -> String {
+/// A value as a short label.
+pub(super) fn label(v: f64) -> String {
     let a = v.abs();
     if a == 0.0 {
         "0".into()
@@ -154,13 +155,14 @@ pub fn render_map(mesh: &CupMesh, values: &[f64], paths: &[Vec<(f64, f64)>], tit
         [80, 80, 80],
         1,
     );
-    encode(&image)
+    encode(&image, WIDTH, HEIGHT)
 }
 
-fn encode(image: &[u8]) -> Vec<u8> {
+/// An RGB image of `width` x `height` pixels as PNG bytes.
+pub(super) fn encode(image: &[u8], width: usize, height: usize) -> Vec<u8> {
     let mut bytes = Vec::new();
     {
-        let mut encoder = png::Encoder::new(&mut bytes, WIDTH as u32, HEIGHT as u32);
+        let mut encoder = png::Encoder::new(&mut bytes, width as u32, height as u32);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
         let mut writer = encoder.write_header().expect("PNG header into memory");

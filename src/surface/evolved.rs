@@ -4,7 +4,7 @@
 //! `F = -sum_j P_j A_j u_j` instead of the closed form of Eq. 15.
 
 use super::mesh::CupMesh;
-use super::patch::{inside, Patch};
+use super::patch::Patch;
 use crate::contact::ContactLaw;
 use nalgebra::{Matrix3, Vector3};
 
@@ -33,7 +33,9 @@ pub fn compression(law: &ContactLaw, x: &Vector3<f64>, u: &Vector3<f64>, depth: 
 }
 
 /// The force and stiffness of the evolved surface for the head centre at `x` (cup frame, m),
-/// summed over the elements of the spherical patch only (a depth only removes contact).
+/// summed over the elements of the spherical patch only (a depth only removes contact, so an
+/// element outside it never touches). Per element it is [`compression`] written out with the
+/// row's trigonometry, and the sums are taken per row before its area multiplies them.
 pub fn surface_contact(mesh: &CupMesh, law: &ContactLaw, depth: &[f64], x: &Vector3<f64>) -> SurfaceContact {
     let mut c = SurfaceContact {
         force: Vector3::zeros(),
@@ -45,92 +47,120 @@ pub fn surface_contact(mesh: &CupMesh, law: &ContactLaw, depth: &[f64], x: &Vect
     if delta <= 0.0 || e == 0.0 {
         return c;
     }
-    let normal = x / e;
     let patch = Patch {
-        normal,
+        normal: x / e,
         half_angle: law.half_angle(delta),
         chord2_limit: 2.0 * law.one_minus_cos_half_angle(delta),
     };
-    mesh.patch_spans(&patch, |row, cols| {
-        for col in cols {
-            let u = mesh.direction(row, col);
-            if !inside(&u, &patch) {
-                continue;
-            }
-            let j = row * mesh.cols() + col;
-            let s = compression(law, x, &u, depth[j]);
+    // sum A s u and sum A u u^T (its six entries), s the compression.
+    let (mut f, mut k) = ([0.0f64; 3], [0.0f64; 6]);
+    let mut largest = 0.0f64;
+    let reach2 = law.head_radius * law.head_radius - e * e;
+    let cols = mesh.cols();
+    mesh.patch_spans(&patch, |row, span| {
+        let (st, ct) = mesh.row_trig[row];
+        let (ax, ay, az) = (x.x * st, x.y * st, x.z * ct);
+        let (mut rf, mut rk) = ([0.0f64; 3], [0.0f64; 6]);
+        for col in span {
+            let (sp, cp) = mesh.col_trig[col];
+            let xu = ax * cp + ay * sp + az;
+            let s = xu + (reach2 + xu * xu).max(0.0).sqrt() - law.cup_radius - depth[row * cols + col];
             if s > 0.0 {
-                let pressure = law.stiffness * s;
-                let area = mesh.area(j);
-                c.force -= u * (pressure * area);
-                c.stiffness += u * u.transpose() * (law.stiffness * area);
-                c.peak_pressure = c.peak_pressure.max(pressure);
+                let (ux, uy, uz) = (st * cp, st * sp, ct);
+                rf[0] += s * ux;
+                rf[1] += s * uy;
+                rf[2] += s * uz;
+                rk[0] += ux * ux;
+                rk[1] += ux * uy;
+                rk[2] += ux * uz;
+                rk[3] += uy * uy;
+                rk[4] += uy * uz;
+                rk[5] += uz * uz;
+                largest = largest.max(s);
             }
         }
+        let area = mesh.row_area[row];
+        for (total, part) in f.iter_mut().zip(rf) {
+            *total += area * part;
+        }
+        for (total, part) in k.iter_mut().zip(rk) {
+            *total += area * part;
+        }
     });
+    let stiffness = law.stiffness;
+    c.force = -Vector3::new(f[0], f[1], f[2]) * stiffness;
+    c.stiffness = Matrix3::new(k[0], k[1], k[2], k[1], k[3], k[4], k[2], k[4], k[5]) * stiffness;
+    c.peak_pressure = stiffness * largest;
     c
+}
+
+/// No equilibrium found on the evolved surface for a load.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoEquilibrium {
+    /// The force left unbalanced, N.
+    pub residual: f64,
 }
 
 /// The head position (cup frame, m) where the evolved surface balances the load `load` (N,
 /// cup frame, pushing the head into the cup): Newton on `F(x) + load = 0` from `guess`, with
-/// the patch stiffness as the Jacobian. Quasi-static: the head's inertia and the damping are
-/// left out, which holds where the load changes slowly against the contact's natural period
-/// (about 1e-4 s for the default implant against a walking load varying over 0.05 s).
+/// the patch stiffness as the Jacobian and a line search that only accepts a smaller residual.
+/// Where few elements touch (the stiffness is then nearly singular) or none, the head is first
+/// pushed along the load by the spherical law's estimate of the missing penetration, so Newton
+/// starts from the well-posed side, with many elements in contact. Converged when the residual
+/// is below 1e-9 of the load (or 1e-9 N). Quasi-static: the head's inertia and the damping
+/// are left out, which holds where the load changes slowly against the contact's natural
+/// period (about 1e-4 s for the default implant against a walking load varying over 0.05 s).
 pub fn equilibrium(
     mesh: &CupMesh,
     law: &ContactLaw,
     depth: &[f64],
     load: &Vector3<f64>,
     guess: &Vector3<f64>,
-) -> (Vector3<f64>, SurfaceContact) {
-    let mut x = *guess;
-    if x.norm() <= law.clearance {
-        // Start in contact along the load, at the spherical law's penetration.
-        let magnitude = load.norm();
-        let n = if magnitude > 0.0 {
-            load / magnitude
-        } else {
-            Vector3::z()
-        };
-        x = n * (law.clearance + law.penetration_for_force(magnitude).max(1e-9));
-    }
-    let mut contact = surface_contact(mesh, law, depth, &x);
-    let direction = if load.norm() > 0.0 {
-        load.normalize()
+) -> Result<(Vector3<f64>, SurfaceContact), NoEquilibrium> {
+    let magnitude = load.norm();
+    let direction = if magnitude > 0.0 {
+        load / magnitude
     } else {
         Vector3::z()
     };
-    let mut reach = 1e-6;
-    for _ in 0..200 {
-        let residual = contact.force + load;
-        if residual.norm() <= 1e-9 * load.norm().max(1.0) {
-            break;
-        }
-        match contact.stiffness.try_inverse().filter(|_| contact.force.norm() > 0.0) {
-            // In contact: Newton with the patch stiffness, halved until the residual falls
-            // (a few elements in contact make a poor Jacobian).
-            Some(inverse) => {
-                let mut step = inverse * residual;
-                for _ in 0..40 {
-                    let trial = surface_contact(mesh, law, depth, &(x + step));
-                    if (trial.force + load).norm() < residual.norm() {
-                        x += step;
-                        contact = trial;
-                        break;
-                    }
-                    step *= 0.5;
-                }
-            }
-            // Out of contact (a worn surface lies deeper): move along the load, doubling the
-            // distance until the surface is reached.
-            None => {
-                x += direction * reach;
-                reach *= 2.0;
-                contact = surface_contact(mesh, law, depth, &x);
-            }
-        }
+    let mut x = *guess;
+    if x.norm() <= law.clearance {
+        x = direction * (law.clearance + law.penetration_for_force(magnitude).max(1e-9));
     }
-    (x, contact)
+    let mut contact = surface_contact(mesh, law, depth, &x);
+    let tolerance = 1e-9 * magnitude.max(1.0);
+    for _ in 0..100 {
+        let residual = contact.force + load;
+        if residual.norm() <= tolerance {
+            return Ok((x, contact));
+        }
+        let supported = contact.force.norm() >= 0.25 * magnitude;
+        if let Some(inverse) = contact.stiffness.try_inverse().filter(|_| supported) {
+            let mut step = inverse * residual;
+            let mut accepted = false;
+            for _ in 0..30 {
+                let trial = surface_contact(mesh, law, depth, &(x + step));
+                if (trial.force + load).norm() < residual.norm() {
+                    x += step;
+                    contact = trial;
+                    accepted = true;
+                    break;
+                }
+                step *= 0.5;
+            }
+            if accepted {
+                continue;
+            }
+        }
+        // Too little support: push along the load by the spherical law's missing
+        // penetration (at least 0.1 um).
+        let missing = law.penetration_for_force(magnitude) - law.penetration_for_force(contact.force.norm());
+        x += direction * missing.max(1e-7);
+        contact = surface_contact(mesh, law, depth, &x);
+    }
+    Err(NoEquilibrium {
+        residual: (contact.force + load).norm(),
+    })
 }
 
 #[cfg(test)]
@@ -198,12 +228,43 @@ mod tests {
             *d = 2e-6 * ((j % 7) as f64 / 7.0);
         }
         let load = Vector3::new(300.0, -200.0, 1800.0);
-        let (x, c) = equilibrium(&mesh, &law, &depth, &load, &Vector3::zeros());
+        let (x, c) = equilibrium(&mesh, &law, &depth, &load, &Vector3::zeros()).unwrap();
         assert!(
             (c.force + load).norm() < 1e-6 * load.norm(),
             "{}",
             (c.force + load).norm()
         );
         assert!(x.norm() > law.clearance);
+    }
+
+    #[test]
+    fn a_deep_pocket_is_reached_from_outside_it() {
+        // Worn 100 um deep within 20 deg of the load: the spherical start (its
+        // penetration of about 60 um) touches nothing, and the head must travel into the pocket.
+        let (mesh, law) = setup(90);
+        let load = Vector3::new(200.0, -150.0, 1900.0);
+        let axis = load.normalize();
+        let depth: Vec<f64> = (0..mesh.len())
+            .map(|j| {
+                let u = mesh.direction(j / mesh.cols(), j % mesh.cols());
+                if u.dot(&axis) > 20f64.to_radians().cos() {
+                    1e-4
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let (x, c) = equilibrium(&mesh, &law, &depth, &load, &Vector3::zeros()).unwrap();
+        assert!((c.force + load).norm() < 1e-6 * load.norm());
+        // Deeper than on the unworn sphere (it rests on the pocket's rim and floor).
+        let unworn = law.clearance + law.penetration_for_force(load.norm());
+        assert!(
+            x.norm() > unworn + 1e-5,
+            "the head sits in the pocket: {} vs {unworn}",
+            x.norm()
+        );
+        // And from a start deep beyond it.
+        let (_, c) = equilibrium(&mesh, &law, &depth, &load, &(axis * 4e-4)).unwrap();
+        assert!((c.force + load).norm() < 1e-6 * load.norm());
     }
 }

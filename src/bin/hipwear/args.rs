@@ -352,6 +352,9 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
         if period.is_some() {
             return Err("with `--activity` each gait file is one cycle over its time span; drop `--period`".into());
         }
+        if params.geometry_update_cycles != 0 {
+            return Err("updating the cup surface (geometry_update_cycles > 0) runs one gait, not an activity mix; drop one of them".into());
+        }
         if activities.len() > hipwear::summary::MAX_MIX {
             return Err(format!(
                 "an activity mix takes at most {} activities, not {}",

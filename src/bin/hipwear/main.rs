@@ -154,7 +154,13 @@ fn simulate(o: &RunOptions) -> ExitCode {
         Ok(f) => f,
         Err(status) => return status,
     };
-    let summary = Summary::of(&finished.prepared.model, started.elapsed().as_secs_f64());
+    let summary = match run::summarize(&finished.prepared.model, started) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("hipwear: {e}");
+            return ExitCode::from(EXIT_RUN);
+        }
+    };
     let study = [hipwear::report::StudyRun {
         model: &finished.prepared.model,
         series: &finished.series,

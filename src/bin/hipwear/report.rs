@@ -145,8 +145,40 @@ pub fn table(s: &Summary, cycles: f64, gait: &str) -> String {
     if let Some(activities) = &s.activities {
         out.push_str(&activity_table(activities, &s.wear_law));
     }
+    if let Some(years) = &s.yearly {
+        out.push_str(&yearly_table(years, p.geometry_update_cycles));
+    }
     if fig.linear_wear_mm_per_year.is_some() {
         let _ = writeln!(out, "paper: Askari & Andersen 2019, in vivo loads (Bergmann 2001); HipWear's builtin cycle is a stand-in, so compare magnitude and trend.");
+    }
+    out
+}
+
+/// One row per year of service.
+fn yearly_table(years: &[hipwear::summary::YearSummary], update_cycles: u32) -> String {
+    let method = if update_cycles > 0 {
+        format!("cup surface updated by its wear and creep, blocks up to {update_cycles} cycles")
+    } else {
+        "the paper's constant geometry".to_string()
+    };
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "\nyears of service ({method}):\n{:>5}{:>16}{:>16}{:>12}{:>14}{:>12}{:>12}",
+        "year", "wear [mm/yr]", "vol. [mm3/yr]", "creep [mm]", "total [mm]", "peak [MPa]", "mean [MPa]"
+    );
+    for y in years {
+        let _ = writeln!(
+            out,
+            "{:>5}{:>16.4}{:>16.2}{:>12.4}{:>14.4}{:>12.2}{:>12.2}",
+            y.year,
+            y.linear_wear_mm,
+            y.volumetric_wear_mm3,
+            y.creep_mm,
+            y.total_penetration_mm,
+            y.peak_contact_pressure_mpa,
+            y.mean_pressure_max_mpa
+        );
     }
     out
 }

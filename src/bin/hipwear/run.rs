@@ -168,3 +168,18 @@ pub fn run(p: &mut Prepared, record: bool, progress: &mut Progress) -> Result<Ve
     progress.finish();
     Ok(rows)
 }
+
+/// The summary of a finished run; with `geometry_update_cycles` > 0 the years of service on
+/// the updated cup surface are simulated first (their time is part of `run_time_s`).
+pub fn summarize(model: &HipModel, started: std::time::Instant) -> Result<hipwear::summary::Summary, ModelError> {
+    let years = if model.params().geometry_update_cycles > 0 {
+        Some(model.evolve_service(hipwear::model::evolution::CreepForm::Totals)?)
+    } else {
+        None
+    };
+    let summary = hipwear::summary::Summary::of(model, started.elapsed().as_secs_f64());
+    Ok(match years {
+        Some(years) => summary.with_evolution(&years),
+        None => summary,
+    })
+}

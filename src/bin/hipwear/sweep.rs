@@ -81,7 +81,8 @@ pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summa
                         };
                         (status, format!("design {}: {e}", describe(&design.values)))
                     })?;
-                    Ok(Summary::of(&p.model, started.elapsed().as_secs_f64()))
+                    crate::run::summarize(&p.model, started)
+                        .map_err(|e| (1, format!("design {}: {e}", describe(&design.values))))
                 });
                 results.lock().expect("no poisoned lock")[k] = Some(result);
                 let n = done.fetch_add(1, Ordering::Relaxed) + 1;

@@ -1,0 +1,119 @@
+//! Years of service with the cup surface updated by its own wear and creep
+//! (`geometry_update_cycles` > 0): the rates fall as the surface conforms, the result converges
+//! in the update interval, and the settings that cannot take it say so.
+
+mod support;
+
+use support::cli::{hipwear, json, rel, scratch};
+
+/// The multi-year settings of docs/multiyear.md, coarser than the defaults (measured there).
+const SETTINGS: [&str; 4] = ["--set", "mesh_resolution=90", "--set", "wear_sample_interval=7e-4"];
+
+fn years(extra: &[&str]) -> Vec<serde_json::Value> {
+    let mut args = vec!["simulate", "--json", "--quiet"];
+    args.extend_from_slice(&SETTINGS);
+    args.extend_from_slice(extra);
+    json(&hipwear(&args))["yearly"]
+        .as_array()
+        .expect("a yearly array")
+        .clone()
+}
+
+fn f(y: &serde_json::Value, key: &str) -> f64 {
+    y[key].as_f64().unwrap_or_else(|| panic!("{key}"))
+}
+
+#[test]
+fn with_updates_the_wear_rate_and_the_peak_pressure_fall_year_on_year() {
+    let updated = years(&["--set", "service_years=3", "--set", "geometry_update_cycles=250000"]);
+    let constant = years(&["--set", "service_years=3"]);
+    assert_eq!(updated.len(), 3);
+    for w in updated.windows(2) {
+        assert!(f(&w[1], "linear_wear_mm") < f(&w[0], "linear_wear_mm"), "{w:?}");
+        assert!(
+            f(&w[1], "peak_contact_pressure_MPa") < f(&w[0], "peak_contact_pressure_MPa"),
+            "{w:?}"
+        );
+        assert!(
+            f(&w[1], "total_penetration_mm") > f(&w[0], "total_penetration_mm"),
+            "{w:?}"
+        );
+        assert!(f(&w[1], "creep_mm") >= f(&w[0], "creep_mm"), "no recovery");
+    }
+    // The conforming surface wears and creeps less than the paper's constant geometry.
+    for (u, c) in updated.iter().zip(&constant) {
+        assert!(f(u, "linear_wear_mm") < f(c, "linear_wear_mm"));
+        assert!(f(u, "creep_mm") < f(c, "creep_mm"));
+        assert!(f(u, "total_penetration_mm") < f(c, "total_penetration_mm"));
+    }
+    // The first block is the original surface: the first year's peak is the constant one's.
+    assert!(
+        rel(
+            f(&updated[0], "peak_contact_pressure_MPa"),
+            f(&constant[0], "peak_contact_pressure_MPa")
+        ) < 0.01
+    );
+}
+
+#[test]
+fn halving_the_recommended_interval_changes_the_result_by_less_than_2_percent() {
+    let recommended = years(&["--set", "service_years=2", "--set", "geometry_update_cycles=250000"]);
+    let halved = years(&["--set", "service_years=2", "--set", "geometry_update_cycles=125000"]);
+    for (a, b) in recommended.iter().zip(&halved) {
+        for key in [
+            "linear_wear_mm",
+            "volumetric_wear_mm3",
+            "creep_mm",
+            "total_penetration_mm",
+            "peak_contact_pressure_MPa",
+        ] {
+            assert!(
+                rel(f(a, key), f(b, key)) < 0.02,
+                "{key}: {} vs {}",
+                f(a, key),
+                f(b, key)
+            );
+        }
+    }
+}
+
+#[test]
+fn the_yearly_rates_are_drawn_and_tabled() {
+    let dir = scratch("multiyear");
+    let mut args = vec!["simulate", "--quiet", "--out", dir.to_str().unwrap()];
+    args.extend_from_slice(&SETTINGS);
+    args.extend_from_slice(&["--set", "service_years=2", "--set", "geometry_update_cycles=500000"]);
+    let out = hipwear(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(table.contains("cup surface updated by its wear and creep"), "{table}");
+    let png = std::fs::read(dir.join("yearly.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn what_cannot_update_the_surface_says_so() {
+    for (args, needle) in [
+        (&["--set", "geometry_update_cycles=999"][..], "1000 to 10000000"),
+        (
+            &[
+                "--set",
+                "geometry_update_cycles=250000",
+                "--activity",
+                "builtin_walking:1e6",
+            ],
+            "not an activity mix",
+        ),
+    ] {
+        let mut all = vec!["simulate"];
+        all.extend_from_slice(args);
+        let out = hipwear(&all);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(needle),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
