@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hipwear" guid="{ce520e87-297b-be1b-49e8-e557eccccff2}" description="Wear and creep of a metal-on-polyethylene hip implant (Askari and Andersen 2019)" generationTool="hipwear 0.1.0" version="0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="hipwear" guid="{8dce8ffc-cf47-1b13-7dd2-0ca95206ecf4}" description="Wear and creep of a metal-on-polyethylene hip implant (Askari and Andersen 2019)" generationTool="hipwear 0.1.0" version="0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="hipwear" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/yr"/>
@@ -258,7 +258,7 @@
     <ScalarVariable name="service_years" valueReference="1030" description="years of service to predict" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="geometry_update_cycles" valueReference="1031" description="cycles between updates of the cup surface (0: never; the only value this version takes)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="geometry_update_cycles" valueReference="1031" description="largest number of cycles between updates of the cup surface by its wear and creep (0: never, the paper's method; else 1000 to 1e7, CLI only)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="0"/>
     </ScalarVariable>
     <ScalarVariable name="contact_pressure_warning" valueReference="1032" description="peak pressure above which a warning is logged once per episode" causality="parameter" variability="fixed" initial="exact">

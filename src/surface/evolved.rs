@@ -1,4 +1,4 @@
-//! The elastic foundation on an evolved bearing surface (issue 9): each element's surface lies
+//! The elastic foundation on an evolved bearing surface (docs/multiyear.md): each element's surface lies
 //! `depth_j` (its wear plus creep, m) outside the original sphere, so its spring's compression
 //! is the spherical one minus the depth, and the force on the head is the sum over the patch
 //! `F = -sum_j P_j A_j u_j` instead of the closed form of Eq. 15.
