@@ -44,8 +44,8 @@ def extracted(fmu_bytes):
 
 
 def collecting_callbacks(messages):
-    """FMI 2.0 callbacks whose logger appends the FMU's error messages to `messages` (the
-    ctypes objects are kept alive on the returned structure's owner by the caller)."""
+    """FMI 2.0 callbacks whose logger appends the FMU's discard, error and fatal messages to
+    `messages` (the caller keeps the returned structure alive while the instance lives)."""
     from fmpy import calloc, free
     from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
                            fmi2CallbackLoggerTYPE)
@@ -53,7 +53,7 @@ def collecting_callbacks(messages):
     from ctypes import byref
 
     def logger(component, instance, status, category, message):
-        if status >= 3:  # fmi2Error, fmi2Fatal
+        if status >= 2:  # fmi2Discard (a validity limit), fmi2Error, fmi2Fatal
             messages.append(message.decode("utf-8", "replace"))
 
     callbacks = fmi2CallbackFunctions()

@@ -168,8 +168,23 @@ def simulate_patient(fmu_bytes, patient, design, activities, common, step):
     parameters = {name: patient[name] for name in PATIENT_PARAMETERS} | common | overrides
     wear_law = parameters.get("wear_law", "kang2008")
     liner = float(parameters.get("liner_thickness", 0.008))
-    row = dict(patient) | {"design": label}
-    session = Session(fmu_bytes)
+    row = dict(patient) | {"design": label, "failure": ""}
+    try:
+        return row | year_of(Session(fmu_bytes), parameters, patient, activities, step, wear_law, liner)
+    except InputError as e:
+        # A run stopped at a validity limit (or refused): the patient is reported, not lost.
+        failure = " ".join(str(e).split())
+        return row | {key: float("nan") for key in RESULT_KEYS} | {"edge_loading": False, "failure": failure}
+
+
+#: The figures of a patient's year.
+RESULT_KEYS = ["linear_wear_mm_per_year", "volumetric_wear_mm3_per_year", "creep_mm", "total_penetration_mm",
+               "mean_pressure_max_MPa"]
+
+
+def year_of(session, parameters, patient, activities, step, wear_law, liner):
+    """A patient's year: each activity through the FMU, combined; the figures and the flag."""
+    row = {}
     maps, single = [], None
     with tempfile.TemporaryDirectory(prefix="hipwear-patient-") as scratch:
         for k, (gait, share, table) in enumerate(activities):
@@ -215,11 +230,16 @@ FIGURES = [("linear_wear_mm_per_year", "annual linear wear [mm/yr]"),
 
 
 def summarise(rows, designs, threshold):
-    """Per design: median and 5-95% range of each figure, the share above the threshold."""
+    """Per design: median and 5-95% range of each figure, the share above the threshold (over
+    the patients whose runs finished; `failed` counts the others)."""
     out = {}
     for label, _ in designs:
-        mine = [r for r in rows if r["design"] == label]
-        entry = {"patients": len(mine)}
+        mine = [r for r in rows if r["design"] == label and not r["failure"]]
+        failed = sum(1 for r in rows if r["design"] == label and r["failure"])
+        entry = {"patients": len(mine), "failed": failed}
+        if not mine:
+            out[label] = entry
+            continue
         for key, _ in FIGURES + [("total_penetration_mm", "")]:
             values = np.array([r[key] for r in mine])
             entry[key] = {"median": float(np.median(values)), "p05": float(np.percentile(values, 5)),
@@ -235,11 +255,17 @@ def summary_table(summary, threshold):
     lines = [f"{'design':<14}{'n':>6}{'linear wear [mm/yr]':>28}{'volume [mm3/yr]':>26}{'creep [mm]':>26}"
              f"{f'> {threshold} mm/yr':>14}{'edge':>7}"]
     for label, e in summary.items():
+        if not e["patients"]:
+            lines.append(f"{label:<14}{0:>6}  every run failed ({e['failed']})")
+            continue
         cells = "".join(f"{e[k]['median']:>10.4f} ({e[k]['p05']:.4f}-{e[k]['p95']:.4f})".rjust(28 if i == 0 else 26)
                         for i, (k, _) in enumerate(FIGURES))
         lines.append(f"{label:<14}{e['patients']:>6}{cells}{100 * e['share_above_threshold']:>13.1f}%"
                      f"{100 * e['edge_loading_share']:>6.0f}%")
     lines.append("median (5th-95th percentile) over the patients; edge: share of patients with edge loading")
+    failed = sum(e["failed"] for e in summary.values())
+    if failed:
+        lines.append(f"{failed} run(s) stopped at a validity limit and are left out (see the `failure` column)")
     return "\n".join(lines)
 
 
@@ -249,8 +275,13 @@ def plot(rows, designs, threshold, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    rows = [r for r in rows if not r["failure"]]
+    designs = [d for d in designs if any(r["design"] == d[0] for r in rows)]
     fig, axes = plt.subplots(1, 3, figsize=(13, 4))
     for ax, (key, title) in zip(axes, FIGURES):
+        if not rows:
+            ax.text(0.5, 0.5, "no finished runs", ha="center", transform=ax.transAxes)
+            continue
         everything = [r[key] for r in rows]
         bins = np.histogram_bin_edges(everything, bins=max(5, min(40, len(everything) // (3 * len(designs)))))
         for label, _ in designs:
@@ -274,7 +305,7 @@ def write_outputs(out, rows, summary, meta, designs, threshold):
     os.makedirs(out, exist_ok=True)
     keys = ["patient", "design", "body_mass", "cycles_per_year", "cup_inclination", "cup_anteversion", "head_diameter",
             "radial_clearance", "linear_wear_mm_per_year", "volumetric_wear_mm3_per_year", "creep_mm",
-            "total_penetration_mm", "mean_pressure_max_MPa", "edge_loading"]
+            "total_penetration_mm", "mean_pressure_max_MPa", "edge_loading", "failure"]
 
     def atomic(name, write):
         temporary = os.path.join(out, f".{os.getpid()}.tmp.{name}")
@@ -293,8 +324,10 @@ def write_outputs(out, rows, summary, meta, designs, threshold):
                 w.writerow({k: r[k] for k in keys})
 
     def write_json(path):
+        # A failed run's figures are null (JSON has no NaN).
+        clean = [{k: None if isinstance(v, float) and v != v else v for k, v in r.items()} for r in rows]
         with open(path, "w") as f:
-            json.dump(meta | {"summary": summary, "patients": rows}, f, indent=1)
+            json.dump(meta | {"summary": summary, "patients": clean}, f, indent=1, allow_nan=False)
 
     atomic("population.csv", write_csv)
     atomic("population.json", write_json)
@@ -390,13 +423,7 @@ def main(argv=None):
                 print(f"{done}/{total} simulations done", file=sys.stderr, flush=True)
 
         for future in as_completed(futures):
-            try:
-                rows.append(future.result())
-            except Exception as e:
-                # The workers' InputError is a copy of the class (sent by value): match by name.
-                if type(e).__name__ != "InputError":
-                    raise
-                sys.exit(f"population_study: {e}")
+            rows.append(future.result())
             done += 1
             progress(done, len(futures))
         if tty:

@@ -34,6 +34,13 @@ fn heavier_slower_cycle(dir: &Path) -> String {
     path.to_str().unwrap().to_string()
 }
 
+/// The JSON summary of `hipwear simulate --json --set mesh_resolution=90` with `extra`.
+fn simulate(extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["simulate", "--json", "--set", RHO];
+    args.extend_from_slice(extra);
+    json(&hipwear(&args))
+}
+
 fn without(mut v: serde_json::Value, keys: &[&str]) -> serde_json::Value {
     for k in keys {
         v.as_object_mut().unwrap().remove(*k);
@@ -43,22 +50,8 @@ fn without(mut v: serde_json::Value, keys: &[&str]) -> serde_json::Value {
 
 #[test]
 fn one_activity_is_the_single_run() {
-    let single = json(&hipwear(&[
-        "simulate",
-        "--json",
-        "--set",
-        RHO,
-        "--set",
-        "cycles_per_year=1.2e6",
-    ]));
-    let mix = json(&hipwear(&[
-        "simulate",
-        "--json",
-        "--set",
-        RHO,
-        "--activity",
-        "builtin_walking:1.2e6",
-    ]));
+    let single = simulate(&["--set", "cycles_per_year=1.2e6"]);
+    let mix = simulate(&["--activity", "builtin_walking:1.2e6"]);
     let activities = mix["activities"].as_array().expect("an activities array").clone();
     assert_eq!(activities.len(), 1);
     assert_eq!(activities[0]["activity"], "builtin_walking");
@@ -69,24 +62,8 @@ fn one_activity_is_the_single_run() {
 
 #[test]
 fn an_activity_split_in_two_is_the_same_year() {
-    let whole = json(&hipwear(&[
-        "simulate",
-        "--json",
-        "--set",
-        RHO,
-        "--activity",
-        "builtin_walking:1.2e6",
-    ]));
-    let split = json(&hipwear(&[
-        "simulate",
-        "--json",
-        "--set",
-        RHO,
-        "--activity",
-        "builtin_walking:7e5",
-        "--activity",
-        "builtin_walking:5e5",
-    ]));
+    let whole = simulate(&["--activity", "builtin_walking:1.2e6"]);
+    let split = simulate(&["--activity", "builtin_walking:7e5", "--activity", "builtin_walking:5e5"]);
     for path in [
         &["linear_wear_mm_per_year", "kang2008"][..],
         &["linear_wear_mm_per_year", "kang2009"],
@@ -139,42 +116,25 @@ fn wear_adds_up_and_creep_follows_the_total_loaded_time_per_element() {
     let dir = scratch("activity-maps");
     let stairs = heavier_slower_cycle(&dir);
     let (walk_dir, stairs_dir, mix_dir) = (dir.join("walk"), dir.join("stairs"), dir.join("mix"));
-    let walk = json(&hipwear(&[
-        "simulate",
-        "--json",
-        "--set",
-        RHO,
-        "--set",
-        "cycles_per_year=1.2e6",
-        "--out",
-        walk_dir.to_str().unwrap(),
-    ]));
-    let climb = json(&hipwear(&[
-        "simulate",
-        "--json",
-        "--set",
-        RHO,
+    let walk = simulate(&["--set", "cycles_per_year=1.2e6", "--out", walk_dir.to_str().unwrap()]);
+    let climb = simulate(&[
         "--set",
         "cycles_per_year=5e4",
         "--gait",
         &stairs,
         "--out",
         stairs_dir.to_str().unwrap(),
-    ]));
+    ]);
     let walk_activity = "builtin_walking:1.2e6".to_string();
     let stairs_activity = format!("{stairs}:5e4");
-    let mix = json(&hipwear(&[
-        "simulate",
-        "--json",
-        "--set",
-        RHO,
+    let mix = simulate(&[
         "--activity",
         &walk_activity,
         "--activity",
         &stairs_activity,
         "--out",
         mix_dir.to_str().unwrap(),
-    ]));
+    ]);
     // The totals: volumes add up; the largest linear wear lies between the largest part and
     // the sum of the parts; peak load and cycles are the activities' largest and sum.
     for law in ["kang2008", "kang2009"] {

@@ -1,5 +1,6 @@
 //! Years of service under the paper's constant geometry: every year wears like the first, and
-//! creep follows Lee-Pienkowski's log law of the accumulated loaded time.
+//! creep follows Lee-Pienkowski's log law of the accumulated loaded time. (The updated surface:
+//! tests/multiyear.rs.)
 
 use std::process::Command;
 
@@ -47,16 +48,4 @@ fn ten_years_follow_the_papers_method() {
         );
         assert!(f(y, "total_penetration_mm") <= n * wear1 + f(y, "creep_mm") + 1e-12);
     }
-}
-
-#[test]
-fn geometry_updates_are_refused_in_this_version() {
-    let out = Command::new(env!("CARGO_BIN_EXE_hipwear"))
-        .args(["simulate", "--set", "geometry_update_cycles=250000"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8(out.stderr)
-        .unwrap()
-        .contains("geometry_update_cycles"));
 }

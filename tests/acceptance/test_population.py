@@ -108,6 +108,16 @@ def test_the_combination_of_maps_is_the_clis_mix(tmp_path):
     assert mix["creep_mm"] < sum(alone)
 
 
+def test_a_run_stopped_at_a_limit_is_reported_not_lost(fmu, tmp_path):
+    result, run = study(fmu, tmp_path / "out", "--patients", "2", "--quiet", "--design", "paper:",
+                        "--design", "limited:contact_pressure_limit=6e6,contact_pressure_warning=5e6")
+    limited = [r for r in result["patients"] if r["design"] == "limited"]
+    assert len(limited) == 2 and all("contact_pressure_limit" in r["failure"] for r in limited)
+    assert all(r["linear_wear_mm_per_year"] is None for r in limited)
+    assert result["summary"]["limited"] == {"patients": 0, "failed": 2}
+    assert result["summary"]["paper"]["failed"] == 0 and "every run failed (2)" in run.stdout
+
+
 def test_the_draws_follow_the_stated_distributions():
     patients = population_study.draw_patients(20000, seed=11)
     assert patients == population_study.draw_patients(20000, seed=11)

@@ -64,6 +64,9 @@ struct Finished {
 fn run_one(o: &RunOptions, progress_label: Option<&str>) -> Result<Finished, ExitCode> {
     let started = std::time::Instant::now();
     let mut prepared = run::prepare(o).map_err(|e| usage_error(&e))?;
+    if let Some(w) = run::slow_update_warning(prepared.model.params()) {
+        eprintln!("hipwear: warning: {w}");
+    }
     if let Some(w) = &prepared.warning {
         eprintln!(
             "hipwear: warning: {}{w}",

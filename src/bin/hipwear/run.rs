@@ -183,3 +183,14 @@ pub fn summarize(model: &HipModel, started: std::time::Instant) -> Result<hipwea
         None => summary,
     })
 }
+
+/// A warning when surface updates run at settings finer than docs/multiyear.md recommends
+/// (each update simulates a cycle: at rho 360 and 1e-4 s about 30 times the recommended cost).
+pub fn slow_update_warning(p: &hipwear::params::Params) -> Option<String> {
+    (p.geometry_update_cycles > 0 && (p.mesh_resolution > 180 || p.wear_sample_interval < 3.5e-4)).then(|| {
+        format!(
+            "updating the cup surface at mesh_resolution {} and wear_sample_interval {:e} s takes minutes per year; docs/multiyear.md recommends 90 and 7e-4 s (within 0.1% of rho 180 and of 3.5e-4 s), a few seconds per year",
+            p.mesh_resolution, p.wear_sample_interval
+        )
+    })
+}
