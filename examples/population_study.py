@@ -28,7 +28,8 @@ Distributions (MODEL.md parameter names; clipped to the ranges given):
   radial_clearance normal, mean 80 um, sd 20 um, in [30, 150] um
 
 Output (with --out DIR): population.csv (one row per patient and design: the drawn values and
-the annual linear wear, volumetric wear, creep and total penetration), population.json (the
+the annual linear wear, volumetric wear, creep and total penetration; a run stopped at a
+validity limit keeps its row, with the FMU's sentence in `failure`), population.json (the
 same with the distributions and the summary), population.png (histograms of the annual linear
 wear, the volume and the creep per design, with the threshold), and a table on stdout: per
 design the median and 5-95% range of each figure and the share of patients above
