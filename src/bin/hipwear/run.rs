@@ -185,11 +185,11 @@ pub fn summarize(model: &HipModel, started: std::time::Instant) -> Result<hipwea
 }
 
 /// A warning when surface updates run at settings finer than docs/multiyear.md recommends
-/// (each update simulates a cycle: at rho 360 and 1e-4 s about 30 times the recommended cost).
+/// (each update simulates a cycle: at rho 360 and 1e-4 s it costs about 60 times more).
 pub fn slow_update_warning(p: &hipwear::params::Params) -> Option<String> {
     (p.geometry_update_cycles > 0 && (p.mesh_resolution > 180 || p.wear_sample_interval < 3.5e-4)).then(|| {
         format!(
-            "updating the cup surface at mesh_resolution {} and wear_sample_interval {:e} s takes minutes per year; docs/multiyear.md recommends 90 and 7e-4 s (within 0.1% of rho 180 and of 3.5e-4 s), a few seconds per year",
+            "updating the cup surface at mesh_resolution {} and wear_sample_interval {:e} s takes minutes per year (the first year at 360 and 1e-4 s: about 3 minutes here); docs/multiyear.md recommends 90 and 7e-4 s, which gave that year within 0.1% in 3 s",
             p.mesh_resolution, p.wear_sample_interval
         )
     })
