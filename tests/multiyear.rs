@@ -117,3 +117,42 @@ fn what_cannot_update_the_surface_says_so() {
         );
     }
 }
+
+#[test]
+fn a_gait_file_and_a_left_hip_give_the_builtin_right_hips_years() {
+    let dir = scratch("multiyear-gait");
+    let csv = dir.join("walk.csv");
+    std::fs::write(&csv, hipwear(&["cycle", "builtin_walking"]).stdout).unwrap();
+    let update = ["--set", "service_years=2", "--set", "geometry_update_cycles=500000"];
+    let builtin = years(&update);
+    let mut file_args = update.to_vec();
+    file_args.extend_from_slice(&["--gait", csv.to_str().unwrap()]);
+    let file = years(&file_args);
+    let mut left_args = update.to_vec();
+    left_args.extend_from_slice(&["--set", "side=left"]);
+    let left = years(&left_args);
+    for ((b, g), l) in builtin.iter().zip(&file).zip(&left) {
+        for key in [
+            "linear_wear_mm",
+            "volumetric_wear_mm3",
+            "creep_mm",
+            "peak_contact_pressure_MPa",
+        ] {
+            // The file is the cycle at 1 ms through splines: within 0.5%; the left hip is the
+            // mirrored right one.
+            assert!(
+                rel(f(g, key), f(b, key)) < 5e-3,
+                "{key}: file {} builtin {}",
+                f(g, key),
+                f(b, key)
+            );
+            assert!(
+                rel(f(l, key), f(b, key)) < 1e-9,
+                "{key}: left {} right {}",
+                f(l, key),
+                f(b, key)
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
