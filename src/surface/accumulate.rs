@@ -284,17 +284,19 @@ fn accumulate_span_avx2(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &Samp
 /// One row's span of the kernel, on the paper's constant geometry or on an evolved surface.
 #[inline(always)]
 fn accumulate_span_portable(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTerms) {
-    if sums.depth.is_some() {
-        span_kernel::<true>(sums, mesh, span, t)
-    } else {
-        span_kernel::<false>(sums, mesh, span, t)
+    // One copy of the loop per case, so that neither test sits inside it.
+    match (sums.depth.is_some(), t.path.is_some()) {
+        (false, false) => span_kernel::<false, false>(sums, mesh, span, t),
+        (false, true) => span_kernel::<false, true>(sums, mesh, span, t),
+        (true, false) => span_kernel::<true, false>(sums, mesh, span, t),
+        (true, true) => span_kernel::<true, true>(sums, mesh, span, t),
     }
 }
 
 /// One row's span of the kernel: pressure from Eq. 11 (less the element's depth on an evolved
-/// surface), slip of the head surface, and the sums.
+/// surface), slip of the head surface (or the contact path's, `PATH`), and the sums.
 #[inline(always)]
-fn span_kernel<const EVOLVED: bool>(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTerms) {
+fn span_kernel<const EVOLVED: bool, const PATH: bool>(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTerms) {
     let row = span.row as usize;
     let cols = span.start as usize..span.end as usize;
     let (st, ct) = mesh.row_trig[row];
@@ -332,7 +334,7 @@ fn span_kernel<const EVOLVED: bool>(sums: &mut RowSums, mesh: &CupMesh, span: Sp
         };
         let inside = compression > 0.0;
         let pressure = if inside { t.stiffness * compression } else { 0.0 };
-        let (ds, work_xx, work_xy, work_yy) = match t.path {
+        let (ds, work_xx, work_xy, work_yy) = match t.path.filter(|_| PATH) {
             Some((speed, gx, gy)) => {
                 // The contact centre's direction (e1, e2) turned into this element's
                 // (e_theta, e_phi): rotation by -phi.
@@ -375,13 +377,13 @@ fn span_kernel<const EVOLVED: bool>(sums: &mut RowSums, mesh: &CupMesh, span: Sp
 fn compression_series(t: &SampleTerms, chord2: f64) -> f64 {
     let sin2 = chord2 * (1.0 - 0.25 * chord2);
     let x = t.ecc2_over_head2 * sin2;
-    // 1 - sqrt(1 - x) = x/2 + x^2/8 + x^3/16 + 5x^4/128 + 7x^5/256 + 21x^6/1024 + 33x^7/2048 + 429x^8/32768.
-    let series = x
-        * (0.5
-            + x * (0.125
-                + x * (0.0625
-                    + x * (0.0390625
-                        + x * (0.02734375 + x * (0.0205078125 + x * (0.01611328125 + x * 0.013092041015625)))))));
+    // 1 - sqrt(1 - x) = x/2 + x^2/8 + x^3/16 + 5x^4/128 + 7x^5/256 + 21x^6/1024 + 33x^7/2048 + 429x^8/32768,
+    // evaluated by Estrin's scheme (pairs, then x^2 and x^4), whose chain of dependent
+    // operations is a third of Horner's, for the same terms.
+    let (x2, x4) = (x * x, x * x * (x * x));
+    let low = (0.5 + 0.125 * x) + x2 * (0.0625 + 0.0390625 * x);
+    let high = (0.02734375 + 0.0205078125 * x) + x2 * (0.01611328125 + 0.013092041015625 * x);
+    let series = x * (low + x4 * high);
     t.delta - 0.5 * t.ecc * chord2 - t.head * series
 }
 
