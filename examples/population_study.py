@@ -403,7 +403,10 @@ def main(argv=None):
     started = time.time()
     cluster = None
     if args.scheduler:
-        client = Client(args.scheduler)
+        try:
+            client = Client(args.scheduler, timeout="10s")
+        except (OSError, TimeoutError) as e:
+            sys.exit(f"population_study: cannot reach the Dask scheduler at {args.scheduler} ({type(e).__name__})")
     else:
         cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None)
         client = Client(cluster)

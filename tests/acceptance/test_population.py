@@ -137,6 +137,7 @@ def test_the_draws_follow_the_stated_distributions():
     (["--activity", "stairs.csv:0.1"], "stairs.csv: no such file"),
     (["--set", "cycles_per_year=5"], "set by the study itself"),
     (["--patients", "0"], "at least 1"),
+    (["--scheduler", "tcp://127.0.0.1:9"], "cannot reach the Dask scheduler at tcp://127.0.0.1:9"),
 ])
 def test_bad_input_is_one_sentence_and_writes_nothing(fmu, tmp_path, args, needle):
     out = tmp_path / "out"
