@@ -37,7 +37,7 @@ impl OrientationTensor {
     /// Smaller eigenvalue: `sum w sin^2(phi_f - PMO)`.
     pub fn lambda_min(&self) -> f64 {
         let half = 0.5 * (self.xx - self.yy);
-        (0.5 * self.trace() - half.hypot(self.xy)).max(0.0)
+        (0.5 * self.trace() - (half * half + self.xy * self.xy).sqrt()).max(0.0)
     }
 
     /// Cross-shear ratio `CS = lambda_min / trace` (Eq. 31 at the PMO), 1 (0 with no weight).
