@@ -315,3 +315,40 @@ pub fn paper_figures(p: &Params) -> Option<PaperFigures> {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(params: Params) -> HipModel {
+        let mut model = HipModel::builtin_walking(params, 1.0).unwrap();
+        model.advance_to(0.2).unwrap();
+        model
+    }
+
+    #[test]
+    fn a_mix_shares_one_implant() {
+        let design = |head_diameter| Params {
+            mesh_resolution: 30,
+            head_diameter,
+            ..Params::default()
+        };
+        let (a, b) = (run(design(0.028)), run(design(0.032)));
+        let activity = |name: &str, model| ActivityRun {
+            name: name.into(),
+            model,
+            run_time_s: 0.0,
+        };
+        let e = Summary::of_mix(&[activity("walk", &a), activity("other", &b)], 0.0).unwrap_err();
+        assert!(e.contains("activity 2 (other) has other implant parameters"), "{e}");
+        assert!(Summary::of_mix(&[], 0.0).unwrap_err().contains("at least one"));
+        // Cycles per year and the gait are the activity's own: no refusal.
+        let c = run(Params {
+            cycles_per_year: 5e4,
+            ..design(0.028)
+        });
+        let mix = Summary::of_mix(&[activity("walk", &a), activity("stairs", &c)], 0.0).unwrap();
+        assert_eq!(mix.cycles_per_year, 1.05e6);
+        assert_eq!(mix.activities.as_ref().map(Vec::len), Some(2));
+    }
+}
