@@ -108,7 +108,7 @@ pub fn write_study(dir: &Path, runs: &[StudyRun], summary: &Summary) -> std::io:
     if let Some(years) = &summary.yearly {
         let p = models[0].params();
         let method = if p.geometry_update_cycles > 0 {
-            format!("surface updated every {} cycles", p.geometry_update_cycles)
+            format!("surface updated, blocks up to {} cycles", p.geometry_update_cycles)
         } else {
             "constant geometry".to_string()
         };
