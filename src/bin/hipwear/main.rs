@@ -60,10 +60,15 @@ struct Finished {
     run_time_s: f64,
 }
 
-/// Prepares and runs `o`'s gait; an error is the exit status to return.
-fn run_one(o: &RunOptions, progress_label: Option<&str>) -> Result<Finished, ExitCode> {
+/// Runs a prepared model (set up in `setup` s, counted in its run time); an error is the
+/// exit status to return.
+fn run_one(
+    o: &RunOptions,
+    mut prepared: run::Prepared,
+    setup: std::time::Duration,
+    progress_label: Option<&str>,
+) -> Result<Finished, ExitCode> {
     let started = std::time::Instant::now();
-    let mut prepared = run::prepare(o).map_err(|e| usage_error(&e))?;
     if let Some(w) = run::slow_update_warning(prepared.model.params()) {
         eprintln!("hipwear: warning: {w}");
     }
@@ -97,30 +102,29 @@ fn run_one(o: &RunOptions, progress_label: Option<&str>) -> Result<Finished, Exi
     Ok(Finished {
         prepared,
         series,
-        run_time_s: started.elapsed().as_secs_f64(),
+        run_time_s: (setup + started.elapsed()).as_secs_f64(),
     })
 }
 
-/// Runs every activity of a mix (each checked before any runs) and reports the year.
+/// Prepares every activity of a mix (so that any bad input stops it before a run), runs them
+/// and reports the year.
 fn simulate_mix(o: &RunOptions) -> ExitCode {
     let started = std::time::Instant::now();
-    let options: Vec<RunOptions> = o
-        .activities
-        .iter()
-        .map(|a| {
-            let mut one = o.clone();
-            one.gait = a.gait.clone();
-            one.activities.clear();
-            one.params.cycles_per_year = a.cycles_per_year;
-            one
-        })
-        .collect();
-    if let Some(e) = options.iter().find_map(|one| run::prepare(one).err()) {
-        return usage_error(&e);
+    let mut prepared = Vec::with_capacity(o.activities.len());
+    for a in &o.activities {
+        let mut one = o.clone();
+        one.gait = a.gait.clone();
+        one.activities.clear();
+        one.params.cycles_per_year = a.cycles_per_year;
+        let setup = std::time::Instant::now();
+        match run::prepare(&one) {
+            Ok(p) => prepared.push((p, setup.elapsed())),
+            Err(e) => return usage_error(&e),
+        }
     }
-    let mut finished = Vec::with_capacity(options.len());
-    for (one, activity) in options.iter().zip(&o.activities) {
-        match run_one(one, Some(&format!("activity {}", activity.name))) {
+    let mut finished = Vec::with_capacity(prepared.len());
+    for ((p, setup), activity) in prepared.into_iter().zip(&o.activities) {
+        match run_one(o, p, setup, Some(&format!("activity {}", activity.name))) {
             Ok(f) => finished.push(f),
             Err(status) => return status,
         }
@@ -153,7 +157,11 @@ fn simulate(o: &RunOptions) -> ExitCode {
         return simulate_mix(o);
     }
     let started = std::time::Instant::now();
-    let finished = match run_one(o, None) {
+    let prepared = match run::prepare(o) {
+        Ok(p) => p,
+        Err(e) => return usage_error(&e),
+    };
+    let finished = match run_one(o, prepared, started.elapsed(), None) {
         Ok(f) => f,
         Err(status) => return status,
     };
