@@ -161,9 +161,9 @@ impl Summary {
         let Some(first) = runs.first() else {
             return Err("an activity mix needs at least one activity".into());
         };
-        if runs.len() > MAX_MIX {
+        if runs.len() > MAX_ACTIVITIES {
             return Err(format!(
-                "an activity mix takes at most {MAX_MIX} activities, not {}",
+                "an activity mix takes at most {MAX_ACTIVITIES} activities, not {}",
                 runs.len()
             ));
         }
@@ -249,7 +249,7 @@ impl Summary {
             wear_law: p.wear_law.name().to_string(),
             run_time_s,
             yearly: (p.service_years > 1 && p.geometry_update_cycles == 0).then(|| {
-                yearly_constant_geometry(&activities, mesh, p.service_years, peak_pressure)
+                yearly_constant_geometry(&activities, mesh, &damage, p.service_years, peak_pressure)
                     .iter()
                     .map(YearSummary::of)
                     .collect()
@@ -259,9 +259,6 @@ impl Summary {
         }
     }
 }
-
-/// Most activities in a mix.
-pub const MAX_MIX: usize = MAX_ACTIVITIES;
 
 /// The paper's published figures for one design (MODEL.md section 8); `None` where the paper
 /// gives none.

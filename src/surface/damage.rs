@@ -435,16 +435,17 @@ pub struct YearFigures {
     pub mean_pressure_max: f64,
 }
 
-/// Year by year under the paper's method (no geometry update) for a mix of activities: every
-/// year wears like the first; creep follows Lee-Pienkowski's log law of the loaded time
-/// accumulated to the end of each year, at each element's in-contact mean pressure.
+/// Year by year under the paper's method (no geometry update) for a mix of activities whose
+/// one-year figures are `first` ([`mix_figures_threaded`]): every year wears like the first;
+/// creep follows Lee-Pienkowski's log law of the loaded time accumulated to the end of each
+/// year, at each element's in-contact mean pressure.
 pub fn yearly_constant_geometry(
     activities: &[Activity],
     mesh: &CupMesh,
+    first: &DamageFigures,
     years: u32,
     peak_pressure: f64,
 ) -> Vec<YearFigures> {
-    let first = mix_figures_threaded(activities, mesh, 1);
     let s = &activities[0].settings;
     let law = law_index(s.wear_law);
     let elements: Vec<ElementDamage> = (0..mesh.len())

@@ -359,10 +359,10 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
         if params.geometry_update_cycles != 0 {
             return Err("updating the cup surface (geometry_update_cycles > 0) runs one gait, not an activity mix; drop one of them".into());
         }
-        if activities.len() > hipwear::summary::MAX_MIX {
+        if activities.len() > hipwear::surface::damage::MAX_ACTIVITIES {
             return Err(format!(
                 "an activity mix takes at most {} activities, not {}",
-                hipwear::summary::MAX_MIX,
+                hipwear::surface::damage::MAX_ACTIVITIES,
                 activities.len()
             ));
         }
