@@ -134,7 +134,6 @@ pub fn cycle_on_surface(s: &Setting, depth: &[f64]) -> Result<SurfaceCycle, Plac
     let p = s.params;
     let body = HeadBody::from_params(p);
     let cup = CupFrame::from_params(p);
-    let to_pelvis = |v: &Vector3<f64>| cup.e1 * v.x + cup.e2 * v.y + cup.pole * v.z;
     let mut acc = Accumulators::new(s.mesh.len());
     let mut batch = Batch::default();
     let mut clock = SampleClock::new(s.start, p.wear_sample_interval, Some(s.start + p.cycle_period));
@@ -152,12 +151,12 @@ pub fn cycle_on_surface(s: &Setting, depth: &[f64]) -> Result<SurfaceCycle, Plac
         })?;
         x_before = Some(x_cup).filter(|b| b.norm() > 0.0);
         x_cup = x;
-        let position = to_pelvis(&x);
+        let position = cup.to_pelvis(&x);
         let velocity = previous.map_or(Vector3::zeros(), |(t, xp)| (position - xp) / (sample.time - t));
         previous = Some((sample.time, position));
         let e = position.norm();
         let normal = if e > 0.0 { position / e } else { Vector3::zeros() };
-        let force = to_pelvis(&contact.force);
+        let force = cup.to_pelvis(&contact.force);
         let state = ContactSample {
             time: sample.time,
             weight: sample.weight,

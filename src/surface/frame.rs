@@ -56,6 +56,12 @@ impl CupFrame {
     pub fn to_cup(&self, v: &Vector3<f64>) -> Vector3<f64> {
         Vector3::new(v.dot(&self.e1), v.dot(&self.e2), v.dot(&self.pole))
     }
+
+    /// The pelvis-frame vector of cup-frame components `(e1, e2, p)`: the inverse of
+    /// [`CupFrame::to_cup`].
+    pub fn to_pelvis(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        self.e1 * v.x + self.e2 * v.y + self.pole * v.z
+    }
 }
 
 #[cfg(test)]
@@ -72,5 +78,12 @@ mod tests {
         assert!((f.e1.cross(&f.e2) - f.pole).norm() < 1e-15);
         assert!(f.polar_angle(&f.pole).abs() < 1e-15);
         assert!((f.polar_angle(&f.e1) - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn to_pelvis_undoes_to_cup() {
+        let cup = CupFrame::new(0.7, 0.3, 1.5);
+        let v = Vector3::new(0.3, -1.2, 2.5);
+        assert!((cup.to_pelvis(&cup.to_cup(&v)) - v).norm() < 1e-15);
     }
 }
