@@ -14,7 +14,6 @@ communication step and returns the contact force and the wear accumulated so far
 import argparse
 import os
 import sys
-import tempfile
 import zipfile
 
 import matplotlib
@@ -26,20 +25,20 @@ from fmpy import simulate_fmu  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from hipwear_fmu import INPUTS, InputError, read_gait_csv  # noqa: E402
+from hipwear_fmu import INPUTS, InputError, parse_gait_csv, read_gait_csv  # noqa: E402
 
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
 
 
 def read_gait(path, fmu, body_mass):
     """The gait table as FMPy's structured input array (N and rad)."""
-    if not path:
-        with zipfile.ZipFile(fmu) as z:
-            with tempfile.TemporaryDirectory() as scratch:
-                path = z.extract("resources/builtin_walking.csv", scratch)
-                return read_gait(path, fmu, body_mass)
     try:
-        times, values = read_gait_csv(path, body_mass)
+        if path:
+            times, values = read_gait_csv(path, body_mass)
+        else:
+            with zipfile.ZipFile(fmu) as z:
+                text = z.read("resources/builtin_walking.csv").decode()
+            times, values = parse_gait_csv(text, "the builtin cycle", body_mass)
     except InputError as e:
         sys.exit(f"drive_fmu: {e}")
     signals = np.zeros(len(times), dtype=[("time", float)] + [(n, float) for n in INPUTS])

@@ -27,6 +27,25 @@ class InputError(Exception):
     """A problem with the user's files, arguments or parameters, stated in one sentence."""
 
 
+def parse_value(text):
+    """A parameter value: a number where the text reads as one, else the text (an item name)."""
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def parse_settings(items, where):
+    """`NAME=VALUE` items as {name: value}; `where` names the option in the error."""
+    values = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise InputError(f"{where}: `{item}` must have the form NAME=VALUE")
+        values[name.strip()] = parse_value(value.strip())
+    return values
+
+
 def extracted(fmu_bytes):
     """The FMU unpacked once per machine into the temporary folder (keyed by its hash), so
     that workers on other machines can be sent the bytes; returns the folder."""
@@ -167,12 +186,19 @@ ANGLE_UNITS = {"deg": np.pi / 180, "rad": 1.0}
 
 
 def read_gait_csv(path, body_mass=None):
-    """A CSV gait (docs/studies.md: `time[s]`, `hip_force_x[N]`... in any order, `#` comments)
-    as (times in s, signals[6][n] in N and rad). Forces in %BW need `body_mass` (kg)."""
+    """A CSV gait file as [`parse_gait_csv`] reads it; errors name the file."""
     if not os.path.isfile(path):
         raise InputError(f"{path}: no such file")
     with open(path, newline="") as f:
-        rows = [r for r in csv.reader(line for line in f if not line.lstrip().startswith("#")) if r]
+        return parse_gait_csv(f.read(), path, body_mass)
+
+
+def parse_gait_csv(text, path, body_mass=None):
+    """A CSV gait (docs/studies.md: `time[s]`, `hip_force_x[N]`... in any order, `#` comments)
+    as (times in s, signals[6][n] in N and rad); `path` names it in errors. Forces in %BW need
+    `body_mass` (kg)."""
+    lines = (line for line in text.splitlines() if not line.lstrip().startswith("#"))
+    rows = [r for r in csv.reader(lines) if r]
     if len(rows) < 3:
         raise InputError(f"{path}: needs a header and at least two rows")
     header = {}

@@ -29,7 +29,7 @@ import sys
 
 import numpy as np
 
-from hipwear_fmu import InputError, Session
+from hipwear_fmu import InputError, Session, parse_settings
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
@@ -168,15 +168,10 @@ def main(argv=None):
     parser.add_argument("--json", help="also write the summary to this JSON file")
     args = parser.parse_args(argv)
 
-    start_values = {}
-    for item in args.set:
-        name, sep, value = item.partition("=")
-        if not sep:
-            parser.error(f"--set {item} must have the form NAME=VALUE")
-        try:
-            start_values[name] = float(value)
-        except ValueError:
-            start_values[name] = value
+    try:
+        start_values = parse_settings(args.set, "--set")
+    except InputError as e:
+        parser.error(str(e))
     columns = None
     if args.force_columns:
         columns = [c.strip() for c in args.force_columns.split(",")]

@@ -48,7 +48,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import hipwear_fmu  # noqa: E402
-from hipwear_fmu import InputError, Session, on_grid, read_gait_csv  # noqa: E402
+from hipwear_fmu import InputError, Session, on_grid, parse_gait_csv, parse_settings  # noqa: E402
 
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
 BUILTIN = "builtin_walking"
@@ -74,25 +74,13 @@ def draw_patients(n, seed):
     return [{key: float(values[k]) for key, values in patients.items()} | {"patient": k + 1} for k in range(n)]
 
 
-def parse_value(text):
-    try:
-        return float(text)
-    except ValueError:
-        return text
-
-
 def parse_design(text):
     """`LABEL:NAME=VALUE,...` -> (label, {name: value})."""
     label, sep, rest = text.partition(":")
     if not sep or not label.strip():
         raise InputError(f"--design {text} must have the form LABEL:NAME=VALUE,... (e.g. thin:liner_thickness=0.006)")
-    values = {}
-    for item in filter(None, (x.strip() for x in rest.split(","))):
-        name, sep, value = item.partition("=")
-        if not sep:
-            raise InputError(f"--design {text}: `{item}` must have the form NAME=VALUE")
-        values[name.strip()] = parse_value(value.strip())
-    return label.strip(), values
+    items = filter(None, (x.strip() for x in rest.split(",")))
+    return label.strip(), parse_settings(items, f"--design {text}")
 
 
 def parse_activity(text):
@@ -197,13 +185,7 @@ def year_of(session, parameters, patient, activities, step, wear_law, liner):
                 # No host inputs: the whole cycle is one communication step.
                 _, outputs, flags = session.run(values, 0.0, BUILTIN_PERIOD, BUILTIN_PERIOD, record=False)
             else:
-                path = os.path.join(scratch, f"gait{k}.csv")
-                with open(path, "w") as f:
-                    f.write(table)
-                try:
-                    times, signals = read_gait_csv(path, patient["body_mass"])
-                except InputError as e:
-                    raise InputError(str(e).replace(path, gait)) from None
+                times, signals = parse_gait_csv(table, gait, patient["body_mass"])
                 grid, signals = on_grid(times, signals, step)
                 values["cycle_period"] = float(grid[-1] - grid[0])
                 _, outputs, flags = session.run(values, grid[0], grid[-1], step, (grid, signals), record=False)
@@ -365,12 +347,7 @@ def main(argv=None):
         designs = [parse_design(d) for d in args.design] or [("paper", {})]
         if len({label for label, _ in designs}) != len(designs):
             raise InputError("two designs share a label")
-        common = {}
-        for item in args.set:
-            name, sep, value = item.partition("=")
-            if not sep:
-                raise InputError(f"--set {item} must have the form NAME=VALUE")
-            common[name.strip()] = parse_value(value.strip())
+        common = parse_settings(args.set, "--set")
         for name in ("cycles_per_year", "input_source", "results_dir", "cycle_period"):
             if name in common or any(name in d for _, d in designs):
                 raise InputError(f"{name} is set by the study itself; drop it from --set and --design")
@@ -385,13 +362,7 @@ def main(argv=None):
             Session(fmu_bytes).run(check, 0.0, 2 * args.step, args.step)
         for gait, _, table in activities:
             if table is not None:
-                with tempfile.NamedTemporaryFile("w", suffix=".csv") as f:
-                    f.write(table)
-                    f.flush()
-                    try:
-                        read_gait_csv(f.name, 80.0)
-                    except InputError as e:
-                        raise InputError(str(e).replace(f.name, gait)) from None
+                parse_gait_csv(table, gait, 80.0)
     except InputError as e:
         sys.exit(f"population_study: {e}")
 
