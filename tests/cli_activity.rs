@@ -5,9 +5,7 @@
 mod support;
 
 use std::path::Path;
-use support::cli::{figure, hipwear, json, rel, scratch};
-
-const RHO: &str = "mesh_resolution=90";
+use support::cli::{figure, hipwear, rel, scratch, simulate_rho90};
 
 /// A second activity: the builtin cycle with its loads 1.25 times and its period 1.4 s (a
 /// stand-in for stair climbing), written as a CSV gait into `dir`.
@@ -34,13 +32,6 @@ fn heavier_slower_cycle(dir: &Path) -> String {
     path.to_str().unwrap().to_string()
 }
 
-/// The JSON summary of `hipwear simulate --json --set mesh_resolution=90` with `extra`.
-fn simulate(extra: &[&str]) -> serde_json::Value {
-    let mut args = vec!["simulate", "--json", "--set", RHO];
-    args.extend_from_slice(extra);
-    json(&hipwear(&args))
-}
-
 fn without(mut v: serde_json::Value, keys: &[&str]) -> serde_json::Value {
     for k in keys {
         v.as_object_mut().unwrap().remove(*k);
@@ -50,8 +41,8 @@ fn without(mut v: serde_json::Value, keys: &[&str]) -> serde_json::Value {
 
 #[test]
 fn one_activity_is_the_single_run() {
-    let single = simulate(&["--set", "cycles_per_year=1.2e6"]);
-    let mix = simulate(&["--activity", "builtin_walking:1.2e6"]);
+    let single = simulate_rho90(&["--set", "cycles_per_year=1.2e6"]);
+    let mix = simulate_rho90(&["--activity", "builtin_walking:1.2e6"]);
     let activities = mix["activities"].as_array().expect("an activities array").clone();
     assert_eq!(activities.len(), 1);
     assert_eq!(activities[0]["activity"], "builtin_walking");
@@ -62,8 +53,8 @@ fn one_activity_is_the_single_run() {
 
 #[test]
 fn an_activity_split_in_two_is_the_same_year() {
-    let whole = simulate(&["--activity", "builtin_walking:1.2e6"]);
-    let split = simulate(&["--activity", "builtin_walking:7e5", "--activity", "builtin_walking:5e5"]);
+    let whole = simulate_rho90(&["--activity", "builtin_walking:1.2e6"]);
+    let split = simulate_rho90(&["--activity", "builtin_walking:7e5", "--activity", "builtin_walking:5e5"]);
     for path in [
         &["linear_wear_mm_per_year", "kang2008"][..],
         &["linear_wear_mm_per_year", "kang2009"],
@@ -116,8 +107,8 @@ fn wear_adds_up_and_creep_follows_the_total_loaded_time_per_element() {
     let dir = scratch("activity-maps");
     let stairs = heavier_slower_cycle(&dir);
     let (walk_dir, stairs_dir, mix_dir) = (dir.join("walk"), dir.join("stairs"), dir.join("mix"));
-    let walk = simulate(&["--set", "cycles_per_year=1.2e6", "--out", walk_dir.to_str().unwrap()]);
-    let climb = simulate(&[
+    let walk = simulate_rho90(&["--set", "cycles_per_year=1.2e6", "--out", walk_dir.to_str().unwrap()]);
+    let climb = simulate_rho90(&[
         "--set",
         "cycles_per_year=5e4",
         "--gait",
@@ -127,7 +118,7 @@ fn wear_adds_up_and_creep_follows_the_total_loaded_time_per_element() {
     ]);
     let walk_activity = "builtin_walking:1.2e6".to_string();
     let stairs_activity = format!("{stairs}:5e4");
-    let mix = simulate(&[
+    let mix = simulate_rho90(&[
         "--activity",
         &walk_activity,
         "--activity",

@@ -4,7 +4,7 @@
 mod support;
 
 use std::path::Path;
-use support::cli::{figure, hipwear, json, rel, scratch};
+use support::cli::{figure, hipwear, json, rel, scratch, simulate_rho90};
 
 const FIGURES: [&[&str]; 4] = [
     &["volumetric_wear_mm3_per_year", "kang2008"],
@@ -18,15 +18,8 @@ fn the_builtin_cycle_as_a_csv_file_gives_the_builtin_figures() {
     let dir = scratch("csv");
     let csv = dir.join("walk.csv");
     std::fs::write(&csv, hipwear(&["cycle", "builtin_walking"]).stdout).unwrap();
-    let builtin = json(&hipwear(&["simulate", "--json", "--set", "mesh_resolution=90"]));
-    let file = json(&hipwear(&[
-        "simulate",
-        "--json",
-        "--set",
-        "mesh_resolution=90",
-        "--gait",
-        csv.to_str().unwrap(),
-    ]));
+    let builtin = simulate_rho90(&[]);
+    let file = simulate_rho90(&["--gait", csv.to_str().unwrap()]);
     for path in FIGURES {
         assert!(rel(figure(&file, path), figure(&builtin, path)) < 0.005, "{path:?}");
     }
@@ -36,16 +29,7 @@ fn the_builtin_cycle_as_a_csv_file_gives_the_builtin_figures() {
         "the cycle period comes from the file"
     );
     // Repeated as a cycle: two cycles give the same annual figures.
-    let two = json(&hipwear(&[
-        "simulate",
-        "--json",
-        "--set",
-        "mesh_resolution=90",
-        "--gait",
-        csv.to_str().unwrap(),
-        "--cycles",
-        "2",
-    ]));
+    let two = simulate_rho90(&["--gait", csv.to_str().unwrap(), "--cycles", "2"]);
     assert!(rel(figure(&two, FIGURES[0]), figure(&file, FIGURES[0])) < 0.01);
     // %BW loads with the body mass.
     let text = std::fs::read_to_string(&csv).unwrap();
@@ -68,16 +52,7 @@ fn the_builtin_cycle_as_a_csv_file_gives_the_builtin_figures() {
     }
     let pbw = dir.join("walk_bw.csv");
     std::fs::write(&pbw, percent).unwrap();
-    let scaled = json(&hipwear(&[
-        "simulate",
-        "--json",
-        "--set",
-        "mesh_resolution=90",
-        "--set",
-        "body_mass=85",
-        "--gait",
-        pbw.to_str().unwrap(),
-    ]));
+    let scaled = simulate_rho90(&["--set", "body_mass=85", "--gait", pbw.to_str().unwrap()]);
     assert!(rel(figure(&scaled, FIGURES[0]), figure(&file, FIGURES[0])) < 1e-6);
     std::fs::remove_dir_all(&dir).ok();
 }

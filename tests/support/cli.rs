@@ -39,3 +39,11 @@ pub fn figure(v: &serde_json::Value, path: &[&str]) -> f64 {
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
+
+/// The JSON summary of `hipwear simulate --json --set mesh_resolution=90` with `extra`
+/// (the resolution the CLI tests run at).
+pub fn simulate_rho90(extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["simulate", "--json", "--set", "mesh_resolution=90"];
+    args.extend_from_slice(extra);
+    json(&hipwear(&args))
+}
