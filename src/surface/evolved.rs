@@ -20,22 +20,12 @@ pub struct SurfaceContact {
     pub peak_pressure: f64,
 }
 
-/// Compression of the spring along the unit direction `u` for the head centre at `x` (both in
-/// the cup frame), m: the head's surface along the ray, `x.u + sqrt(R_h^2 - |x|^2 + (x.u)^2)`,
-/// minus the cup radius and the element's depth (Eq. 11 for a sphere).
-pub fn compression(law: &ContactLaw, x: &Vector3<f64>, u: &Vector3<f64>, depth: f64) -> f64 {
-    let xu = x.dot(u);
-    let reach = xu
-        + (law.head_radius * law.head_radius - x.norm_squared() + xu * xu)
-            .max(0.0)
-            .sqrt();
-    reach - law.cup_radius - depth
-}
-
 /// The force and stiffness of the evolved surface for the head centre at `x` (cup frame, m),
 /// summed over the elements of the spherical patch only (a depth only removes contact, so an
-/// element outside it never touches). Per element it is [`compression`] written out with the
-/// row's trigonometry, and the sums are taken per row before its area multiplies them.
+/// element outside it never touches). An element of direction `u` is compressed by the head's
+/// surface along the ray, `x.u + sqrt(R_h^2 - |x|^2 + (x.u)^2)`, less the cup radius and its
+/// depth (Eq. 11 for a sphere), with `x.u` from the row's trigonometry; the sums are taken per
+/// row before its area multiplies them.
 pub fn surface_contact(mesh: &CupMesh, law: &ContactLaw, depth: &[f64], x: &Vector3<f64>) -> SurfaceContact {
     let mut c = SurfaceContact {
         force: Vector3::zeros(),
