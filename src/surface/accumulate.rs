@@ -13,6 +13,7 @@
 //! sample once the first batch has run.
 
 use super::cross_shear::OrientationTensor;
+use super::kernel::apply_rows;
 use super::mesh::CupMesh;
 use super::patch::Patch;
 use super::{ContactSample, CupFrame};
@@ -101,49 +102,93 @@ fn angles_of(n: &Vector3<f64>) -> ((f64, f64), (f64, f64)) {
 
 /// Per-sample constants of the kernel, all in the cup frame.
 #[derive(Debug, Clone, Copy)]
-struct SampleTerms {
-    normal: Vector3<f64>,
+pub(super) struct SampleTerms {
+    /// Contact normal `n`, 1.
+    pub(super) normal: Vector3<f64>,
     /// Head angular velocity, rad/s.
-    omega: Vector3<f64>,
+    pub(super) omega: Vector3<f64>,
     /// `x' - omega x x`: the head surface velocity at `R_c u` is `R_c omega x u + offset`, m/s.
-    offset: Vector3<f64>,
+    pub(super) offset: Vector3<f64>,
     /// Contact-path mode: the contact centre's slip speed (m/s) and unit direction in (e1, e2).
-    path: Option<(f64, f64, f64)>,
+    pub(super) path: Option<(f64, f64, f64)>,
     /// Penetration `delta`, m.
-    delta: f64,
+    pub(super) delta: f64,
     /// `(e / R_h)^2`, 1.
-    ecc2_over_head2: f64,
-    /// `R_h`, `R_c`, `e`, m.
-    head: f64,
-    cup: f64,
-    ecc: f64,
+    pub(super) ecc2_over_head2: f64,
+    /// Whether Eq. 11's series needs its eight terms: its remainder after four,
+    /// `sum_{k>4} c_k x^k <= (7/256) x^5 / (1 - x)` at `x <= (e/R_h)^2`, times `R_h`, exceeds
+    /// `2^-60 delta`.
+    pub(super) long_series: bool,
+    /// `R_h`, m.
+    pub(super) head: f64,
+    /// `R_c`, m.
+    pub(super) cup: f64,
+    /// Eccentricity `e = c + delta`, m.
+    pub(super) ecc: f64,
     /// `K / Gamma`, Pa/m.
-    stiffness: f64,
+    pub(super) stiffness: f64,
     /// Sample weight, s.
-    dt: f64,
+    pub(super) dt: f64,
+}
+
+impl SampleTerms {
+    /// The constants of a sample of penetration `delta` (m), cup-frame normal, angular
+    /// velocity and offset, contact-path slip (if that is the sliding model) and weight (s).
+    pub(super) fn new(
+        law: &ContactLaw,
+        delta: f64,
+        normal: Vector3<f64>,
+        omega: Vector3<f64>,
+        offset: Vector3<f64>,
+        path: Option<(f64, f64, f64)>,
+        dt: f64,
+    ) -> SampleTerms {
+        let ecc = law.clearance + delta;
+        let x = (ecc / law.head_radius) * (ecc / law.head_radius);
+        let remainder = law.head_radius * (7.0 / 256.0) * x.powi(5) / (1.0 - x);
+        SampleTerms {
+            normal,
+            omega,
+            offset,
+            path,
+            delta,
+            ecc2_over_head2: x,
+            long_series: remainder > delta * 2f64.powi(-60),
+            head: law.head_radius,
+            cup: law.cup_radius,
+            ecc,
+            stiffness: law.stiffness,
+            dt,
+        }
+    }
 }
 
 /// One run of candidate columns of a sample's patch on one row.
 #[derive(Debug, Clone, Copy)]
-struct Span {
-    row: u32,
-    start: u32,
-    end: u32,
+pub(super) struct Span {
+    /// Row index.
+    pub(super) row: u32,
+    /// First column.
+    pub(super) start: u32,
+    /// One past the last column.
+    pub(super) end: u32,
 }
 
 /// Samples taken but not yet applied to the sums: their constants and patch spans (each
 /// sample's spans in increasing row order).
 #[derive(Debug, Clone, Default)]
 pub struct Batch {
-    terms: Vec<SampleTerms>,
-    spans: Vec<Span>,
+    /// Each sample's constants.
+    pub(super) terms: Vec<SampleTerms>,
+    /// Every sample's spans, sample after sample.
+    pub(super) spans: Vec<Span>,
     /// `spans[bounds[k]..bounds[k + 1]]` are sample k's.
-    bounds: Vec<usize>,
+    pub(super) bounds: Vec<usize>,
     /// Candidate elements per row, to split a batch between threads (reused).
     row_load: Vec<usize>,
 }
 
-/// Samples per batch: enough that a row's sums are reused many times while it is in cache.
+/// Samples per batch: a row's sums are read and written once per batch.
 pub const BATCH_SAMPLES: usize = 64;
 
 impl Batch {
@@ -164,24 +209,34 @@ impl Batch {
     }
 }
 
-/// Mutable views of the sums of the rows `first_row..`, for one thread.
-struct RowSums<'a> {
-    first: usize,
-    cols: usize,
-    pressure_distance: &'a mut [f64],
-    pressure_time: &'a mut [f64],
-    contact_time: &'a mut [f64],
-    distance: &'a mut [f64],
-    tensor_xx: &'a mut [f64],
-    tensor_xy: &'a mut [f64],
-    tensor_yy: &'a mut [f64],
+/// Mutable views of the sums of the rows `first..`, for one thread.
+pub(super) struct RowSums<'a> {
+    /// First row of the views.
+    pub(super) first: usize,
+    /// Columns per row.
+    pub(super) cols: usize,
+    /// The rows' `pressure_distance`.
+    pub(super) pressure_distance: &'a mut [f64],
+    /// The rows' `pressure_time`.
+    pub(super) pressure_time: &'a mut [f64],
+    /// The rows' `contact_time`.
+    pub(super) contact_time: &'a mut [f64],
+    /// The rows' `distance`.
+    pub(super) distance: &'a mut [f64],
+    /// The rows' `tensor_xx`.
+    pub(super) tensor_xx: &'a mut [f64],
+    /// The rows' `tensor_xy`.
+    pub(super) tensor_xy: &'a mut [f64],
+    /// The rows' `tensor_yy`.
+    pub(super) tensor_yy: &'a mut [f64],
     /// Depth of each element's surface below the original sphere (wear plus creep), m; `None`
     /// on the paper's constant geometry.
-    depth: Option<&'a [f64]>,
+    pub(super) depth: Option<&'a [f64]>,
 }
 
 impl<'a> RowSums<'a> {
-    fn all(acc: &'a mut Accumulators, cols: usize, depth: Option<&'a [f64]>) -> RowSums<'a> {
+    /// Views of every row of `acc`.
+    pub(super) fn all(acc: &'a mut Accumulators, cols: usize, depth: Option<&'a [f64]>) -> RowSums<'a> {
         RowSums {
             first: 0,
             cols,
@@ -242,151 +297,6 @@ impl<'a> RowSums<'a> {
     }
 }
 
-/// One row's span of the kernel, compiled for the best instruction set of this CPU: AVX2
-/// where the CPU has it (a cached flag), else the baseline. Both run the same source; Rust
-/// never contracts `a * b + c` into an FMA, and vector sqrt and division are exactly rounded,
-/// so the two give bit-identical sums.
-fn accumulate_span(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTerms) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            #[allow(unsafe_code)]
-            // SAFETY: the CPU supports AVX-512F (checked just above), the only requirement of
-            // calling a function compiled with `target_feature(enable = "avx512f")`.
-            unsafe {
-                return accumulate_span_avx512(sums, mesh, span, t);
-            }
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            #[allow(unsafe_code)]
-            // SAFETY: the CPU supports AVX2 (checked just above), the only requirement of
-            // calling a function compiled with `target_feature(enable = "avx2")`.
-            unsafe {
-                return accumulate_span_avx2(sums, mesh, span, t);
-            }
-        }
-    }
-    accumulate_span_portable(sums, mesh, span, t)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn accumulate_span_avx512(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTerms) {
-    accumulate_span_portable(sums, mesh, span, t)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn accumulate_span_avx2(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTerms) {
-    accumulate_span_portable(sums, mesh, span, t)
-}
-
-/// One row's span of the kernel, on the paper's constant geometry or on an evolved surface.
-#[inline(always)]
-fn accumulate_span_portable(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTerms) {
-    // One copy of the loop per case, so that neither test sits inside it.
-    match (sums.depth.is_some(), t.path.is_some()) {
-        (false, false) => span_kernel::<false, false>(sums, mesh, span, t),
-        (false, true) => span_kernel::<false, true>(sums, mesh, span, t),
-        (true, false) => span_kernel::<true, false>(sums, mesh, span, t),
-        (true, true) => span_kernel::<true, true>(sums, mesh, span, t),
-    }
-}
-
-/// One row's span of the kernel: pressure from Eq. 11 (less the element's depth on an evolved
-/// surface), slip of the head surface (or the contact path's, `PATH`), and the sums.
-#[inline(always)]
-fn span_kernel<const EVOLVED: bool, const PATH: bool>(sums: &mut RowSums, mesh: &CupMesh, span: Span, t: &SampleTerms) {
-    let row = span.row as usize;
-    let cols = span.start as usize..span.end as usize;
-    let (st, ct) = mesh.row_trig[row];
-    let base = (row - sums.first) * sums.cols;
-    let range = base + cols.start..base + cols.end;
-    let (sin_phi, cos_phi) = (&mesh.col_sin[cols.clone()], &mesh.col_cos[cols]);
-    let pd = &mut sums.pressure_distance[range.clone()];
-    let pt = &mut sums.pressure_time[range.clone()];
-    let ct_acc = &mut sums.contact_time[range.clone()];
-    let dist = &mut sums.distance[range.clone()];
-    let txx = &mut sums.tensor_xx[range.clone()];
-    let txy = &mut sums.tensor_xy[range.clone()];
-    let depth: &[f64] = match sums.depth {
-        Some(d) if EVOLVED => &d[range.clone()],
-        _ => &[],
-    };
-    let tyy = &mut sums.tensor_yy[range];
-    let (n, w, b) = (&t.normal, &t.omega, &t.offset);
-    // Per row and sample, every per-element quantity is linear in (cos phi, sin phi):
-    // u . n = st (cp n.x + sp n.y) + ct n.z, and the slip components
-    // v_theta = R_c omega . e_phi + b . e_theta, v_phi = b . e_phi - R_c omega . e_theta with
-    // e_theta = (ct cp, ct sp, -st), e_phi = (-sp, cp, 0).
-    let (un_c, un_s, un_0) = (st * n.x, st * n.y, ct * n.z);
-    let (vt_c, vt_s, vt_0) = (t.cup * w.y + ct * b.x, ct * b.y - t.cup * w.x, -st * b.z);
-    let (vp_c, vp_s, vp_0) = (b.y - t.cup * ct * w.x, -b.x - t.cup * ct * w.y, t.cup * st * w.z);
-    for k in 0..sin_phi.len() {
-        let (sp, cp) = (sin_phi[k], cos_phi[k]);
-        // chord2 = |u - n|^2 = 2 (1 - u.n).
-        let un = un_c * cp + un_s * sp + un_0;
-        let chord2 = 2.0 * (1.0 - un);
-        let compression = if EVOLVED {
-            compression_series(t, chord2) - depth[k]
-        } else {
-            compression_series(t, chord2)
-        };
-        let inside = compression > 0.0;
-        let pressure = if inside { t.stiffness * compression } else { 0.0 };
-        let (ds, work_xx, work_xy, work_yy) = match t.path.filter(|_| PATH) {
-            Some((speed, gx, gy)) => {
-                // The contact centre's direction (e1, e2) turned into this element's
-                // (e_theta, e_phi): rotation by -phi.
-                let (dx, dy) = (cp * gx + sp * gy, cp * gy - sp * gx);
-                let ds = if inside { speed * t.dt } else { 0.0 };
-                let work = pressure * ds;
-                (ds, work * dx * dx, work * dx * dy, work * dy * dy)
-            }
-            None => {
-                let v_t = vt_c * cp + vt_s * sp + vt_0;
-                let v_p = vp_c * cp + vp_s * sp + vp_0;
-                let speed2 = v_t * v_t + v_p * v_p;
-                // The square root and the reciprocal are independent, so the divider unit
-                // overlaps them rather than waiting for one before the other.
-                let speed = speed2.sqrt();
-                let inverse = if speed2 > 0.0 { 1.0 / speed2 } else { 0.0 };
-                let ds = if inside { speed * t.dt } else { 0.0 };
-                // w d d^T with w = P ds and d = v/|v|: P ds v v^T / |v|^2.
-                let scale = pressure * ds * inverse;
-                (ds, scale * v_t * v_t, scale * v_t * v_p, scale * v_p * v_p)
-            }
-        };
-        pd[k] += pressure * ds;
-        pt[k] += pressure * t.dt;
-        ct_acc[k] += if inside { t.dt } else { 0.0 };
-        dist[k] += ds;
-        txx[k] += work_xx;
-        txy[k] += work_xy;
-        tyy[k] += work_yy;
-    }
-}
-
-/// Spring compression `S` (Eq. 11) at `chord2 = |u - n|^2`, without square root or division:
-/// `S = e cos psi - R + sqrt(r^2 - e^2 sin^2 psi) = delta - e chord2/2 - r (1 - sqrt(1 - x))`
-/// with `x = e^2 sin^2 psi / r^2`, and `1 - sqrt(1 - x)` by its Taylor series to `x^8`. The
-/// validation keeps `e < 0.11 r`, so `x < 0.013` and the truncation is below
-/// `r 0.013^9 < 1e-19 m`; the terms are exact differences of numbers of the order of delta, so
-/// the absolute error is round-off of delta, as for the chord form of the contact law.
-#[inline(always)]
-fn compression_series(t: &SampleTerms, chord2: f64) -> f64 {
-    let sin2 = chord2 * (1.0 - 0.25 * chord2);
-    let x = t.ecc2_over_head2 * sin2;
-    // 1 - sqrt(1 - x) = x/2 + x^2/8 + x^3/16 + 5x^4/128 + 7x^5/256 + 21x^6/1024 + 33x^7/2048 + 429x^8/32768,
-    // evaluated by Estrin's scheme (pairs, then x^2 and x^4), whose chain of dependent
-    // operations is a third of Horner's, for the same terms.
-    let (x2, x4) = (x * x, x * x * (x * x));
-    let low = (0.5 + 0.125 * x) + x2 * (0.0625 + 0.0390625 * x);
-    let high = (0.02734375 + 0.0205078125 * x) + x2 * (0.01611328125 + 0.013092041015625 * x);
-    let series = x * (low + x4 * high);
-    t.delta - 0.5 * t.ecc * chord2 - t.head * series
-}
-
 /// Adds one sample to the batch (its patch spans found now) and its contact-path weight to
 /// the path tensor.
 pub fn accumulate(
@@ -414,23 +324,14 @@ pub fn accumulate(
         (1.0, 0.0)
     };
     acc.path_tensor.add(s.normal_force * path_speed * s.weight, gx, gy);
-    let ecc = law.clearance + delta;
-    batch.terms.push(SampleTerms {
-        normal: n,
-        omega,
-        offset: cup.to_cup(&s.velocity) - omega.cross(&x),
-        path: match sliding {
-            SlidingModel::Kinematic => None,
-            SlidingModel::ContactPath => Some((path_speed, gx, gy)),
-        },
-        delta,
-        ecc2_over_head2: (ecc / law.head_radius) * (ecc / law.head_radius),
-        head: law.head_radius,
-        cup: law.cup_radius,
-        ecc,
-        stiffness: law.stiffness,
-        dt: s.weight,
-    });
+    let path = match sliding {
+        SlidingModel::Kinematic => None,
+        SlidingModel::ContactPath => Some((path_speed, gx, gy)),
+    };
+    let offset = cup.to_cup(&s.velocity) - omega.cross(&x);
+    batch
+        .terms
+        .push(SampleTerms::new(law, delta, n, omega, offset, path, s.weight));
     if batch.bounds.is_empty() {
         batch.bounds.push(0);
     }
@@ -448,25 +349,6 @@ pub fn accumulate(
         })
     });
     batch.bounds.push(batch.spans.len());
-}
-
-/// Applies the batch's samples to the rows of `sums`, rows outer, samples in time order inner.
-fn apply_rows(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, rows: std::ops::Range<usize>) {
-    // Rows outer: a row's sums stay in cache while every sample of the batch is added.
-    let mut cursors: [usize; BATCH_SAMPLES] = [0; BATCH_SAMPLES];
-    for (k, cursor) in cursors.iter_mut().enumerate().take(batch.terms.len()) {
-        let spans = &batch.spans[batch.bounds[k]..batch.bounds[k + 1]];
-        *cursor = batch.bounds[k] + spans.partition_point(|s| (s.row as usize) < rows.start);
-    }
-    let n = batch.terms.len();
-    for row in rows {
-        for ((cursor, terms), end) in cursors[..n].iter_mut().zip(&batch.terms).zip(&batch.bounds[1..]) {
-            while *cursor < *end && batch.spans[*cursor].row as usize == row {
-                accumulate_span(sums, mesh, batch.spans[*cursor], terms);
-                *cursor += 1;
-            }
-        }
-    }
 }
 
 /// Applies the batch to the sums, on `threads` threads split by rows, and empties it.
@@ -509,103 +391,4 @@ pub fn flush(batch: &mut Batch, acc: &mut Accumulators, mesh: &CupMesh, threads:
     }
     batch.clear();
     batch.row_load = row_load;
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::params::Params;
-
-    /// The kernel picked for this CPU (AVX-512, AVX2 or the baseline) and the baseline give
-    /// bit-identical sums, on a batch of walking-like samples.
-    #[test]
-    fn every_instruction_set_gives_the_same_bits() {
-        let p = Params {
-            mesh_resolution: 90,
-            ..Params::default()
-        };
-        let law = ContactLaw::from_params(&p);
-        let cup = CupFrame::from_params(&p);
-        let mesh = CupMesh::new(p.mesh_resolution, p.cup_radius(), p.cup_opening_angle);
-        let mut batch = Batch::default();
-        let mut acc = Accumulators::new(mesh.len());
-        let mut rand = crate::testing::uniform(3);
-        for k in 0..40 {
-            let normal = (cup.pole * 2.0 + Vector3::new(rand() - 0.5, rand() - 0.5, rand() - 0.5)).normalize();
-            let delta = 5e-6 + 2e-5 * rand();
-            let s = ContactSample {
-                time: k as f64 * 1e-4,
-                weight: 1e-4,
-                position: normal * (law.clearance + delta),
-                velocity: Vector3::new(rand() - 0.5, rand() - 0.5, rand() - 0.5) * 1e-3,
-                omega: Vector3::new(rand() - 0.5, rand() - 0.5, rand() - 0.5) * 4.0,
-                penetration: delta,
-                normal,
-                normal_force: 1000.0,
-                slip_velocity: Vector3::new(0.01, 0.0, 0.0),
-                drive: Vector3::zeros(),
-                force: Vector3::zeros(),
-                friction_moment: Vector3::zeros(),
-            };
-            accumulate(&mut batch, &mut acc, &mesh, &cup, &law, SlidingModel::Kinematic, &s);
-        }
-        let mut baseline = acc.clone();
-        {
-            let mut sums = RowSums::all(&mut baseline, mesh.cols(), None);
-            for k in 0..batch.terms.len() {
-                for span in &batch.spans[batch.bounds[k]..batch.bounds[k + 1]] {
-                    accumulate_span_portable(&mut sums, &mesh, *span, &batch.terms[k]);
-                }
-            }
-        }
-        flush(&mut batch, &mut acc, &mesh, 2, None);
-        let bits = |a: &Accumulators| {
-            [&a.pressure_distance, &a.contact_time, &a.tensor_xy]
-                .map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
-        };
-        assert!(acc.pressure_distance.iter().any(|x| *x > 0.0));
-        assert!(
-            bits(&acc) == bits(&baseline),
-            "the vector kernel differs from the baseline"
-        );
-    }
-
-    /// The kernel's series form of Eq. 11 equals the contact law's chord form to round-off of
-    /// delta, across the validated geometries.
-    #[test]
-    fn the_compression_series_is_the_contact_laws_compression() {
-        for (head, clearance) in [(0.022, 20e-6), (0.028, 80e-6), (0.036, 200e-6), (0.022, 1.1e-3)] {
-            let law = ContactLaw::from_params(&Params {
-                head_diameter: head,
-                radial_clearance: clearance,
-                ..Params::default()
-            });
-            for delta in [1e-9, 1e-6, 2e-5, 3e-4] {
-                let ecc = law.clearance + delta;
-                let t = SampleTerms {
-                    normal: Vector3::z(),
-                    omega: Vector3::zeros(),
-                    offset: Vector3::zeros(),
-                    path: None,
-                    delta,
-                    ecc2_over_head2: (ecc / law.head_radius).powi(2),
-                    head: law.head_radius,
-                    cup: law.cup_radius,
-                    ecc,
-                    stiffness: law.stiffness,
-                    dt: 1e-4,
-                };
-                let limit = 2.0 * law.one_minus_cos_half_angle(delta);
-                for k in 0..=200 {
-                    let chord2 = limit * k as f64 / 200.0;
-                    let exact = law.compression_from_chord2(delta, chord2);
-                    let series = compression_series(&t, chord2);
-                    assert!(
-                        (series - exact).abs() <= 8.0 * f64::EPSILON * delta,
-                        "head {head}, c {clearance}, delta {delta}, chord2 {chord2}: {series} vs {exact}"
-                    );
-                }
-            }
-        }
-    }
 }

@@ -6,6 +6,8 @@ pub mod cross_shear;
 pub mod damage;
 pub mod evolved;
 pub mod frame;
+mod kernel;
+mod lanes;
 pub mod mesh;
 pub mod patch;
 pub mod wear;

@@ -1,0 +1,449 @@
+//! The surface kernel (MODEL.md section 5): a batch of wear samples applied to the sums of a
+//! range of rows.
+//!
+//! Per row and sample, every per-element quantity is a linear form in the element's
+//! `(cos phi, sin phi)` with constants of the row and the sample ([`RowTerms`]). The kernel
+//! takes a row's elements a vector of lanes at a time (a "chunk" of [`Lanes::WIDTH`] columns,
+//! aligned on the row) and, with the chunk's seven sums held in registers, adds every sample
+//! of the batch whose patch span covers the chunk, in time order; the sums are read and
+//! written once per batch. Elements of a chunk outside the patch add zeros (the compression
+//! is negative there), so the loop has no per-element branch. An element's arithmetic depends
+//! only on its chunk (fixed by the mesh) and its samples, so the sums are bit-identical for any
+//! batching and any split of the rows between threads; the instruction sets agree to round-off.
+
+use super::accumulate::{Batch, RowSums, SampleTerms, Span, BATCH_SAMPLES};
+#[cfg(target_arch = "x86_64")]
+use super::lanes::{Avx2, Avx512};
+use super::lanes::{Lanes, Portable};
+use super::mesh::CupMesh;
+use std::ops::Range;
+
+/// The instruction sets the kernel is compiled for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum InstructionSet {
+    /// AVX-512F, eight lanes.
+    Avx512,
+    /// AVX2 and FMA, four lanes.
+    Avx2,
+    /// Whatever the target has, four lanes of plain arrays.
+    Portable,
+}
+
+impl InstructionSet {
+    /// The best instruction set of this CPU.
+    pub(super) fn detect() -> InstructionSet {
+        [InstructionSet::Avx512, InstructionSet::Avx2]
+            .into_iter()
+            .find(|set| set.available())
+            .unwrap_or(InstructionSet::Portable)
+    }
+
+    /// Whether this CPU runs it.
+    pub(super) fn available(self) -> bool {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            InstructionSet::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            #[cfg(target_arch = "x86_64")]
+            InstructionSet::Avx2 => {
+                std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+            }
+            InstructionSet::Portable => true,
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
+    }
+}
+
+/// A sample's constants on one row, and the chunks its patch span covers there.
+#[derive(Debug, Clone, Copy, Default)]
+struct RowTerms {
+    /// `|u - n|^2 = a cos phi + b sin phi + c`: `(a, b, c)`, 1.
+    chord2: [f64; 3],
+    /// Head surface slip along e_theta, the same linear form, m/s.
+    slip_theta: [f64; 3],
+    /// Head surface slip along e_phi, m/s.
+    slip_phi: [f64; 3],
+    /// Penetration `delta`, m.
+    delta: f64,
+    /// `-e/2`, m.
+    minus_half_ecc: f64,
+    /// `(e / R_h)^2`, 1.
+    ecc2_over_head2: f64,
+    /// `-R_h`, m.
+    minus_head: f64,
+    /// Whether Eq. 11's series needs eight terms rather than four (see [`SampleTerms`]).
+    long_series: bool,
+    /// `K / Gamma`, Pa/m.
+    stiffness: f64,
+    /// Sample weight, s.
+    dt: f64,
+    /// Contact-path mode: the sliding distance `|v_c| dt` (m) and the direction `(g1, -g2)`
+    /// of the slip in (e1, e2), so that an element's is `(cp g1 + sp g2, cp g2 - sp g1)`.
+    path_ds: f64,
+    path_g1: f64,
+    path_g2: f64,
+    /// Chunks `first..end` of the row that the sample's span covers.
+    first_chunk: u32,
+    end_chunk: u32,
+}
+
+impl RowTerms {
+    /// The constants of sample `t` on a row at polar `(sin, cos)`, for the span `span`.
+    fn new(t: &SampleTerms, (st, ct): (f64, f64), span: Span, width: usize) -> RowTerms {
+        let (n, w, b) = (&t.normal, &t.omega, &t.offset);
+        // u = (st cp, st sp, ct), e_theta = (ct cp, ct sp, -st), e_phi = (-sp, cp, 0):
+        // |u - n|^2 = 2 (1 - u.n); v_theta = R_c omega . e_phi + b . e_theta and
+        // v_phi = b . e_phi - R_c omega . e_theta with b = x' - omega x x.
+        let (path_ds, path_g1, path_g2) = t.path.map_or((0.0, 0.0, 0.0), |(speed, gx, gy)| (speed * t.dt, gx, gy));
+        RowTerms {
+            chord2: [-2.0 * st * n.x, -2.0 * st * n.y, 2.0 - 2.0 * ct * n.z],
+            slip_theta: [t.cup * w.y + ct * b.x, ct * b.y - t.cup * w.x, -st * b.z],
+            slip_phi: [b.y - t.cup * ct * w.x, -b.x - t.cup * ct * w.y, t.cup * st * w.z],
+            delta: t.delta,
+            minus_half_ecc: -0.5 * t.ecc,
+            ecc2_over_head2: t.ecc2_over_head2,
+            minus_head: -t.head,
+            long_series: t.long_series,
+            stiffness: t.stiffness,
+            dt: t.dt,
+            path_ds,
+            path_g1,
+            path_g2,
+            first_chunk: span.start / width as u32,
+            end_chunk: (span.end as usize).div_ceil(width) as u32,
+        }
+    }
+}
+
+/// Applies the batch's samples to the rows `rows` of `sums` with the best instruction set.
+pub(super) fn apply_rows(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, rows: Range<usize>) {
+    apply_rows_as(InstructionSet::detect(), batch, mesh, sums, rows)
+}
+
+/// [`apply_rows`] with the instruction set `set`, which this CPU must have.
+pub(super) fn apply_rows_as(
+    set: InstructionSet,
+    batch: &Batch,
+    mesh: &CupMesh,
+    sums: &mut RowSums,
+    rows: Range<usize>,
+) {
+    assert!(set.available(), "{set:?} is not available on this CPU");
+    match set {
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU has AVX-512F (asserted above), the only requirement of a function
+        // compiled with `target_feature(enable = "avx512f")`.
+        InstructionSet::Avx512 => unsafe { apply_rows_avx512(batch, mesh, sums, rows) },
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU has AVX2 and FMA (asserted above).
+        InstructionSet::Avx2 => unsafe { apply_rows_avx2(batch, mesh, sums, rows) },
+        _ => apply_rows_with::<Portable>(batch, mesh, sums, rows),
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn apply_rows_avx512(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, rows: Range<usize>) {
+    apply_rows_with::<Avx512>(batch, mesh, sums, rows)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn apply_rows_avx2(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, rows: Range<usize>) {
+    apply_rows_with::<Avx2>(batch, mesh, sums, rows)
+}
+
+/// Rows outer; on each row the constants of every sample with a span there, then the chunks.
+#[inline(always)]
+fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, rows: Range<usize>) {
+    let n = batch.terms.len();
+    if n == 0 {
+        return;
+    }
+    // Each sample's spans are in increasing row order: a cursor per sample walks them.
+    let mut cursors = [0usize; BATCH_SAMPLES];
+    for (k, cursor) in cursors.iter_mut().enumerate().take(n) {
+        let spans = &batch.spans[batch.bounds[k]..batch.bounds[k + 1]];
+        *cursor = batch.bounds[k] + spans.partition_point(|s| (s.row as usize) < rows.start);
+    }
+    // At most two spans per sample and row (where the patch wraps past azimuth 0).
+    let mut entries = [RowTerms::default(); 2 * BATCH_SAMPLES];
+    let path = batch.terms[0].path.is_some();
+    debug_assert!(
+        batch.terms.iter().all(|t| t.path.is_some() == path),
+        "a batch mixes sliding models"
+    );
+    for row in rows {
+        let mut count = 0;
+        let (mut first_chunk, mut end_chunk) = (u32::MAX, 0);
+        for ((cursor, terms), end) in cursors[..n].iter_mut().zip(&batch.terms).zip(&batch.bounds[1..]) {
+            let sample_start = count;
+            while *cursor < *end && batch.spans[*cursor].row as usize == row {
+                let entry = RowTerms::new(terms, mesh.row_trig[row], batch.spans[*cursor], L::WIDTH);
+                first_chunk = first_chunk.min(entry.first_chunk);
+                end_chunk = end_chunk.max(entry.end_chunk);
+                match entries[sample_start..count].last_mut() {
+                    // The sample's two spans (a patch wrapping past azimuth 0) share a chunk:
+                    // one entry over both, so that no element gets the sample twice (the
+                    // columns between the spans lie outside the patch and add zeros).
+                    Some(previous) if entry.first_chunk < previous.end_chunk && previous.first_chunk < entry.end_chunk => {
+                        previous.first_chunk = previous.first_chunk.min(entry.first_chunk);
+                        previous.end_chunk = previous.end_chunk.max(entry.end_chunk);
+                    }
+                    _ => {
+                        entries[count] = entry;
+                        count += 1;
+                    }
+                }
+                *cursor += 1;
+            }
+        }
+        let (entries, chunks) = (&entries[..count], first_chunk..end_chunk);
+        // One copy of the loop per case, so that neither test sits inside it.
+        match (sums.depth.is_some(), path) {
+            (false, false) => row_kernel::<L, false, false>(sums, mesh, row, entries, chunks),
+            (false, true) => row_kernel::<L, false, true>(sums, mesh, row, entries, chunks),
+            (true, false) => row_kernel::<L, true, false>(sums, mesh, row, entries, chunks),
+            (true, true) => row_kernel::<L, true, true>(sums, mesh, row, entries, chunks),
+        }
+    }
+}
+
+/// One row: for each chunk, its sums loaded once, every covering sample added, stored once.
+/// Pressure from Eq. 11 (less the element's depth on an evolved surface, `EVOLVED`), slip of
+/// the head surface or of the contact path (`PATH`).
+#[inline(always)]
+fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
+    sums: &mut RowSums,
+    mesh: &CupMesh,
+    row: usize,
+    entries: &[RowTerms],
+    chunks: Range<u32>,
+) {
+    let cols = mesh.cols();
+    let base = (row - sums.first) * sums.cols;
+    let depth = sums.depth.unwrap_or(&[]);
+    for chunk in chunks {
+        let j0 = chunk as usize * L::WIDTH;
+        let j1 = (j0 + L::WIDTH).min(cols);
+        let r = base + j0..base + j1;
+        let (cp, sp) = (L::load(&mesh.col_cos[j0..j1]), L::load(&mesh.col_sin[j0..j1]));
+        let depth = if EVOLVED {
+            L::load(&depth[r.clone()])
+        } else {
+            L::splat(0.0)
+        };
+        let mut pd = L::load(&sums.pressure_distance[r.clone()]);
+        let mut pt = L::load(&sums.pressure_time[r.clone()]);
+        let mut time = L::load(&sums.contact_time[r.clone()]);
+        let mut dist = L::load(&sums.distance[r.clone()]);
+        let mut txx = L::load(&sums.tensor_xx[r.clone()]);
+        let mut txy = L::load(&sums.tensor_xy[r.clone()]);
+        let mut tyy = L::load(&sums.tensor_yy[r.clone()]);
+        for e in entries {
+            if chunk < e.first_chunk || chunk >= e.end_chunk {
+                continue;
+            }
+            let linear = |[a, b, c]: [f64; 3]| L::splat(a).mul_add(cp, L::splat(b).mul_add(sp, L::splat(c)));
+            let chord2 = linear(e.chord2);
+            let compression = compression_series(e, chord2);
+            let compression = if EVOLVED { compression.sub(depth) } else { compression };
+            let inside = compression.positive();
+            let pressure = L::splat(e.stiffness).mul(compression).or_zero(inside);
+            let dt = L::splat(e.dt);
+            let pressure_dt = pressure.mul(dt);
+            pt = pt.add(pressure_dt);
+            time = time.add(dt.or_zero(inside));
+            if PATH {
+                let (g1, g2) = (L::splat(e.path_g1), L::splat(e.path_g2));
+                // The contact centre's direction (e1, e2) turned into this element's
+                // (e_theta, e_phi): rotation by -phi.
+                let dx = cp.mul_add(g1, sp.mul(g2));
+                let dy = cp.mul_add(g2, sp.mul(L::splat(-e.path_g1)));
+                let ds = L::splat(e.path_ds).or_zero(inside);
+                let work = pressure.mul(ds);
+                pd = pd.add(work);
+                dist = dist.add(ds);
+                let work_dx = work.mul(dx);
+                txx = work_dx.mul_add(dx, txx);
+                txy = work_dx.mul_add(dy, txy);
+                tyy = work.mul(dy).mul_add(dy, tyy);
+            } else {
+                let v_t = linear(e.slip_theta);
+                let v_p = linear(e.slip_phi);
+                let speed2 = v_t.mul_add(v_t, v_p.mul(v_p));
+                // 1/|v| (finite where the slip is zero, whose terms are then zero too).
+                let inverse_speed = speed2.max(L::splat(f64::MIN_POSITIVE)).recip_sqrt();
+                let ds = speed2.mul(inverse_speed).mul(dt).or_zero(inside);
+                pd = pressure.mul_add(ds, pd);
+                dist = dist.add(ds);
+                // w d d^T with w = P ds and d = v/|v|: P dt v v^T / |v|.
+                let scale = pressure_dt.mul(inverse_speed);
+                let scale_vt = scale.mul(v_t);
+                txx = scale_vt.mul_add(v_t, txx);
+                txy = scale_vt.mul_add(v_p, txy);
+                tyy = scale.mul(v_p).mul_add(v_p, tyy);
+            }
+        }
+        pd.store(&mut sums.pressure_distance[r.clone()]);
+        pt.store(&mut sums.pressure_time[r.clone()]);
+        time.store(&mut sums.contact_time[r.clone()]);
+        dist.store(&mut sums.distance[r.clone()]);
+        txx.store(&mut sums.tensor_xx[r.clone()]);
+        txy.store(&mut sums.tensor_xy[r.clone()]);
+        tyy.store(&mut sums.tensor_yy[r]);
+    }
+}
+
+/// Spring compression `S` (Eq. 11) at `chord2 = |u - n|^2`, without square root or division:
+/// `S = e cos psi - R + sqrt(r^2 - e^2 sin^2 psi) = delta - e chord2/2 - r (1 - sqrt(1 - x))`
+/// with `x = e^2 sin^2 psi / r^2 <= (e/r)^2`, and `1 - sqrt(1 - x)` by its Taylor series
+/// `x/2 + x^2/8 + x^3/16 + 5x^4/128 + 7x^5/256 + 21x^6/1024 + 33x^7/2048 + 429x^8/32768`,
+/// to `x^4` where that truncates below `2^-60 delta` (see [`SampleTerms`]), else to `x^8`: the
+/// validation keeps `e < 0.11 r`, so `x < 0.013` and the truncation is below
+/// `r 0.013^9 < 1e-19 m`. The terms are exact differences of numbers of the order of delta, so
+/// the absolute error is round-off of delta, as for the chord form of the contact law.
+#[inline(always)]
+fn compression_series<L: Lanes>(e: &RowTerms, chord2: L) -> L {
+    let sin2 = chord2.mul(L::splat(-0.25)).mul_add(chord2, chord2);
+    let x = L::splat(e.ecc2_over_head2).mul(sin2);
+    // Estrin's scheme (pairs, then x^2 and x^4): its chain of dependent operations is a
+    // third of Horner's, for the same terms.
+    let pair = |a: f64, b: f64| L::splat(b).mul_add(x, L::splat(a));
+    let x2 = x.mul(x);
+    let low = x2.mul_add(pair(0.0625, 0.0390625), pair(0.5, 0.125));
+    let series = if e.long_series {
+        let high = x2.mul_add(pair(0.01611328125, 0.013092041015625), pair(0.02734375, 0.0205078125));
+        x.mul(x2.mul(x2).mul_add(high, low))
+    } else {
+        x.mul(low)
+    };
+    L::splat(e.minus_head).mul_add(series, L::splat(e.minus_half_ecc).mul_add(chord2, L::splat(e.delta)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::accumulate::{accumulate, Accumulators};
+    use super::super::{ContactSample, CupFrame};
+    use super::*;
+    use crate::contact::ContactLaw;
+    use crate::params::{Params, SlidingModel};
+    use nalgebra::Vector3;
+
+    /// A batch of walking-like samples on a mesh of resolution 90 (a row of 180 columns: a
+    /// partial last chunk of every width).
+    fn batch() -> (CupMesh, Batch, Accumulators) {
+        let p = Params {
+            mesh_resolution: 90,
+            ..Params::default()
+        };
+        let law = ContactLaw::from_params(&p);
+        let cup = CupFrame::from_params(&p);
+        let mesh = CupMesh::new(p.mesh_resolution, p.cup_radius(), p.cup_opening_angle);
+        let mut batch = Batch::default();
+        let mut acc = Accumulators::new(mesh.len());
+        let mut rand = crate::testing::uniform(3);
+        for k in 0..BATCH_SAMPLES {
+            let normal = (cup.pole * 2.0 + Vector3::new(rand() - 0.5, rand() - 0.5, rand() - 0.5)).normalize();
+            // Some penetrations of 1 nm, where Eq. 11 needs the long series.
+            let delta = if k % 5 == 0 { 1e-9 } else { 5e-6 + 2e-5 * rand() };
+            let s = ContactSample {
+                time: k as f64 * 1e-4,
+                weight: 1e-4,
+                position: normal * (law.clearance + delta),
+                velocity: Vector3::new(rand() - 0.5, rand() - 0.5, rand() - 0.5) * 1e-3,
+                omega: Vector3::new(rand() - 0.5, rand() - 0.5, rand() - 0.5) * 4.0,
+                penetration: delta,
+                normal,
+                normal_force: 1000.0,
+                slip_velocity: Vector3::new(0.01, 0.0, 0.0),
+                drive: Vector3::zeros(),
+                force: Vector3::zeros(),
+                friction_moment: Vector3::zeros(),
+            };
+            accumulate(&mut batch, &mut acc, &mesh, &cup, &law, SlidingModel::Kinematic, &s);
+        }
+        assert!(batch.terms.iter().any(|t| t.long_series) && batch.terms.iter().any(|t| !t.long_series));
+        (mesh, batch, acc)
+    }
+
+    /// Every instruction set of this CPU gives the portable lanes' sums to round-off.
+    #[test]
+    fn every_instruction_set_gives_the_same_sums() {
+        let (mesh, batch, acc) = batch();
+        let run = |set: InstructionSet| {
+            let mut acc = acc.clone();
+            let rows = 0..mesh.rows();
+            apply_rows_as(set, &batch, &mesh, &mut RowSums::all(&mut acc, mesh.cols(), None), rows);
+            acc
+        };
+        let portable = run(InstructionSet::Portable);
+        assert!(portable.pressure_distance.iter().any(|x| *x > 0.0));
+        for set in [InstructionSet::Avx512, InstructionSet::Avx2] {
+            if !set.available() {
+                continue;
+            }
+            let got = run(set);
+            for (name, a, b) in [
+                ("P ds", &got.pressure_distance, &portable.pressure_distance),
+                ("P dt", &got.pressure_time, &portable.pressure_time),
+                ("dt", &got.contact_time, &portable.contact_time),
+                ("ds", &got.distance, &portable.distance),
+                ("T_xx", &got.tensor_xx, &portable.tensor_xx),
+                ("T_xy", &got.tensor_xy, &portable.tensor_xy),
+                ("T_yy", &got.tensor_yy, &portable.tensor_yy),
+            ] {
+                let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let worst = a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+                assert!(worst <= 1e-13 * scale, "{set:?}, {name}: {worst:e} of {scale:e}");
+            }
+        }
+    }
+
+    /// The kernel's series form of Eq. 11 equals the contact law's chord form to round-off of
+    /// delta, across the validated geometries, with the series length each sample chooses.
+    #[test]
+    fn the_compression_series_is_the_contact_laws_compression() {
+        for (head, clearance) in [(0.022, 20e-6), (0.028, 80e-6), (0.036, 200e-6), (0.022, 1.1e-3)] {
+            let law = ContactLaw::from_params(&Params {
+                head_diameter: head,
+                radial_clearance: clearance,
+                ..Params::default()
+            });
+            for delta in [1e-9, 1e-6, 2e-5, 3e-4] {
+                let t = SampleTerms::new(
+                    &law,
+                    delta,
+                    Vector3::z(),
+                    Vector3::zeros(),
+                    Vector3::zeros(),
+                    None,
+                    1e-4,
+                );
+                let e = RowTerms::new(
+                    &t,
+                    (0.0, 1.0),
+                    Span {
+                        row: 0,
+                        start: 0,
+                        end: 1,
+                    },
+                    1,
+                );
+                let limit = 2.0 * law.one_minus_cos_half_angle(delta);
+                for k in 0..=200 {
+                    let chord2 = limit * k as f64 / 200.0;
+                    let exact = law.compression_from_chord2(delta, chord2);
+                    let Portable(series) = compression_series(&e, Portable::splat(chord2));
+                    assert!(
+                        (series[0] - exact).abs() <= 8.0 * f64::EPSILON * delta,
+                        "head {head}, c {clearance}, delta {delta}, chord2 {chord2}: {} vs {exact}",
+                        series[0]
+                    );
+                }
+            }
+        }
+    }
+}

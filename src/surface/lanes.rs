@@ -1,0 +1,318 @@
+//! Vectors of `f64` lanes for the surface kernel, one type per instruction set: AVX-512
+//! (8 lanes), AVX2 with FMA (4 lanes), and a portable array (4 lanes) that the compiler
+//! vectorises for whatever the target has (SSE2, NEON). The kernel is written once, generic
+//! over [`Lanes`]; each type computes the same formulas, to round-off: the portable type does
+//! not fuse multiply-adds (a fused one is a library call where the target lacks FMA), and the
+//! AVX-512 type refines the hardware's 14-bit reciprocal square root by two Newton steps
+//! instead of a square root and a division.
+//!
+//! The AVX types call `std::arch` intrinsics. They are created only inside the kernel entry
+//! points of [`super::kernel`] compiled with the matching `target_feature` and called after
+//! the run-time check of that feature: that is the safety invariant of every `unsafe` block
+//! below, and why the types are private to the surface module.
+
+/// A vector of `WIDTH` `f64` lanes and the operations of the surface kernel.
+pub(super) trait Lanes: Copy {
+    /// Number of lanes.
+    const WIDTH: usize;
+    /// A per-lane condition.
+    type Mask: Copy;
+    /// Every lane `x`.
+    fn splat(x: f64) -> Self;
+    /// Lanes from `src` (at most `WIDTH` values; missing lanes are 0).
+    fn load(src: &[f64]) -> Self;
+    /// The first `dst.len()` lanes (at most `WIDTH`) into `dst`.
+    fn store(self, dst: &mut [f64]);
+    /// Lane-wise sum.
+    fn add(self, other: Self) -> Self;
+    /// Lane-wise difference.
+    fn sub(self, other: Self) -> Self;
+    /// Lane-wise product.
+    fn mul(self, other: Self) -> Self;
+    /// `self * b + c`, fused where the instruction set fuses it.
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// Lane-wise maximum.
+    fn max(self, other: Self) -> Self;
+    /// Lanes greater than zero.
+    fn positive(self) -> Self::Mask;
+    /// `self` where `mask` holds, else 0.
+    fn or_zero(self, mask: Self::Mask) -> Self;
+    /// `1 / sqrt(self)` to a few units in the last place, for `self > 0`.
+    fn recip_sqrt(self) -> Self;
+}
+
+/// The portable lanes: plain arrays the compiler vectorises, unfused arithmetic.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Portable(pub(super) [f64; 4]);
+
+impl Portable {
+    #[inline(always)]
+    fn map2(self, other: Portable, f: impl Fn(f64, f64) -> f64) -> Portable {
+        let mut out = [0.0; 4];
+        for ((o, a), b) in out.iter_mut().zip(self.0).zip(other.0) {
+            *o = f(a, b);
+        }
+        Portable(out)
+    }
+}
+
+impl Lanes for Portable {
+    const WIDTH: usize = 4;
+    type Mask = [bool; 4];
+
+    #[inline(always)]
+    fn splat(x: f64) -> Portable {
+        Portable([x; 4])
+    }
+
+    #[inline(always)]
+    fn load(src: &[f64]) -> Portable {
+        let mut out = [0.0; 4];
+        out[..src.len()].copy_from_slice(src);
+        Portable(out)
+    }
+
+    #[inline(always)]
+    fn store(self, dst: &mut [f64]) {
+        let n = dst.len();
+        dst.copy_from_slice(&self.0[..n]);
+    }
+
+    #[inline(always)]
+    fn add(self, other: Portable) -> Portable {
+        self.map2(other, |a, b| a + b)
+    }
+
+    #[inline(always)]
+    fn sub(self, other: Portable) -> Portable {
+        self.map2(other, |a, b| a - b)
+    }
+
+    #[inline(always)]
+    fn mul(self, other: Portable) -> Portable {
+        self.map2(other, |a, b| a * b)
+    }
+
+    #[inline(always)]
+    fn mul_add(self, b: Portable, c: Portable) -> Portable {
+        self.mul(b).add(c)
+    }
+
+    #[inline(always)]
+    fn max(self, other: Portable) -> Portable {
+        self.map2(other, |a, b| if a > b { a } else { b })
+    }
+
+    #[inline(always)]
+    fn positive(self) -> [bool; 4] {
+        self.0.map(|x| x > 0.0)
+    }
+
+    #[inline(always)]
+    fn or_zero(self, mask: [bool; 4]) -> Portable {
+        let mut out = self.0;
+        for (o, m) in out.iter_mut().zip(mask) {
+            *o = if m { *o } else { 0.0 };
+        }
+        Portable(out)
+    }
+
+    #[inline(always)]
+    fn recip_sqrt(self) -> Portable {
+        Portable(self.0.map(|x| 1.0 / x.sqrt()))
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub(super) use x86::{Avx2, Avx512};
+
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+mod x86 {
+    use super::Lanes;
+    use std::arch::x86_64::*;
+
+    /// Eight lanes in an AVX-512 register.
+    #[derive(Debug, Clone, Copy)]
+    pub(in crate::surface) struct Avx512(__m512d);
+
+    /// The mask of the first `n` of eight lanes.
+    #[inline(always)]
+    fn first_lanes8(n: usize) -> __mmask8 {
+        ((1u32 << n) - 1) as __mmask8
+    }
+
+    impl Lanes for Avx512 {
+        const WIDTH: usize = 8;
+        type Mask = __mmask8;
+
+        // SAFETY (every block of this impl): the CPU has AVX-512F; see the module's doc.
+        #[inline(always)]
+        fn splat(x: f64) -> Avx512 {
+            unsafe { Avx512(_mm512_set1_pd(x)) }
+        }
+
+        #[inline(always)]
+        fn load(src: &[f64]) -> Avx512 {
+            // SAFETY: as above; the masked load reads only the `src.len()` lanes of `src`.
+            unsafe {
+                if src.len() == 8 {
+                    Avx512(_mm512_loadu_pd(src.as_ptr()))
+                } else {
+                    Avx512(_mm512_maskz_loadu_pd(first_lanes8(src.len()), src.as_ptr()))
+                }
+            }
+        }
+
+        #[inline(always)]
+        fn store(self, dst: &mut [f64]) {
+            // SAFETY: as above; the masked store writes only the `dst.len()` lanes of `dst`.
+            unsafe {
+                if dst.len() == 8 {
+                    _mm512_storeu_pd(dst.as_mut_ptr(), self.0)
+                } else {
+                    _mm512_mask_storeu_pd(dst.as_mut_ptr(), first_lanes8(dst.len()), self.0)
+                }
+            }
+        }
+
+        #[inline(always)]
+        fn add(self, other: Avx512) -> Avx512 {
+            unsafe { Avx512(_mm512_add_pd(self.0, other.0)) }
+        }
+
+        #[inline(always)]
+        fn sub(self, other: Avx512) -> Avx512 {
+            unsafe { Avx512(_mm512_sub_pd(self.0, other.0)) }
+        }
+
+        #[inline(always)]
+        fn mul(self, other: Avx512) -> Avx512 {
+            unsafe { Avx512(_mm512_mul_pd(self.0, other.0)) }
+        }
+
+        #[inline(always)]
+        fn mul_add(self, b: Avx512, c: Avx512) -> Avx512 {
+            unsafe { Avx512(_mm512_fmadd_pd(self.0, b.0, c.0)) }
+        }
+
+        #[inline(always)]
+        fn max(self, other: Avx512) -> Avx512 {
+            unsafe { Avx512(_mm512_max_pd(self.0, other.0)) }
+        }
+
+        #[inline(always)]
+        fn positive(self) -> __mmask8 {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, _mm512_setzero_pd()) }
+        }
+
+        #[inline(always)]
+        fn or_zero(self, mask: __mmask8) -> Avx512 {
+            unsafe { Avx512(_mm512_maskz_mov_pd(mask, self.0)) }
+        }
+
+        /// `vrsqrt14pd` (relative error below 2^-14) and two Newton steps
+        /// `y += y (1/2 - x/2 y^2)`, each squaring the error: below 2^-52 before round-off.
+        #[inline(always)]
+        fn recip_sqrt(self) -> Avx512 {
+            unsafe {
+                let half_x = _mm512_mul_pd(self.0, _mm512_set1_pd(0.5));
+                let mut y = _mm512_rsqrt14_pd(self.0);
+                for _ in 0..2 {
+                    let e = _mm512_fnmadd_pd(_mm512_mul_pd(half_x, y), y, _mm512_set1_pd(0.5));
+                    y = _mm512_fmadd_pd(y, e, y);
+                }
+                Avx512(y)
+            }
+        }
+    }
+
+    /// Four lanes in an AVX2 register, multiply-adds fused (FMA3).
+    #[derive(Debug, Clone, Copy)]
+    pub(in crate::surface) struct Avx2(__m256d);
+
+    /// The mask of the first `n` of four lanes, for `maskload`/`maskstore` (sign bits).
+    #[inline(always)]
+    fn first_lanes4(n: usize) -> __m256i {
+        const LANES: [i64; 8] = [-1, -1, -1, -1, 0, 0, 0, 0];
+        // SAFETY: as above; reads four of the eight constants.
+        unsafe { _mm256_loadu_si256(LANES[4 - n..].as_ptr().cast()) }
+    }
+
+    impl Lanes for Avx2 {
+        const WIDTH: usize = 4;
+        type Mask = __m256d;
+
+        // SAFETY (every block of this impl): the CPU has AVX2 and FMA; see the module's doc.
+        #[inline(always)]
+        fn splat(x: f64) -> Avx2 {
+            unsafe { Avx2(_mm256_set1_pd(x)) }
+        }
+
+        #[inline(always)]
+        fn load(src: &[f64]) -> Avx2 {
+            // SAFETY: as above; the masked load reads only the `src.len()` lanes of `src`.
+            unsafe {
+                if src.len() == 4 {
+                    Avx2(_mm256_loadu_pd(src.as_ptr()))
+                } else {
+                    Avx2(_mm256_maskload_pd(src.as_ptr(), first_lanes4(src.len())))
+                }
+            }
+        }
+
+        #[inline(always)]
+        fn store(self, dst: &mut [f64]) {
+            // SAFETY: as above; the masked store writes only the `dst.len()` lanes of `dst`.
+            unsafe {
+                if dst.len() == 4 {
+                    _mm256_storeu_pd(dst.as_mut_ptr(), self.0)
+                } else {
+                    _mm256_maskstore_pd(dst.as_mut_ptr(), first_lanes4(dst.len()), self.0)
+                }
+            }
+        }
+
+        #[inline(always)]
+        fn add(self, other: Avx2) -> Avx2 {
+            unsafe { Avx2(_mm256_add_pd(self.0, other.0)) }
+        }
+
+        #[inline(always)]
+        fn sub(self, other: Avx2) -> Avx2 {
+            unsafe { Avx2(_mm256_sub_pd(self.0, other.0)) }
+        }
+
+        #[inline(always)]
+        fn mul(self, other: Avx2) -> Avx2 {
+            unsafe { Avx2(_mm256_mul_pd(self.0, other.0)) }
+        }
+
+        #[inline(always)]
+        fn mul_add(self, b: Avx2, c: Avx2) -> Avx2 {
+            unsafe { Avx2(_mm256_fmadd_pd(self.0, b.0, c.0)) }
+        }
+
+        #[inline(always)]
+        fn max(self, other: Avx2) -> Avx2 {
+            unsafe { Avx2(_mm256_max_pd(self.0, other.0)) }
+        }
+
+        #[inline(always)]
+        fn positive(self) -> __m256d {
+            unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, _mm256_setzero_pd()) }
+        }
+
+        #[inline(always)]
+        fn or_zero(self, mask: __m256d) -> Avx2 {
+            unsafe { Avx2(_mm256_and_pd(self.0, mask)) }
+        }
+
+        /// AVX2 has no double-precision reciprocal square root estimate: a square root and a
+        /// division.
+        #[inline(always)]
+        fn recip_sqrt(self) -> Avx2 {
+            unsafe { Avx2(_mm256_div_pd(_mm256_set1_pd(1.0), _mm256_sqrt_pd(self.0))) }
+        }
+    }
+}
