@@ -9,7 +9,7 @@ pub use choices::{
     Choice, CrossShearModel, InitialState, InputSource, LoadConvention, LoadFrame, Side, SlidingModel, WearLaw,
 };
 pub use table::{ParamKind, ParamSpec, ParamValue, PARAMETERS};
-pub use validate::ParamError;
+pub use validate::{ParamError, MAX_MESH_RESOLUTION};
 
 use serde::{Deserialize, Serialize};
 

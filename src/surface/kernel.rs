@@ -6,7 +6,8 @@
 //! takes a row's elements a vector of lanes at a time (a "chunk" of [`Lanes::WIDTH`] columns,
 //! aligned on the row) and, with the chunk's seven sums held in registers, adds every sample
 //! of the batch whose patch span covers the chunk, in time order; the sums are read and
-//! written once per batch. Elements of a chunk outside the patch add zeros (the compression
+//! written once per batch. The samples covering a chunk are the set bits of a mask that
+//! toggles where a span starts or ends, so that finding them costs no unpredictable branch. Elements of a chunk outside the patch add zeros (the compression
 //! is negative there), so the loop has no per-element branch. An element's arithmetic depends
 //! only on its chunk (fixed by the mesh) and its samples, so the sums are bit-identical for any
 //! batching and any split of the rows between threads; the instruction sets agree to round-off.
@@ -16,6 +17,7 @@ use super::accumulate::{Batch, RowSums, SampleTerms, Span, BATCH_SAMPLES};
 use super::lanes::{Avx2, Avx512};
 use super::lanes::{Lanes, Portable};
 use super::mesh::CupMesh;
+use crate::params::MAX_MESH_RESOLUTION;
 use std::ops::Range;
 
 /// The instruction sets the kernel is compiled for.
@@ -115,6 +117,14 @@ impl RowTerms {
     }
 }
 
+/// Row entries per batch: at most two per sample (where a patch wraps past azimuth 0), one
+/// bit each in a `u128`.
+const MAX_ENTRIES: usize = 2 * BATCH_SAMPLES;
+const _: () = assert!(MAX_ENTRIES <= 128);
+
+/// Chunks of the widest row (`2 rho` columns) at the narrowest lanes (four), and one more.
+const MAX_CHUNKS: usize = 2 * MAX_MESH_RESOLUTION as usize / 4 + 2;
+
 /// Applies the batch's samples to the rows `rows` of `sums` with the best instruction set.
 pub(super) fn apply_rows(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, rows: Range<usize>) {
     apply_rows_as(InstructionSet::detect(), batch, mesh, sums, rows)
@@ -168,8 +178,9 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
         let spans = &batch.spans[batch.bounds[k]..batch.bounds[k + 1]];
         *cursor = batch.bounds[k] + spans.partition_point(|s| (s.row as usize) < rows.start);
     }
-    // At most two spans per sample and row (where the patch wraps past azimuth 0).
-    let mut entries = [RowTerms::default(); 2 * BATCH_SAMPLES];
+    let mut entries = [RowTerms::default(); MAX_ENTRIES];
+    // Bit i of `toggles[c - first]` flips where entry i's chunks start or end.
+    let mut toggles = [0u128; MAX_CHUNKS];
     let path = batch.terms[0].path.is_some();
     debug_assert!(
         batch.terms.iter().all(|t| t.path.is_some() == path),
@@ -188,7 +199,9 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
                     // The sample's two spans (a patch wrapping past azimuth 0) share a chunk:
                     // one entry over both, so that no element gets the sample twice (the
                     // columns between the spans lie outside the patch and add zeros).
-                    Some(previous) if entry.first_chunk < previous.end_chunk && previous.first_chunk < entry.end_chunk => {
+                    Some(previous)
+                        if entry.first_chunk < previous.end_chunk && previous.first_chunk < entry.end_chunk =>
+                    {
                         previous.first_chunk = previous.first_chunk.min(entry.first_chunk);
                         previous.end_chunk = previous.end_chunk.max(entry.end_chunk);
                     }
@@ -200,7 +213,17 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
                 *cursor += 1;
             }
         }
-        let (entries, chunks) = (&entries[..count], first_chunk..end_chunk);
+        if count == 0 {
+            continue;
+        }
+        let entries = &entries[..count];
+        let toggles = &mut toggles[..=(end_chunk - first_chunk) as usize];
+        toggles.fill(0);
+        for (i, e) in entries.iter().enumerate() {
+            toggles[(e.first_chunk - first_chunk) as usize] ^= 1 << i;
+            toggles[(e.end_chunk - first_chunk) as usize] ^= 1 << i;
+        }
+        let chunks = (first_chunk..end_chunk, &*toggles);
         // One copy of the loop per case, so that neither test sits inside it.
         match (sums.depth.is_some(), path) {
             (false, false) => row_kernel::<L, false, false>(sums, mesh, row, entries, chunks),
@@ -220,12 +243,14 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
     mesh: &CupMesh,
     row: usize,
     entries: &[RowTerms],
-    chunks: Range<u32>,
+    (chunks, toggles): (Range<u32>, &[u128]),
 ) {
     let cols = mesh.cols();
     let base = (row - sums.first) * sums.cols;
     let depth = sums.depth.unwrap_or(&[]);
-    for chunk in chunks {
+    let mut active = 0u128;
+    for (chunk, toggle) in chunks.zip(toggles) {
+        active ^= toggle;
         let j0 = chunk as usize * L::WIDTH;
         let j1 = (j0 + L::WIDTH).min(cols);
         let r = base + j0..base + j1;
@@ -242,10 +267,10 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
         let mut txx = L::load(&sums.tensor_xx[r.clone()]);
         let mut txy = L::load(&sums.tensor_xy[r.clone()]);
         let mut tyy = L::load(&sums.tensor_yy[r.clone()]);
-        for e in entries {
-            if chunk < e.first_chunk || chunk >= e.end_chunk {
-                continue;
-            }
+        let mut covering = active;
+        while covering != 0 {
+            let e = &entries[covering.trailing_zeros() as usize];
+            covering &= covering - 1;
             let linear = |[a, b, c]: [f64; 3]| L::splat(a).mul_add(cp, L::splat(b).mul_add(sp, L::splat(c)));
             let chord2 = linear(e.chord2);
             let compression = compression_series(e, chord2);
