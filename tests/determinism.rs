@@ -25,7 +25,6 @@ fn sums(threads: usize, steps: usize) -> Vec<u64> {
         &a.distance,
         &a.tensor_xx,
         &a.tensor_xy,
-        &a.tensor_yy,
     ]
     .iter()
     .flat_map(|v| v.iter().map(|x| x.to_bits()))

@@ -55,7 +55,7 @@ fn samples(law: &ContactLaw, cup: &CupFrame, count: usize) -> Vec<ContactSample>
         .collect()
 }
 
-/// The seven sums by brute force over every element and sample.
+/// The seven sums by brute force over every element and sample, `sum P ds dy^2` apart.
 fn reference(
     mesh: &CupMesh,
     cup: &CupFrame,
@@ -63,8 +63,9 @@ fn reference(
     sliding: SlidingModel,
     samples: &[ContactSample],
     depth: Option<&[f64]>,
-) -> Accumulators {
+) -> (Accumulators, Vec<f64>) {
     let mut acc = Accumulators::new(mesh.len());
+    let mut yy = vec![0.0; mesh.len()];
     for s in samples {
         let n = cup.to_cup(&s.normal);
         let (omega, x, x_dot) = (cup.to_cup(&s.omega), cup.to_cup(&s.position), cup.to_cup(&s.velocity));
@@ -105,11 +106,11 @@ fn reference(
                 acc.distance[j] += ds;
                 acc.tensor_xx[j] += w * alpha.cos() * alpha.cos();
                 acc.tensor_xy[j] += w * alpha.cos() * alpha.sin();
-                acc.tensor_yy[j] += w * alpha.sin() * alpha.sin();
+                yy[j] += w * alpha.sin() * alpha.sin();
             }
         }
     }
-    acc
+    (acc, yy)
 }
 
 /// The kernel's sums: samples batched as the model batches them, the batch applied on
@@ -135,22 +136,24 @@ fn kernel(
     acc
 }
 
+/// The seven sums of `acc`, the tensor's `yy` given or from [`Accumulators::tensor`].
+fn seven(acc: &Accumulators, yy: Option<&[f64]>) -> [Vec<f64>; 7] {
+    let yy = yy.map_or_else(|| (0..acc.tensor_xx.len()).map(|j| acc.tensor(j).yy).collect(), <[f64]>::to_vec);
+    [
+        acc.pressure_distance.clone(),
+        acc.pressure_time.clone(),
+        acc.contact_time.clone(),
+        acc.distance.clone(),
+        acc.tensor_xx.clone(),
+        acc.tensor_xy.clone(),
+        yy,
+    ]
+}
+
 /// Largest element difference of each sum relative to the sum's largest element.
-fn worst_relative_difference(a: &Accumulators, b: &Accumulators) -> f64 {
-    let sums = |x: &Accumulators| {
-        [
-            x.pressure_distance.clone(),
-            x.pressure_time.clone(),
-            x.contact_time.clone(),
-            x.distance.clone(),
-            x.tensor_xx.clone(),
-            x.tensor_xy.clone(),
-            x.tensor_yy.clone(),
-        ]
-    };
-    sums(a)
-        .iter()
-        .zip(sums(b).iter())
+fn worst_relative_difference(a: &[Vec<f64>; 7], b: &[Vec<f64>; 7]) -> f64 {
+    a.iter()
+        .zip(b.iter())
         .map(|(p, q)| {
             let scale = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             assert!(scale > 0.0, "a reference sum is zero everywhere");
@@ -167,12 +170,12 @@ fn check(params: Params, sliding: SlidingModel, with_depth: bool) {
     let depth: Vec<f64> = (0..mesh.len()).map(|_| 4e-6 * rand()).collect();
     let depth = with_depth.then_some(&depth[..]);
     let samples = samples(&law, &cup, 150);
-    let expected = reference(&mesh, &cup, &law, sliding, &samples, depth);
+    let (expected, yy) = reference(&mesh, &cup, &law, sliding, &samples, depth);
     let touched = expected.contact_time.iter().filter(|t| **t > 0.0).count();
     assert!(touched > mesh.len() / 20, "only {touched} elements in contact");
     for threads in [1, 2] {
         let got = kernel(&mesh, &cup, &law, sliding, &samples, depth, threads);
-        let worst = worst_relative_difference(&got, &expected);
+        let worst = worst_relative_difference(&seven(&got, None), &seven(&expected, Some(&yy)));
         assert!(
             worst < 1e-12,
             "rho {}, {sliding:?}, depth {with_depth}, {threads} threads: the kernel differs from the \

@@ -13,7 +13,7 @@
 //! sample once the first batch has run.
 
 use super::cross_shear::OrientationTensor;
-use super::kernel::apply_rows;
+use super::kernel::{apply_rows, ElementTerms};
 use super::mesh::CupMesh;
 use super::patch::Patch;
 use super::{ContactSample, CupFrame};
@@ -36,10 +36,10 @@ pub struct Accumulators {
     /// Orientation tensor component `sum P ds dx^2` per element, in the element's own tangent
     /// frame (e_theta, e_phi); [`Accumulators::tensor_in_cup_frame`] turns it into (e1, e2), N/m.
     pub tensor_xx: Vec<f64>,
-    /// Orientation tensor component `sum P ds dx dy`, N/m.
+    /// Orientation tensor component `sum P ds dx dy`, N/m. The third, `sum P ds dy^2`, is
+    /// `sum P ds - sum P ds dx^2` (a unit direction has `dx^2 + dy^2 = 1`): see
+    /// [`Accumulators::tensor`].
     pub tensor_xy: Vec<f64>,
-    /// Orientation tensor component `sum P ds dy^2`, N/m.
-    pub tensor_yy: Vec<f64>,
     /// Contact-path tensor `sum f_n ds d d^T` of the contact centre (global CS mode), N m.
     pub path_tensor: OrientationTensor,
 }
@@ -54,17 +54,17 @@ impl Accumulators {
             distance: vec![0.0; len],
             tensor_xx: vec![0.0; len],
             tensor_xy: vec![0.0; len],
-            tensor_yy: vec![0.0; len],
             path_tensor: OrientationTensor::default(),
         }
     }
 
-    /// The orientation tensor of element `j`, in its own tangent frame (e_theta, e_phi).
+    /// The orientation tensor of element `j`, in its own tangent frame (e_theta, e_phi):
+    /// `yy` is the trace `sum P ds` less `xx` (at least 0 after round-off).
     pub fn tensor(&self, j: usize) -> OrientationTensor {
         OrientationTensor {
             xx: self.tensor_xx[j],
             xy: self.tensor_xy[j],
-            yy: self.tensor_yy[j],
+            yy: (self.pressure_distance[j] - self.tensor_xx[j]).max(0.0),
         }
     }
 
@@ -109,58 +109,12 @@ pub(super) struct SampleTerms {
     pub(super) omega: Vector3<f64>,
     /// `x' - omega x x`: the head surface velocity at `R_c u` is `R_c omega x u + offset`, m/s.
     pub(super) offset: Vector3<f64>,
-    /// Contact-path mode: the contact centre's slip speed (m/s) and unit direction in (e1, e2).
-    pub(super) path: Option<(f64, f64, f64)>,
-    /// Penetration `delta`, m.
-    pub(super) delta: f64,
-    /// `(e / R_h)^2`, 1.
-    pub(super) ecc2_over_head2: f64,
-    /// Whether Eq. 11's series needs its eight terms: its remainder after four,
-    /// `sum_{k>4} c_k x^k <= (7/256) x^5 / (1 - x)` at `x <= (e/R_h)^2`, times `R_h`, exceeds
-    /// `2^-60 delta`.
-    pub(super) long_series: bool,
-    /// `R_h`, m.
-    pub(super) head: f64,
     /// `R_c`, m.
     pub(super) cup: f64,
-    /// Eccentricity `e = c + delta`, m.
-    pub(super) ecc: f64,
-    /// `K / Gamma`, Pa/m.
-    pub(super) stiffness: f64,
-    /// Sample weight, s.
-    pub(super) dt: f64,
-}
-
-impl SampleTerms {
-    /// The constants of a sample of penetration `delta` (m), cup-frame normal, angular
-    /// velocity and offset, contact-path slip (if that is the sliding model) and weight (s).
-    pub(super) fn new(
-        law: &ContactLaw,
-        delta: f64,
-        normal: Vector3<f64>,
-        omega: Vector3<f64>,
-        offset: Vector3<f64>,
-        path: Option<(f64, f64, f64)>,
-        dt: f64,
-    ) -> SampleTerms {
-        let ecc = law.clearance + delta;
-        let x = (ecc / law.head_radius) * (ecc / law.head_radius);
-        let remainder = law.head_radius * (7.0 / 256.0) * x.powi(5) / (1.0 - x);
-        SampleTerms {
-            normal,
-            omega,
-            offset,
-            path,
-            delta,
-            ecc2_over_head2: x,
-            long_series: remainder > delta * 2f64.powi(-60),
-            head: law.head_radius,
-            cup: law.cup_radius,
-            ecc,
-            stiffness: law.stiffness,
-            dt,
-        }
-    }
+    /// Whether the sliding model is the contact path's.
+    pub(super) contact_path: bool,
+    /// The constants of the per-element arithmetic.
+    pub(super) element: ElementTerms,
 }
 
 /// One run of candidate columns of a sample's patch on one row.
@@ -227,8 +181,6 @@ pub(super) struct RowSums<'a> {
     pub(super) tensor_xx: &'a mut [f64],
     /// The rows' `tensor_xy`.
     pub(super) tensor_xy: &'a mut [f64],
-    /// The rows' `tensor_yy`.
-    pub(super) tensor_yy: &'a mut [f64],
     /// Depth of each element's surface below the original sphere (wear plus creep), m; `None`
     /// on the paper's constant geometry.
     pub(super) depth: Option<&'a [f64]>,
@@ -247,7 +199,6 @@ impl<'a> RowSums<'a> {
             distance: &mut acc.distance,
             tensor_xx: &mut acc.tensor_xx,
             tensor_xy: &mut acc.tensor_xy,
-            tensor_yy: &mut acc.tensor_yy,
         }
     }
 
@@ -260,7 +211,6 @@ impl<'a> RowSums<'a> {
         let (a3, b3) = self.distance.split_at_mut(at);
         let (a4, b4) = self.tensor_xx.split_at_mut(at);
         let (a5, b5) = self.tensor_xy.split_at_mut(at);
-        let (a6, b6) = self.tensor_yy.split_at_mut(at);
         let (da, db) = match self.depth {
             Some(d) => {
                 let (x, y) = d.split_at(at);
@@ -279,7 +229,6 @@ impl<'a> RowSums<'a> {
                 distance: a3,
                 tensor_xx: a4,
                 tensor_xy: a5,
-                tensor_yy: a6,
             },
             RowSums {
                 first: row,
@@ -291,7 +240,6 @@ impl<'a> RowSums<'a> {
                 distance: b3,
                 tensor_xx: b4,
                 tensor_xy: b5,
-                tensor_yy: b6,
             },
         )
     }
@@ -329,9 +277,14 @@ pub fn accumulate(
         SlidingModel::ContactPath => Some((path_speed, gx, gy)),
     };
     let offset = cup.to_cup(&s.velocity) - omega.cross(&x);
-    batch
-        .terms
-        .push(SampleTerms::new(law, delta, n, omega, offset, path, s.weight));
+    batch.terms.push(SampleTerms {
+        normal: n,
+        omega,
+        offset,
+        cup: law.cup_radius,
+        contact_path: path.is_some(),
+        element: ElementTerms::new(law, delta, path, s.weight),
+    });
     if batch.bounds.is_empty() {
         batch.bounds.push(0);
     }

@@ -516,8 +516,7 @@ mod tests {
             acc.contact_time[0] = contact_time;
             acc.pressure_time[0] = contact_time * pressure;
             acc.pressure_distance[0] = work;
-            acc.tensor_xx[0] = 3.0;
-            acc.tensor_yy[0] = 1.0;
+            acc.tensor_xx[0] = 0.75 * work;
             acc
         };
         // Walking: 0.8 s of 5 MPa per 1.1 s cycle, 1e6 cycles; stairs: 1 s of 8 MPa, 5e4.

@@ -17,6 +17,7 @@ use super::accumulate::{Batch, RowSums, SampleTerms, Span, BATCH_SAMPLES};
 use super::lanes::{Avx2, Avx512};
 use super::lanes::{Lanes, Portable};
 use super::mesh::CupMesh;
+use crate::contact::ContactLaw;
 use crate::params::MAX_MESH_RESOLUTION;
 use std::ops::Range;
 
@@ -56,7 +57,71 @@ impl InstructionSet {
     }
 }
 
-/// A sample's constants on one row, and the chunks its patch span covers there.
+/// `1 - sqrt(1 - x) = sum_m c_m x^m`: `c_1..c_8`.
+const SQRT_SERIES: [f64; 8] = [
+    0.5,
+    0.125,
+    0.0625,
+    0.0390625,
+    0.02734375,
+    0.0205078125,
+    0.01611328125,
+    0.013092041015625,
+];
+
+/// A sample's constants of the per-element arithmetic.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct ElementTerms {
+    /// Penetration `delta`, m.
+    delta: f64,
+    /// `-e/2`, m.
+    minus_half_ecc: f64,
+    /// `(e / R_h)^2`, 1.
+    ecc2_over_head2: f64,
+    /// `-R_h c_m` of Eq. 11's series (see [`compression`]), m.
+    series: [f64; 8],
+    /// Whether the series needs its eight terms: its remainder after four,
+    /// `sum_{m>4} c_m x^m <= c_5 x^5 / (1 - x)` at `x <= (e/R_h)^2`, times `R_h`, exceeds
+    /// `2^-60 delta`.
+    long_series: bool,
+    /// `(K / Gamma) dt`, Pa s/m.
+    stiffness_dt: f64,
+    /// Sample weight, s.
+    dt: f64,
+    /// Contact-path mode: the contact centre's slip speed `|v_c|` (m/s), its sliding distance
+    /// `|v_c| dt` (m), and the direction `(g1, g2)` of the slip in (e1, e2), whose components
+    /// in an element's (e_theta, e_phi) are `(cp g1 + sp g2, cp g2 - sp g1)`.
+    path_speed: f64,
+    path_ds: f64,
+    path_g1: f64,
+    path_g2: f64,
+}
+
+impl ElementTerms {
+    /// The constants of a sample of penetration `delta` (m) and weight `dt` (s), with the
+    /// contact centre's slip speed (m/s) and direction in (e1, e2) in contact-path mode.
+    pub(super) fn new(law: &ContactLaw, delta: f64, path: Option<(f64, f64, f64)>, dt: f64) -> ElementTerms {
+        let ecc = law.clearance + delta;
+        let x = (ecc / law.head_radius) * (ecc / law.head_radius);
+        let remainder = law.head_radius * SQRT_SERIES[4] * x.powi(5) / (1.0 - x);
+        let (path_speed, path_g1, path_g2) = path.unwrap_or((0.0, 0.0, 0.0));
+        ElementTerms {
+            delta,
+            minus_half_ecc: -0.5 * ecc,
+            ecc2_over_head2: x,
+            series: SQRT_SERIES.map(|c| -law.head_radius * c),
+            long_series: remainder > delta * 2f64.powi(-60),
+            stiffness_dt: law.stiffness * dt,
+            dt,
+            path_speed,
+            path_ds: path_speed * dt,
+            path_g1,
+            path_g2,
+        }
+    }
+}
+
+/// A sample's linear forms on one row, and the chunks its patch span covers there.
 #[derive(Debug, Clone, Copy, Default)]
 struct RowTerms {
     /// `|u - n|^2 = a cos phi + b sin phi + c`: `(a, b, c)`, 1.
@@ -65,52 +130,26 @@ struct RowTerms {
     slip_theta: [f64; 3],
     /// Head surface slip along e_phi, m/s.
     slip_phi: [f64; 3],
-    /// Penetration `delta`, m.
-    delta: f64,
-    /// `-e/2`, m.
-    minus_half_ecc: f64,
-    /// `(e / R_h)^2`, 1.
-    ecc2_over_head2: f64,
-    /// `-R_h`, m.
-    minus_head: f64,
-    /// Whether Eq. 11's series needs eight terms rather than four (see [`SampleTerms`]).
-    long_series: bool,
-    /// `K / Gamma`, Pa/m.
-    stiffness: f64,
-    /// Sample weight, s.
-    dt: f64,
-    /// Contact-path mode: the sliding distance `|v_c| dt` (m) and the direction `(g1, -g2)`
-    /// of the slip in (e1, e2), so that an element's is `(cp g1 + sp g2, cp g2 - sp g1)`.
-    path_ds: f64,
-    path_g1: f64,
-    path_g2: f64,
+    /// The sample's index in the batch.
+    sample: u32,
     /// Chunks `first..end` of the row that the sample's span covers.
     first_chunk: u32,
     end_chunk: u32,
 }
 
 impl RowTerms {
-    /// The constants of sample `t` on a row at polar `(sin, cos)`, for the span `span`.
-    fn new(t: &SampleTerms, (st, ct): (f64, f64), span: Span, width: usize) -> RowTerms {
+    /// The forms of sample `t` (index `sample`) on a row at polar `(sin, cos)`, for its span
+    /// `span`, in chunks of `width` columns.
+    fn new(t: &SampleTerms, sample: usize, (st, ct): (f64, f64), span: Span, width: usize) -> RowTerms {
         let (n, w, b) = (&t.normal, &t.omega, &t.offset);
         // u = (st cp, st sp, ct), e_theta = (ct cp, ct sp, -st), e_phi = (-sp, cp, 0):
         // |u - n|^2 = 2 (1 - u.n); v_theta = R_c omega . e_phi + b . e_theta and
         // v_phi = b . e_phi - R_c omega . e_theta with b = x' - omega x x.
-        let (path_ds, path_g1, path_g2) = t.path.map_or((0.0, 0.0, 0.0), |(speed, gx, gy)| (speed * t.dt, gx, gy));
         RowTerms {
             chord2: [-2.0 * st * n.x, -2.0 * st * n.y, 2.0 - 2.0 * ct * n.z],
             slip_theta: [t.cup * w.y + ct * b.x, ct * b.y - t.cup * w.x, -st * b.z],
             slip_phi: [b.y - t.cup * ct * w.x, -b.x - t.cup * ct * w.y, t.cup * st * w.z],
-            delta: t.delta,
-            minus_half_ecc: -0.5 * t.ecc,
-            ecc2_over_head2: t.ecc2_over_head2,
-            minus_head: -t.head,
-            long_series: t.long_series,
-            stiffness: t.stiffness,
-            dt: t.dt,
-            path_ds,
-            path_g1,
-            path_g2,
+            sample: sample as u32,
             first_chunk: span.start / width as u32,
             end_chunk: (span.end as usize).div_ceil(width) as u32,
         }
@@ -181,18 +220,18 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
     let mut entries = [RowTerms::default(); MAX_ENTRIES];
     // Bit i of `toggles[c - first]` flips where entry i's chunks start or end.
     let mut toggles = [0u128; MAX_CHUNKS];
-    let path = batch.terms[0].path.is_some();
+    let path = batch.terms[0].contact_path;
     debug_assert!(
-        batch.terms.iter().all(|t| t.path.is_some() == path),
+        batch.terms.iter().all(|t| t.contact_path == path),
         "a batch mixes sliding models"
     );
     for row in rows {
         let mut count = 0;
         let (mut first_chunk, mut end_chunk) = (u32::MAX, 0);
-        for ((cursor, terms), end) in cursors[..n].iter_mut().zip(&batch.terms).zip(&batch.bounds[1..]) {
+        for (k, ((cursor, terms), end)) in cursors[..n].iter_mut().zip(&batch.terms).zip(&batch.bounds[1..]).enumerate() {
             let sample_start = count;
             while *cursor < *end && batch.spans[*cursor].row as usize == row {
-                let entry = RowTerms::new(terms, mesh.row_trig[row], batch.spans[*cursor], L::WIDTH);
+                let entry = RowTerms::new(terms, k, mesh.row_trig[row], batch.spans[*cursor], L::WIDTH);
                 first_chunk = first_chunk.min(entry.first_chunk);
                 end_chunk = end_chunk.max(entry.end_chunk);
                 match entries[sample_start..count].last_mut() {
@@ -216,10 +255,10 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
         if count == 0 {
             continue;
         }
-        let entries = &entries[..count];
+        let entries = (&entries[..count], &batch.terms[..]);
         let toggles = &mut toggles[..=(end_chunk - first_chunk) as usize];
         toggles.fill(0);
-        for (i, e) in entries.iter().enumerate() {
+        for (i, e) in entries.0.iter().enumerate() {
             toggles[(e.first_chunk - first_chunk) as usize] ^= 1 << i;
             toggles[(e.end_chunk - first_chunk) as usize] ^= 1 << i;
         }
@@ -236,13 +275,14 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
 
 /// One row: for each chunk, its sums loaded once, every covering sample added, stored once.
 /// Pressure from Eq. 11 (less the element's depth on an evolved surface, `EVOLVED`), slip of
-/// the head surface or of the contact path (`PATH`).
+/// the head surface or of the contact path (`PATH`); the orientation tensor's `yy` is left to
+/// [`super::Accumulators::tensor`].
 #[inline(always)]
 fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
     sums: &mut RowSums,
     mesh: &CupMesh,
     row: usize,
-    entries: &[RowTerms],
+    (entries, terms): (&[RowTerms], &[SampleTerms]),
     (chunks, toggles): (Range<u32>, &[u128]),
 ) {
     let cols = mesh.cols();
@@ -255,61 +295,53 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
         let j1 = (j0 + L::WIDTH).min(cols);
         let r = base + j0..base + j1;
         let (cp, sp) = (L::load(&mesh.col_cos[j0..j1]), L::load(&mesh.col_sin[j0..j1]));
-        let depth = if EVOLVED {
-            L::load(&depth[r.clone()])
-        } else {
-            L::splat(0.0)
-        };
+        let depth = if EVOLVED { L::load(&depth[r.clone()]) } else { L::splat(0.0) };
         let mut pd = L::load(&sums.pressure_distance[r.clone()]);
         let mut pt = L::load(&sums.pressure_time[r.clone()]);
         let mut time = L::load(&sums.contact_time[r.clone()]);
         let mut dist = L::load(&sums.distance[r.clone()]);
         let mut txx = L::load(&sums.tensor_xx[r.clone()]);
         let mut txy = L::load(&sums.tensor_xy[r.clone()]);
-        let mut tyy = L::load(&sums.tensor_yy[r.clone()]);
         let mut covering = active;
         while covering != 0 {
             let e = &entries[covering.trailing_zeros() as usize];
             covering &= covering - 1;
+            let c = &terms[e.sample as usize].element;
             let linear = |[a, b, c]: [f64; 3]| L::splat(a).mul_add(cp, L::splat(b).mul_add(sp, L::splat(c)));
-            let chord2 = linear(e.chord2);
-            let compression = compression_series(e, chord2);
-            let compression = if EVOLVED { compression.sub(depth) } else { compression };
-            let inside = compression.positive();
-            let pressure = L::splat(e.stiffness).mul(compression).or_zero(inside);
-            let dt = L::splat(e.dt);
-            let pressure_dt = pressure.mul(dt);
+            let s = compression(c, linear(e.chord2));
+            let s = if EVOLVED { s.sub(depth) } else { s };
+            let inside = s.positive();
+            // P dt.
+            let pressure_dt = L::splat(c.stiffness_dt).mul(s).or_zero(inside);
             pt = pt.add(pressure_dt);
-            time = time.add(dt.or_zero(inside));
+            time = time.add_where(L::splat(c.dt), inside);
             if PATH {
-                let (g1, g2) = (L::splat(e.path_g1), L::splat(e.path_g2));
+                let (g1, g2) = (L::splat(c.path_g1), L::splat(c.path_g2));
                 // The contact centre's direction (e1, e2) turned into this element's
                 // (e_theta, e_phi): rotation by -phi.
                 let dx = cp.mul_add(g1, sp.mul(g2));
-                let dy = cp.mul_add(g2, sp.mul(L::splat(-e.path_g1)));
-                let ds = L::splat(e.path_ds).or_zero(inside);
-                let work = pressure.mul(ds);
+                let dy = cp.mul_add(g2, sp.mul(L::splat(-c.path_g1)));
+                // w = P ds = P dt |v_c|.
+                let work = pressure_dt.mul(L::splat(c.path_speed));
                 pd = pd.add(work);
-                dist = dist.add(ds);
+                dist = dist.add_where(L::splat(c.path_ds), inside);
                 let work_dx = work.mul(dx);
                 txx = work_dx.mul_add(dx, txx);
                 txy = work_dx.mul_add(dy, txy);
-                tyy = work.mul(dy).mul_add(dy, tyy);
             } else {
                 let v_t = linear(e.slip_theta);
                 let v_p = linear(e.slip_phi);
                 let speed2 = v_t.mul_add(v_t, v_p.mul(v_p));
                 // 1/|v| (finite where the slip is zero, whose terms are then zero too).
                 let inverse_speed = speed2.max(L::splat(f64::MIN_POSITIVE)).recip_sqrt();
-                let ds = speed2.mul(inverse_speed).mul(dt).or_zero(inside);
-                pd = pressure.mul_add(ds, pd);
-                dist = dist.add(ds);
-                // w d d^T with w = P ds and d = v/|v|: P dt v v^T / |v|.
-                let scale = pressure_dt.mul(inverse_speed);
-                let scale_vt = scale.mul(v_t);
+                let speed = speed2.mul(inverse_speed);
+                // w = P ds = P dt |v|.
+                pd = pressure_dt.mul_add(speed, pd);
+                dist = dist.add_where(speed.mul(L::splat(c.dt)), inside);
+                // w d d^T with d = v/|v|: P dt v v^T / |v|.
+                let scale_vt = pressure_dt.mul(inverse_speed).mul(v_t);
                 txx = scale_vt.mul_add(v_t, txx);
                 txy = scale_vt.mul_add(v_p, txy);
-                tyy = scale.mul(v_p).mul_add(v_p, tyy);
             }
         }
         pd.store(&mut sums.pressure_distance[r.clone()]);
@@ -317,35 +349,29 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
         time.store(&mut sums.contact_time[r.clone()]);
         dist.store(&mut sums.distance[r.clone()]);
         txx.store(&mut sums.tensor_xx[r.clone()]);
-        txy.store(&mut sums.tensor_xy[r.clone()]);
-        tyy.store(&mut sums.tensor_yy[r]);
+        txy.store(&mut sums.tensor_xy[r]);
     }
 }
 
 /// Spring compression `S` (Eq. 11) at `chord2 = |u - n|^2`, without square root or division:
 /// `S = e cos psi - R + sqrt(r^2 - e^2 sin^2 psi) = delta - e chord2/2 - r (1 - sqrt(1 - x))`
-/// with `x = e^2 sin^2 psi / r^2 <= (e/r)^2`, and `1 - sqrt(1 - x)` by its Taylor series
-/// `x/2 + x^2/8 + x^3/16 + 5x^4/128 + 7x^5/256 + 21x^6/1024 + 33x^7/2048 + 429x^8/32768`,
-/// to `x^4` where that truncates below `2^-60 delta` (see [`SampleTerms`]), else to `x^8`: the
-/// validation keeps `e < 0.11 r`, so `x < 0.013` and the truncation is below
-/// `r 0.013^9 < 1e-19 m`. The terms are exact differences of numbers of the order of delta, so
-/// the absolute error is round-off of delta, as for the chord form of the contact law.
+/// with `x = e^2 sin^2 psi / r^2 <= (e/r)^2` and `sin^2 psi = chord2 (1 - chord2/4)`, and
+/// `1 - sqrt(1 - x)` by its Taylor series (`SQRT_SERIES`) in Horner's form, to `x^4` where
+/// that truncates below `2^-60 delta` (see [`ElementTerms`]), else to `x^8`: the validation
+/// keeps `e < 0.11 r`, so `x < 0.013` and the truncation is below `r 0.013^9 < 1e-19 m`. The
+/// terms are exact differences of numbers of the order of delta, so the absolute error is
+/// round-off of delta, as for the chord form of the contact law.
 #[inline(always)]
-fn compression_series<L: Lanes>(e: &RowTerms, chord2: L) -> L {
+fn compression<L: Lanes>(c: &ElementTerms, chord2: L) -> L {
     let sin2 = chord2.mul(L::splat(-0.25)).mul_add(chord2, chord2);
-    let x = L::splat(e.ecc2_over_head2).mul(sin2);
-    // Estrin's scheme (pairs, then x^2 and x^4): its chain of dependent operations is a
-    // third of Horner's, for the same terms.
-    let pair = |a: f64, b: f64| L::splat(b).mul_add(x, L::splat(a));
-    let x2 = x.mul(x);
-    let low = x2.mul_add(pair(0.0625, 0.0390625), pair(0.5, 0.125));
-    let series = if e.long_series {
-        let high = x2.mul_add(pair(0.01611328125, 0.013092041015625), pair(0.02734375, 0.0205078125));
-        x.mul(x2.mul(x2).mul_add(high, low))
-    } else {
-        x.mul(low)
+    let x = L::splat(c.ecc2_over_head2).mul(sin2);
+    let horner = |terms: &[f64]| {
+        let (last, rest) = terms.split_last().unwrap_or((&0.0, &[]));
+        rest.iter().rev().fold(L::splat(*last), |p, t| p.mul_add(x, L::splat(*t)))
     };
-    L::splat(e.minus_head).mul_add(series, L::splat(e.minus_half_ecc).mul_add(chord2, L::splat(e.delta)))
+    // -r (1 - sqrt(1 - x)) = x sum_m (-r c_m) x^(m-1).
+    let series = if c.long_series { horner(&c.series) } else { horner(&c.series[..4]) };
+    x.mul_add(series, L::splat(c.minus_half_ecc).mul_add(chord2, L::splat(c.delta)))
 }
 
 #[cfg(test)]
@@ -390,7 +416,7 @@ mod tests {
             };
             accumulate(&mut batch, &mut acc, &mesh, &cup, &law, SlidingModel::Kinematic, &s);
         }
-        assert!(batch.terms.iter().any(|t| t.long_series) && batch.terms.iter().any(|t| !t.long_series));
+        assert!(batch.terms.iter().any(|t| t.element.long_series) && batch.terms.iter().any(|t| !t.element.long_series));
         (mesh, batch, acc)
     }
 
@@ -418,7 +444,6 @@ mod tests {
                 ("ds", &got.distance, &portable.distance),
                 ("T_xx", &got.tensor_xx, &portable.tensor_xx),
                 ("T_xy", &got.tensor_xy, &portable.tensor_xy),
-                ("T_yy", &got.tensor_yy, &portable.tensor_yy),
             ] {
                 let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
                 let worst = a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
@@ -438,30 +463,12 @@ mod tests {
                 ..Params::default()
             });
             for delta in [1e-9, 1e-6, 2e-5, 3e-4] {
-                let t = SampleTerms::new(
-                    &law,
-                    delta,
-                    Vector3::z(),
-                    Vector3::zeros(),
-                    Vector3::zeros(),
-                    None,
-                    1e-4,
-                );
-                let e = RowTerms::new(
-                    &t,
-                    (0.0, 1.0),
-                    Span {
-                        row: 0,
-                        start: 0,
-                        end: 1,
-                    },
-                    1,
-                );
+                let terms = ElementTerms::new(&law, delta, None, 1e-4);
                 let limit = 2.0 * law.one_minus_cos_half_angle(delta);
                 for k in 0..=200 {
                     let chord2 = limit * k as f64 / 200.0;
                     let exact = law.compression_from_chord2(delta, chord2);
-                    let Portable(series) = compression_series(&e, Portable::splat(chord2));
+                    let Portable(series) = compression(&terms, Portable::splat(chord2));
                     assert!(
                         (series[0] - exact).abs() <= 8.0 * f64::EPSILON * delta,
                         "head {head}, c {clearance}, delta {delta}, chord2 {chord2}: {} vs {exact}",

@@ -37,6 +37,8 @@ pub(super) trait Lanes: Copy {
     fn positive(self) -> Self::Mask;
     /// `self` where `mask` holds, else 0.
     fn or_zero(self, mask: Self::Mask) -> Self;
+    /// `self + v` where `mask` holds, else `self`.
+    fn add_where(self, v: Self, mask: Self::Mask) -> Self;
     /// `1 / sqrt(self)` to a few units in the last place, for `self > 0`.
     fn recip_sqrt(self) -> Self;
 }
@@ -115,6 +117,11 @@ impl Lanes for Portable {
             *o = if m { *o } else { 0.0 };
         }
         Portable(out)
+    }
+
+    #[inline(always)]
+    fn add_where(self, v: Portable, mask: [bool; 4]) -> Portable {
+        self.add(v.or_zero(mask))
     }
 
     #[inline(always)]
@@ -211,18 +218,22 @@ mod x86 {
             unsafe { Avx512(_mm512_maskz_mov_pd(mask, self.0)) }
         }
 
-        /// `vrsqrt14pd` (relative error below 2^-14) and two Newton steps
-        /// `y += y (1/2 - x/2 y^2)`, each squaring the error: below 2^-52 before round-off.
+        #[inline(always)]
+        fn add_where(self, v: Avx512, mask: __mmask8) -> Avx512 {
+            unsafe { Avx512(_mm512_mask_add_pd(self.0, mask, self.0, v.0)) }
+        }
+
+        /// `vrsqrt14pd` (relative error `e0` below 2^-14) refined by one step of the third
+        /// order, `y (1 + e/2 + 3e^2/8 + 5e^3/16)` with `e = 1 - x y^2`, whose error
+        /// `35 e0^4 / 128` is below 2^-57: the result is within a few units in the last place.
         #[inline(always)]
         fn recip_sqrt(self) -> Avx512 {
             unsafe {
-                let half_x = _mm512_mul_pd(self.0, _mm512_set1_pd(0.5));
-                let mut y = _mm512_rsqrt14_pd(self.0);
-                for _ in 0..2 {
-                    let e = _mm512_fnmadd_pd(_mm512_mul_pd(half_x, y), y, _mm512_set1_pd(0.5));
-                    y = _mm512_fmadd_pd(y, e, y);
-                }
-                Avx512(y)
+                let y = _mm512_rsqrt14_pd(self.0);
+                let e = _mm512_fnmadd_pd(_mm512_mul_pd(self.0, y), y, _mm512_set1_pd(1.0));
+                let p = _mm512_fmadd_pd(e, _mm512_set1_pd(0.3125), _mm512_set1_pd(0.375));
+                let p = _mm512_fmadd_pd(p, e, _mm512_set1_pd(0.5));
+                Avx512(_mm512_fmadd_pd(_mm512_mul_pd(y, e), p, y))
             }
         }
     }
@@ -306,6 +317,11 @@ mod x86 {
         #[inline(always)]
         fn or_zero(self, mask: __m256d) -> Avx2 {
             unsafe { Avx2(_mm256_and_pd(self.0, mask)) }
+        }
+
+        #[inline(always)]
+        fn add_where(self, v: Avx2, mask: __m256d) -> Avx2 {
+            self.add(v.or_zero(mask))
         }
 
         /// AVX2 has no double-precision reciprocal square root estimate: a square root and a
