@@ -78,6 +78,8 @@ pub(super) struct ElementTerms {
     minus_half_ecc: f64,
     /// `(e / R_h)^2`, 1.
     ecc2_over_head2: f64,
+    /// `-(e / R_h)^2 / 4`, 1.
+    minus_quarter_ecc2_over_head2: f64,
     /// `-R_h c_m` of Eq. 11's series (see [`compression`]), m.
     series: [f64; 8],
     /// Whether the series needs its eight terms: its remainder after four,
@@ -109,6 +111,7 @@ impl ElementTerms {
             delta,
             minus_half_ecc: -0.5 * ecc,
             ecc2_over_head2: x,
+            minus_quarter_ecc2_over_head2: -0.25 * x,
             series: SQRT_SERIES.map(|c| -law.head_radius * c),
             long_series: remainder > delta * 2f64.powi(-60),
             stiffness_dt: law.stiffness * dt,
@@ -331,13 +334,14 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
             } else {
                 let v_t = linear(e.slip_theta);
                 let v_p = linear(e.slip_phi);
-                let speed2 = v_t.mul_add(v_t, v_p.mul(v_p));
-                // 1/|v| (finite where the slip is zero, whose terms are then zero too).
-                let inverse_speed = speed2.max(L::splat(f64::MIN_POSITIVE)).recip_sqrt();
+                // |v|^2 plus the smallest normal number, so that 1/|v| is finite where the
+                // slip is zero (the terms are then zero, or 1e-154 m/s of speed).
+                let speed2 = v_t.mul_add(v_t, v_p.mul_add(v_p, L::splat(f64::MIN_POSITIVE)));
+                let inverse_speed = speed2.recip_sqrt();
                 let speed = speed2.mul(inverse_speed);
                 // w = P ds = P dt |v|.
                 pd = pressure_dt.mul_add(speed, pd);
-                dist = dist.add_where(speed.mul(L::splat(c.dt)), inside);
+                dist = speed.mul_add_where(L::splat(c.dt), dist, inside);
                 // w d d^T with d = v/|v|: P dt v v^T / |v|.
                 let scale_vt = pressure_dt.mul(inverse_speed).mul(v_t);
                 txx = scale_vt.mul_add(v_t, txx);
@@ -363,8 +367,10 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
 /// round-off of delta, as for the chord form of the contact law.
 #[inline(always)]
 fn compression<L: Lanes>(c: &ElementTerms, chord2: L) -> L {
-    let sin2 = chord2.mul(L::splat(-0.25)).mul_add(chord2, chord2);
-    let x = L::splat(c.ecc2_over_head2).mul(sin2);
+    // x = a chord2 - (a/4) chord2^2, two independent products and a multiply-add.
+    let x = chord2
+        .mul(L::splat(c.minus_quarter_ecc2_over_head2))
+        .mul_add(chord2, chord2.mul(L::splat(c.ecc2_over_head2)));
     let horner = |terms: &[f64]| {
         let (last, rest) = terms.split_last().unwrap_or((&0.0, &[]));
         rest.iter().rev().fold(L::splat(*last), |p, t| p.mul_add(x, L::splat(*t)))

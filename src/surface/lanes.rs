@@ -31,14 +31,14 @@ pub(super) trait Lanes: Copy {
     fn mul(self, other: Self) -> Self;
     /// `self * b + c`, fused where the instruction set fuses it.
     fn mul_add(self, b: Self, c: Self) -> Self;
-    /// Lane-wise maximum.
-    fn max(self, other: Self) -> Self;
     /// Lanes greater than zero.
     fn positive(self) -> Self::Mask;
     /// `self` where `mask` holds, else 0.
     fn or_zero(self, mask: Self::Mask) -> Self;
     /// `self + v` where `mask` holds, else `self`.
     fn add_where(self, v: Self, mask: Self::Mask) -> Self;
+    /// `self * b + c` where `mask` holds, else `c`.
+    fn mul_add_where(self, b: Self, c: Self, mask: Self::Mask) -> Self;
     /// `1 / sqrt(self)` to a few units in the last place, for `self > 0`.
     fn recip_sqrt(self) -> Self;
 }
@@ -101,11 +101,6 @@ impl Lanes for Portable {
     }
 
     #[inline(always)]
-    fn max(self, other: Portable) -> Portable {
-        self.map2(other, |a, b| if a > b { a } else { b })
-    }
-
-    #[inline(always)]
     fn positive(self) -> [bool; 4] {
         self.0.map(|x| x > 0.0)
     }
@@ -122,6 +117,11 @@ impl Lanes for Portable {
     #[inline(always)]
     fn add_where(self, v: Portable, mask: [bool; 4]) -> Portable {
         self.add(v.or_zero(mask))
+    }
+
+    #[inline(always)]
+    fn mul_add_where(self, b: Portable, c: Portable, mask: [bool; 4]) -> Portable {
+        c.add_where(self.mul(b), mask)
     }
 
     #[inline(always)]
@@ -204,11 +204,6 @@ mod x86 {
         }
 
         #[inline(always)]
-        fn max(self, other: Avx512) -> Avx512 {
-            unsafe { Avx512(_mm512_max_pd(self.0, other.0)) }
-        }
-
-        #[inline(always)]
         fn positive(self) -> __mmask8 {
             unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, _mm512_setzero_pd()) }
         }
@@ -223,9 +218,14 @@ mod x86 {
             unsafe { Avx512(_mm512_mask_add_pd(self.0, mask, self.0, v.0)) }
         }
 
+        #[inline(always)]
+        fn mul_add_where(self, b: Avx512, c: Avx512, mask: __mmask8) -> Avx512 {
+            unsafe { Avx512(_mm512_mask3_fmadd_pd(self.0, b.0, c.0, mask)) }
+        }
+
         /// `vrsqrt14pd` (relative error `e0` below 2^-14) refined by one step of the third
         /// order, `y (1 + e/2 + 3e^2/8 + 5e^3/16)` with `e = 1 - x y^2`, whose error
-        /// `35 e0^4 / 128` is below 2^-57: the result is within a few units in the last place.
+        /// `35 e0^4 / 128` is below 2^-57: within a few units in the last place.
         #[inline(always)]
         fn recip_sqrt(self) -> Avx512 {
             unsafe {
@@ -305,11 +305,6 @@ mod x86 {
         }
 
         #[inline(always)]
-        fn max(self, other: Avx2) -> Avx2 {
-            unsafe { Avx2(_mm256_max_pd(self.0, other.0)) }
-        }
-
-        #[inline(always)]
         fn positive(self) -> __m256d {
             unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, _mm256_setzero_pd()) }
         }
@@ -322,6 +317,11 @@ mod x86 {
         #[inline(always)]
         fn add_where(self, v: Avx2, mask: __m256d) -> Avx2 {
             self.add(v.or_zero(mask))
+        }
+
+        #[inline(always)]
+        fn mul_add_where(self, b: Avx2, c: Avx2, mask: __m256d) -> Avx2 {
+            c.add_where(self.mul(b), mask)
         }
 
         /// AVX2 has no double-precision reciprocal square root estimate: a square root and a
