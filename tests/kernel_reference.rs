@@ -138,7 +138,10 @@ fn kernel(
 
 /// The seven sums of `acc`, the tensor's `yy` given or from [`Accumulators::tensor`].
 fn seven(acc: &Accumulators, yy: Option<&[f64]>) -> [Vec<f64>; 7] {
-    let yy = yy.map_or_else(|| (0..acc.tensor_xx.len()).map(|j| acc.tensor(j).yy).collect(), <[f64]>::to_vec);
+    let yy = yy.map_or_else(
+        || (0..acc.tensor_xx.len()).map(|j| acc.tensor(j).yy).collect(),
+        <[f64]>::to_vec,
+    );
     [
         acc.pressure_distance.clone(),
         acc.pressure_time.clone(),

@@ -4,13 +4,18 @@
 //! Per row and sample, every per-element quantity is a linear form in the element's
 //! `(cos phi, sin phi)` with constants of the row and the sample ([`RowTerms`]). The kernel
 //! takes a row's elements a vector of lanes at a time (a "chunk" of [`Lanes::WIDTH`] columns,
-//! aligned on the row) and, with the chunk's seven sums held in registers, adds every sample
-//! of the batch whose patch span covers the chunk, in time order; the sums are read and
-//! written once per batch. The samples covering a chunk are the set bits of a mask that
-//! toggles where a span starts or ends, so that finding them costs no unpredictable branch. Elements of a chunk outside the patch add zeros (the compression
-//! is negative there), so the loop has no per-element branch. An element's arithmetic depends
-//! only on its chunk (fixed by the mesh) and its samples, so the sums are bit-identical for any
-//! batching and any split of the rows between threads; the instruction sets agree to round-off.
+//! aligned on the row) and, with the chunk's six sums held in registers, adds every sample of
+//! the batch whose patch span covers the chunk, in time order; the sums are read and written
+//! once per batch. The samples covering a chunk are the set bits of a mask that toggles where
+//! a span starts or ends, so that finding them costs no unpredictable branch. Elements of a
+//! chunk outside the patch add zeros (the compression is negative there), so the loop has no
+//! per-element branch. An element's arithmetic depends only on its chunk (fixed by the mesh)
+//! and its samples, so the sums are bit-identical for any batching and any split of the rows
+//! between threads; the instruction sets agree to round-off.
+//!
+//! Cost (one walking cycle at rho = 360 and 1e-4 s, 5.8e8 element-samples, 97% of them inside
+//! the patch): about 37 vector operations per chunk and sample, which the two vector ports of
+//! this machine's cores retire in about 20 cycles: 2.5 cycles per element-sample with AVX-512.
 
 use super::accumulate::{Batch, RowSums, SampleTerms, Span, BATCH_SAMPLES};
 #[cfg(target_arch = "x86_64")]
@@ -160,9 +165,12 @@ impl RowTerms {
 }
 
 /// Row entries per batch: at most two per sample (where a patch wraps past azimuth 0), one
-/// bit each in a `u128`.
+/// bit each in a mask of `MASK_WORDS` words.
 const MAX_ENTRIES: usize = 2 * BATCH_SAMPLES;
-const _: () = assert!(MAX_ENTRIES <= 128);
+const MASK_WORDS: usize = MAX_ENTRIES.div_ceil(64);
+
+/// A set of row entries, bit `i` of word `i / 64` for entry `i`.
+type EntryMask = [u64; MASK_WORDS];
 
 /// Chunks of the widest row (`2 rho` columns) at the narrowest lanes (four), and one more.
 const MAX_CHUNKS: usize = 2 * MAX_MESH_RESOLUTION as usize / 4 + 2;
@@ -222,7 +230,7 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
     }
     let mut entries = [RowTerms::default(); MAX_ENTRIES];
     // Bit i of `toggles[c - first]` flips where entry i's chunks start or end.
-    let mut toggles = [0u128; MAX_CHUNKS];
+    let mut toggles = [[0u64; MASK_WORDS]; MAX_CHUNKS];
     let path = batch.terms[0].contact_path;
     debug_assert!(
         batch.terms.iter().all(|t| t.contact_path == path),
@@ -231,7 +239,12 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
     for row in rows {
         let mut count = 0;
         let (mut first_chunk, mut end_chunk) = (u32::MAX, 0);
-        for (k, ((cursor, terms), end)) in cursors[..n].iter_mut().zip(&batch.terms).zip(&batch.bounds[1..]).enumerate() {
+        for (k, ((cursor, terms), end)) in cursors[..n]
+            .iter_mut()
+            .zip(&batch.terms)
+            .zip(&batch.bounds[1..])
+            .enumerate()
+        {
             let sample_start = count;
             while *cursor < *end && batch.spans[*cursor].row as usize == row {
                 let entry = RowTerms::new(terms, k, mesh.row_trig[row], batch.spans[*cursor], L::WIDTH);
@@ -260,10 +273,10 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
         }
         let entries = (&entries[..count], &batch.terms[..]);
         let toggles = &mut toggles[..=(end_chunk - first_chunk) as usize];
-        toggles.fill(0);
+        toggles.fill([0; MASK_WORDS]);
         for (i, e) in entries.0.iter().enumerate() {
-            toggles[(e.first_chunk - first_chunk) as usize] ^= 1 << i;
-            toggles[(e.end_chunk - first_chunk) as usize] ^= 1 << i;
+            toggles[(e.first_chunk - first_chunk) as usize][i / 64] ^= 1 << (i % 64);
+            toggles[(e.end_chunk - first_chunk) as usize][i / 64] ^= 1 << (i % 64);
         }
         let chunks = (first_chunk..end_chunk, &*toggles);
         // One copy of the loop per case, so that neither test sits inside it.
@@ -286,66 +299,74 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
     mesh: &CupMesh,
     row: usize,
     (entries, terms): (&[RowTerms], &[SampleTerms]),
-    (chunks, toggles): (Range<u32>, &[u128]),
+    (chunks, toggles): (Range<u32>, &[EntryMask]),
 ) {
     let cols = mesh.cols();
     let base = (row - sums.first) * sums.cols;
     let depth = sums.depth.unwrap_or(&[]);
-    let mut active = 0u128;
+    let mut active: EntryMask = [0; MASK_WORDS];
     for (chunk, toggle) in chunks.zip(toggles) {
-        active ^= toggle;
+        for (a, t) in active.iter_mut().zip(toggle) {
+            *a ^= t;
+        }
         let j0 = chunk as usize * L::WIDTH;
         let j1 = (j0 + L::WIDTH).min(cols);
         let r = base + j0..base + j1;
         let (cp, sp) = (L::load(&mesh.col_cos[j0..j1]), L::load(&mesh.col_sin[j0..j1]));
-        let depth = if EVOLVED { L::load(&depth[r.clone()]) } else { L::splat(0.0) };
+        let depth = if EVOLVED {
+            L::load(&depth[r.clone()])
+        } else {
+            L::splat(0.0)
+        };
         let mut pd = L::load(&sums.pressure_distance[r.clone()]);
         let mut pt = L::load(&sums.pressure_time[r.clone()]);
         let mut time = L::load(&sums.contact_time[r.clone()]);
         let mut dist = L::load(&sums.distance[r.clone()]);
         let mut txx = L::load(&sums.tensor_xx[r.clone()]);
         let mut txy = L::load(&sums.tensor_xy[r.clone()]);
-        let mut covering = active;
-        while covering != 0 {
-            let e = &entries[covering.trailing_zeros() as usize];
-            covering &= covering - 1;
-            let c = &terms[e.sample as usize].element;
-            let linear = |[a, b, c]: [f64; 3]| L::splat(a).mul_add(cp, L::splat(b).mul_add(sp, L::splat(c)));
-            let s = compression(c, linear(e.chord2));
-            let s = if EVOLVED { s.sub(depth) } else { s };
-            let inside = s.positive();
-            // P dt.
-            let pressure_dt = L::splat(c.stiffness_dt).mul(s).or_zero(inside);
-            pt = pt.add(pressure_dt);
-            time = time.add_where(L::splat(c.dt), inside);
-            if PATH {
-                let (g1, g2) = (L::splat(c.path_g1), L::splat(c.path_g2));
-                // The contact centre's direction (e1, e2) turned into this element's
-                // (e_theta, e_phi): rotation by -phi.
-                let dx = cp.mul_add(g1, sp.mul(g2));
-                let dy = cp.mul_add(g2, sp.mul(L::splat(-c.path_g1)));
-                // w = P ds = P dt |v_c|.
-                let work = pressure_dt.mul(L::splat(c.path_speed));
-                pd = pd.add(work);
-                dist = dist.add_where(L::splat(c.path_ds), inside);
-                let work_dx = work.mul(dx);
-                txx = work_dx.mul_add(dx, txx);
-                txy = work_dx.mul_add(dy, txy);
-            } else {
-                let v_t = linear(e.slip_theta);
-                let v_p = linear(e.slip_phi);
-                // |v|^2 plus the smallest normal number, so that 1/|v| is finite where the
-                // slip is zero (the terms are then zero, or 1e-154 m/s of speed).
-                let speed2 = v_t.mul_add(v_t, v_p.mul_add(v_p, L::splat(f64::MIN_POSITIVE)));
-                let inverse_speed = speed2.recip_sqrt();
-                let speed = speed2.mul(inverse_speed);
-                // w = P ds = P dt |v|.
-                pd = pressure_dt.mul_add(speed, pd);
-                dist = speed.mul_add_where(L::splat(c.dt), dist, inside);
-                // w d d^T with d = v/|v|: P dt v v^T / |v|.
-                let scale_vt = pressure_dt.mul(inverse_speed).mul(v_t);
-                txx = scale_vt.mul_add(v_t, txx);
-                txy = scale_vt.mul_add(v_p, txy);
+        for (word, &bits) in active.iter().enumerate() {
+            let mut covering = bits;
+            while covering != 0 {
+                let e = &entries[64 * word + covering.trailing_zeros() as usize];
+                covering &= covering - 1;
+                let c = &terms[e.sample as usize].element;
+                let linear = |[a, b, c]: [f64; 3]| L::splat(a).mul_add(cp, L::splat(b).mul_add(sp, L::splat(c)));
+                let s = compression(c, linear(e.chord2));
+                let s = if EVOLVED { s.sub(depth) } else { s };
+                let inside = s.positive();
+                // P dt.
+                let pressure_dt = L::splat(c.stiffness_dt).mul(s).or_zero(inside);
+                pt = pt.add(pressure_dt);
+                time = time.add_where(L::splat(c.dt), inside);
+                if PATH {
+                    let (g1, g2) = (L::splat(c.path_g1), L::splat(c.path_g2));
+                    // The contact centre's direction (e1, e2) turned into this element's
+                    // (e_theta, e_phi): rotation by -phi.
+                    let dx = cp.mul_add(g1, sp.mul(g2));
+                    let dy = cp.mul_add(g2, sp.mul(L::splat(-c.path_g1)));
+                    // w = P ds = P dt |v_c|.
+                    let work = pressure_dt.mul(L::splat(c.path_speed));
+                    pd = pd.add(work);
+                    dist = dist.add_where(L::splat(c.path_ds), inside);
+                    let work_dx = work.mul(dx);
+                    txx = work_dx.mul_add(dx, txx);
+                    txy = work_dx.mul_add(dy, txy);
+                } else {
+                    let v_t = linear(e.slip_theta);
+                    let v_p = linear(e.slip_phi);
+                    // |v|^2 plus the smallest normal number, so that 1/|v| is finite where the
+                    // slip is zero (the terms are then zero, or 1e-154 m/s of speed).
+                    let speed2 = v_t.mul_add(v_t, v_p.mul_add(v_p, L::splat(f64::MIN_POSITIVE)));
+                    let inverse_speed = speed2.recip_sqrt();
+                    let speed = speed2.mul(inverse_speed);
+                    // w = P ds = P dt |v|.
+                    pd = pressure_dt.mul_add(speed, pd);
+                    dist = speed.mul_add_where(L::splat(c.dt), dist, inside);
+                    // w d d^T with d = v/|v|: P dt v v^T / |v|.
+                    let scale_vt = pressure_dt.mul(inverse_speed).mul(v_t);
+                    txx = scale_vt.mul_add(v_t, txx);
+                    txy = scale_vt.mul_add(v_p, txy);
+                }
             }
         }
         pd.store(&mut sums.pressure_distance[r.clone()]);
@@ -373,10 +394,16 @@ fn compression<L: Lanes>(c: &ElementTerms, chord2: L) -> L {
         .mul_add(chord2, chord2.mul(L::splat(c.ecc2_over_head2)));
     let horner = |terms: &[f64]| {
         let (last, rest) = terms.split_last().unwrap_or((&0.0, &[]));
-        rest.iter().rev().fold(L::splat(*last), |p, t| p.mul_add(x, L::splat(*t)))
+        rest.iter()
+            .rev()
+            .fold(L::splat(*last), |p, t| p.mul_add(x, L::splat(*t)))
     };
     // -r (1 - sqrt(1 - x)) = x sum_m (-r c_m) x^(m-1).
-    let series = if c.long_series { horner(&c.series) } else { horner(&c.series[..4]) };
+    let series = if c.long_series {
+        horner(&c.series)
+    } else {
+        horner(&c.series[..4])
+    };
     x.mul_add(series, L::splat(c.minus_half_ecc).mul_add(chord2, L::splat(c.delta)))
 }
 
@@ -422,7 +449,9 @@ mod tests {
             };
             accumulate(&mut batch, &mut acc, &mesh, &cup, &law, SlidingModel::Kinematic, &s);
         }
-        assert!(batch.terms.iter().any(|t| t.element.long_series) && batch.terms.iter().any(|t| !t.element.long_series));
+        assert!(
+            batch.terms.iter().any(|t| t.element.long_series) && batch.terms.iter().any(|t| !t.element.long_series)
+        );
         (mesh, batch, acc)
     }
 
