@@ -87,7 +87,9 @@ impl Instance {
     }
 
     fn damage(&mut self) -> DamageFigures {
-        let model = self.current.model.as_ref().expect("outputs need a model");
+        let model = self.current.model.as_mut().expect("outputs need a model");
+        model.apply_pending_samples();
+        let model = &*model;
         let key = (model.time(), model.stats().samples);
         match self.damage_cache {
             Some((t, n, d)) if (t, n) == key => d,

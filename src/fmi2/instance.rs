@@ -352,7 +352,9 @@ impl Instance {
         let started = std::time::Instant::now();
         let target = now + h;
         let (impacts, edge) = (model.dynamics().impacts, model.stats().edge_loading);
-        let result = model.advance_to(target);
+        // The last samples of the step wait for a full batch (or a read of the damage outputs,
+        // fmi2Terminate): a host stepping at 1 ms then costs what one long run costs.
+        let result = model.advance_to_deferred(target);
         let warnings = model.take_warnings();
         let events = (model.dynamics().impacts - impacts, !edge && model.stats().edge_loading);
         self.current.run_time += started.elapsed().as_secs_f64();
@@ -397,9 +399,11 @@ impl Instance {
         if dir.is_empty() {
             return Status::Ok;
         }
-        let Some(model) = self.current.model.as_ref() else {
+        let Some(model) = self.current.model.as_mut() else {
             return Status::Ok;
         };
+        model.apply_pending_samples();
+        let model = &*model;
         match crate::report::write_results(std::path::Path::new(&dir), model, self.current.run_time) {
             Ok(()) => {
                 self.event(&format!("results written to {dir}"));

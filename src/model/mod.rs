@@ -201,10 +201,22 @@ impl HipModel {
         &self.cup
     }
 
-    /// Advances the model to time `t`, s. With a signal known ahead the step sequence does not
-    /// depend on `t` (outputs come from the dense output); a host-driven signal makes the last
-    /// step land on `t`.
+    /// Advances the model to time `t`, s, and applies every sample taken to the surface sums.
+    /// With a signal known ahead the step sequence does not depend on `t` (outputs come from
+    /// the dense output); a host-driven signal makes the last step land on `t`.
     pub fn advance_to(&mut self, t: f64) -> Result<(), ModelError> {
+        let result = self.advance_to_deferred(t);
+        self.apply_pending_samples();
+        result
+    }
+
+    /// [`HipModel::advance_to`] that leaves the last samples taken (fewer than a batch) to be
+    /// added to the surface sums later, so that a host stepping in small steps still fills
+    /// whole batches. The sums are the same bits either way; call
+    /// [`HipModel::apply_pending_samples`] before reading them ([`HipModel::accumulators`],
+    /// [`HipModel::damage`]). Copies ([`Clone`], [`HipModel::to_bytes`]) keep the pending
+    /// samples.
+    pub fn advance_to_deferred(&mut self, t: f64) -> Result<(), ModelError> {
         if !t.is_finite() {
             return Err(ModelError::NonFiniteTime);
         }
@@ -226,19 +238,27 @@ impl HipModel {
             if let Err(e) = self.dynamics.step(&self.body, self.signal.as_ref(), self.spec, limit) {
                 // The run is valid up to the last accepted step: outputs are read there.
                 self.time = self.dynamics.stepper.t.clamp(self.time, t);
-                self.flush_surface();
                 return Err(e.into());
             }
             if let Err(v) = self.check_limits() {
                 // The run is valid up to the start of this step.
                 self.time = self.dynamics.stepper.last_step().t0.clamp(self.time, t);
-                self.flush_surface();
                 return Err(ModelError::Limit(v));
             }
         }
         self.time = t;
-        self.flush_surface();
         Ok(())
+    }
+
+    /// Adds the samples taken but not yet applied to the surface sums (see
+    /// [`HipModel::advance_to_deferred`]).
+    pub fn apply_pending_samples(&mut self) {
+        self.flush_surface();
+    }
+
+    /// Whether samples wait to be added to the surface sums.
+    pub fn has_pending_samples(&self) -> bool {
+        !self.batch.is_empty()
     }
 
     /// Checks the validity limits at the end of the last accepted step; a warning episode's
@@ -367,8 +387,13 @@ impl HipModel {
         &self.mesh
     }
 
-    /// The per-element sums so far.
+    /// The per-element sums so far (of the samples applied: see
+    /// [`HipModel::advance_to_deferred`]).
     pub fn accumulators(&self) -> &Accumulators {
+        debug_assert!(
+            !self.has_pending_samples(),
+            "the surface sums are read with samples pending"
+        );
         &self.accumulators
     }
 
@@ -378,8 +403,10 @@ impl HipModel {
         DamageSettings::new(&self.params, self.stats.sampled_time)
     }
 
-    /// The surface figures after one year of service, from the samples so far.
+    /// The surface figures after one year of service, from the samples so far (all applied:
+    /// see [`HipModel::advance_to_deferred`]).
     pub fn damage(&self) -> DamageFigures {
+        debug_assert!(!self.has_pending_samples(), "the damage is read with samples pending");
         damage_figures_threaded(
             &self.accumulators,
             &self.mesh,
@@ -426,7 +453,7 @@ impl Clone for HipModel {
             stats: self.stats,
             time: self.time,
             surface_enabled: self.surface_enabled,
-            batch: Batch::default(),
+            batch: self.batch.clone(),
             kernel_threads: self.kernel_threads,
             limits: self.limits,
             warnings: self.warnings.clone(),
@@ -449,7 +476,7 @@ struct Snapshot {
 }
 
 /// Magic bytes and format version at the head of a serialized model.
-const SNAPSHOT_MAGIC: &[u8; 8] = b"HIPWEAR1";
+const SNAPSHOT_MAGIC: &[u8; 8] = b"HIPWEAR2";
 
 impl HipModel {
     /// The host input, if the model is driven by a host.
@@ -487,11 +514,22 @@ impl HipModel {
 
     /// The whole state as bytes (a versioned binary format).
     pub fn to_bytes(&self) -> Vec<u8> {
+        let mut accumulators = self.accumulators.clone();
+        if self.has_pending_samples() {
+            // The pending samples go into the copy: the same bits as applying them here.
+            flush(
+                &mut self.batch.clone(),
+                &mut accumulators,
+                &self.mesh,
+                self.kernel_threads,
+                None,
+            );
+        }
         let snapshot = Snapshot {
             params: self.params.clone(),
             host: self.host_input().copied(),
             dynamics: self.dynamics,
-            accumulators: self.accumulators.clone(),
+            accumulators,
             clock: self.clock,
             stats: self.stats,
             time: self.time,
