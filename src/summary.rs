@@ -4,6 +4,7 @@
 use crate::model::HipModel;
 use crate::params::{Choice, Params, WearLaw};
 use crate::surface::damage::{law_index, mix_figures_threaded, yearly_constant_geometry, Activity, MAX_ACTIVITIES};
+use crate::surface::KernelThreads;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -149,7 +150,7 @@ impl Summary {
 
     /// The summary of a model's run so far; `run_time_s` is the driver's measurement.
     pub fn of(model: &HipModel, run_time_s: f64) -> Summary {
-        Summary::combine(&[model], run_time_s, model.kernel_threads())
+        Summary::combine(&[model], run_time_s, model.threads())
     }
 
     /// The summary of a year of service made of several activities (each a model run on the
@@ -178,7 +179,7 @@ impl Summary {
             ));
         }
         let models: Vec<&HipModel> = runs.iter().map(|r| r.model).collect();
-        let mut total = Summary::combine(&models, run_time_s, first.model.kernel_threads());
+        let mut total = Summary::combine(&models, run_time_s, first.model.threads());
         total.activities = Some(
             runs.iter()
                 .map(|r| ActivitySummary {
@@ -191,7 +192,7 @@ impl Summary {
     }
 
     /// The figures of a year made of the runs of `models` (one model: its own year).
-    fn combine(models: &[&HipModel], run_time_s: f64, threads: usize) -> Summary {
+    fn combine(models: &[&HipModel], run_time_s: f64, threads: &KernelThreads) -> Summary {
         let activities: Vec<Activity> = models
             .iter()
             .map(|m| Activity::new(m.accumulators(), m.damage_settings()))

@@ -8,7 +8,7 @@
 use hipwear::contact::ContactLaw;
 use hipwear::params::{Params, SlidingModel};
 use hipwear::surface::accumulate::{accumulate, flush, Accumulators, Batch};
-use hipwear::surface::{ContactSample, CupFrame, CupMesh};
+use hipwear::surface::{ContactSample, CupFrame, CupMesh, KernelThreads};
 use nalgebra::Vector3;
 
 /// A small deterministic generator of uniform numbers in [0, 1).
@@ -126,13 +126,14 @@ fn kernel(
 ) -> Accumulators {
     let mut acc = Accumulators::new(mesh.len());
     let mut batch = Batch::default();
+    let threads = KernelThreads::new(threads);
     for s in samples {
         accumulate(&mut batch, &mut acc, mesh, cup, law, sliding, s);
         if batch.is_full() {
-            flush(&mut batch, &mut acc, mesh, threads, depth);
+            flush(&mut batch, &mut acc, mesh, &threads, depth);
         }
     }
-    flush(&mut batch, &mut acc, mesh, threads, depth);
+    flush(&mut batch, &mut acc, mesh, &threads, depth);
     acc
 }
 

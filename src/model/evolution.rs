@@ -33,7 +33,7 @@ use crate::surface::accumulate::{accumulate, flush, Batch};
 use crate::surface::damage::{element_damage, Activity, DamageSettings, YearFigures};
 use crate::surface::evolved::equilibrium;
 use crate::surface::wear::creep_strain;
-use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh};
+use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh, KernelThreads};
 use nalgebra::Vector3;
 
 /// Cycles in the first block of a run with surface updates: Eq. 34 is 0 below 26 s of loaded
@@ -116,7 +116,7 @@ pub struct Setting<'a> {
     /// The cup mesh.
     pub mesh: &'a CupMesh,
     /// Threads of the surface kernel.
-    pub threads: usize,
+    pub threads: &'a KernelThreads,
 }
 
 /// The head found no equilibrium on the evolved surface.
@@ -294,7 +294,7 @@ impl HipModel {
             spec,
             start: self.start_time(),
             mesh: self.mesh(),
-            threads: self.kernel_threads(),
+            threads: self.threads(),
         };
         evolve(
             &setting,
@@ -326,7 +326,7 @@ mod tests {
             spec: signal.load_spec(),
             start: 0.0,
             mesh: dynamic.mesh(),
-            threads: 1,
+            threads: &KernelThreads::single(),
         };
         let cycle = cycle_on_surface(&setting, &vec![0.0; dynamic.mesh().len()]).unwrap();
         let settings = DamageSettings::new(&p, cycle.sampled_time);

@@ -19,7 +19,7 @@ use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
 use crate::params::{InputSource, ParamError, Params};
 use crate::surface::accumulate::{accumulate, flush, Batch};
 use crate::surface::damage::damage_figures_threaded;
-use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh, DamageFigures, DamageSettings};
+use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh, DamageFigures, DamageSettings, KernelThreads};
 
 /// Why a model could not be built or advanced.
 #[derive(Debug, Clone, PartialEq)]
@@ -109,7 +109,8 @@ pub struct HipModel {
     time: f64,
     surface_enabled: bool,
     batch: Batch,
-    kernel_threads: usize,
+    /// The threads of the surface kernel and the damage evaluation (a copy gets its own).
+    kernel_threads: KernelThreads,
     limits: LimitMonitor,
     warnings: Vec<String>,
 }
@@ -145,7 +146,7 @@ impl HipModel {
             time: window.start,
             surface_enabled: true,
             batch: Batch::default(),
-            kernel_threads: 1,
+            kernel_threads: KernelThreads::single(),
             limits: LimitMonitor::new(&params),
             warnings: Vec::new(),
             params,
@@ -356,15 +357,18 @@ impl HipModel {
             &mut self.batch,
             &mut self.accumulators,
             &self.mesh,
-            self.kernel_threads,
+            &self.kernel_threads,
             None,
         );
     }
 
     /// Threads the surface kernel may use (1 by default; results are bit-identical for any
-    /// number).
+    /// number). More than one keeps a helper thread (parked between batches, started at the
+    /// first batch) until the model is dropped; the work is split between at most two.
     pub fn set_kernel_threads(&mut self, threads: usize) {
-        self.kernel_threads = threads.max(1);
+        if threads.max(1) != self.kernel_threads.count() {
+            self.kernel_threads = KernelThreads::new(threads);
+        }
     }
 
     /// Start of the run window, s.
@@ -379,7 +383,12 @@ impl HipModel {
 
     /// Threads the surface kernel and the damage evaluation use.
     pub fn kernel_threads(&self) -> usize {
-        self.kernel_threads
+        self.kernel_threads.count()
+    }
+
+    /// The threads themselves, for work on this model's surface.
+    pub fn threads(&self) -> &KernelThreads {
+        &self.kernel_threads
     }
 
     /// The cup mesh.
@@ -411,7 +420,7 @@ impl HipModel {
             &self.accumulators,
             &self.mesh,
             &self.damage_settings(),
-            self.kernel_threads,
+            &self.kernel_threads,
         )
     }
 
@@ -454,7 +463,7 @@ impl Clone for HipModel {
             time: self.time,
             surface_enabled: self.surface_enabled,
             batch: self.batch.clone(),
-            kernel_threads: self.kernel_threads,
+            kernel_threads: self.kernel_threads.clone(),
             limits: self.limits,
             warnings: self.warnings.clone(),
         }
@@ -521,7 +530,7 @@ impl HipModel {
                 &mut self.batch.clone(),
                 &mut accumulators,
                 &self.mesh,
-                self.kernel_threads,
+                &self.kernel_threads,
                 None,
             );
         }
@@ -578,7 +587,7 @@ impl HipModel {
             time: s.time,
             surface_enabled: s.surface_enabled,
             batch: Batch::default(),
-            kernel_threads: 1,
+            kernel_threads: KernelThreads::single(),
             limits: s.limits,
             warnings: Vec::new(),
         })

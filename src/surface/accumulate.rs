@@ -13,6 +13,7 @@ use super::cross_shear::OrientationTensor;
 use super::kernel::{apply_rows, ElementTerms};
 use super::mesh::CupMesh;
 use super::patch::Patch;
+use super::threads::KernelThreads;
 use super::{ContactSample, CupFrame};
 use crate::contact::ContactLaw;
 use crate::params::SlidingModel;
@@ -301,8 +302,14 @@ pub fn accumulate(
     batch.bounds.push(batch.spans.len());
 }
 
-/// Applies the batch to the sums, on `threads` threads split by rows, and empties it.
-pub fn flush(batch: &mut Batch, acc: &mut Accumulators, mesh: &CupMesh, threads: usize, depth: Option<&[f64]>) {
+/// Applies the batch to the sums, split by rows between `threads`, and empties it.
+pub fn flush(
+    batch: &mut Batch,
+    acc: &mut Accumulators,
+    mesh: &CupMesh,
+    threads: &KernelThreads,
+    depth: Option<&[f64]>,
+) {
     let mut row_load = std::mem::take(&mut batch.row_load);
     if batch.is_empty() {
         return;
@@ -311,7 +318,7 @@ pub fn flush(batch: &mut Batch, acc: &mut Accumulators, mesh: &CupMesh, threads:
     let last = batch.spans.iter().map(|s| s.row as usize + 1).max().unwrap_or(0);
     if first < last {
         let mut sums = RowSums::all(acc, mesh.cols(), depth);
-        if threads > 1 && last - first >= 8 {
+        if threads.parallel() && last - first >= 8 {
             // Split where half of the batch's candidate elements lie on either side.
             let total: usize = batch.spans.iter().map(|s| (s.end - s.start) as usize).sum();
             row_load.clear();
@@ -331,10 +338,10 @@ pub fn flush(batch: &mut Batch, acc: &mut Accumulators, mesh: &CupMesh, threads:
                 + 1;
             let (mut low, mut high) = sums.split_at_row(mid.min(last));
             let batch = &*batch;
-            std::thread::scope(|scope| {
-                scope.spawn(|| apply_rows(batch, mesh, &mut high, mid.min(last)..last));
-                apply_rows(batch, mesh, &mut low, first..mid.min(last));
-            });
+            threads.join(
+                || apply_rows(batch, mesh, &mut high, mid.min(last)..last),
+                || apply_rows(batch, mesh, &mut low, first..mid.min(last)),
+            );
         } else {
             apply_rows(batch, mesh, &mut sums, first..last);
         }

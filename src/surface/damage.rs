@@ -11,6 +11,7 @@
 use super::accumulate::Accumulators;
 use super::cross_shear::OrientationTensor;
 use super::mesh::CupMesh;
+use super::threads::KernelThreads;
 use super::wear::{creep_strain, kang_factors};
 use crate::params::{CrossShearModel, Params, WearLaw};
 
@@ -323,10 +324,10 @@ fn path_figures(activities: &[Activity]) -> (f64, f64) {
 }
 
 /// The surface figures after one year of service of a mix of activities (MODEL.md sections
-/// 5-7), computed over chunks of elements on up to `threads` threads; the chunks are combined
+/// 5-7), computed over chunks of elements split between `threads`; the chunks are combined
 /// in order, so the result is the same for any thread count. 1 to 16 activities that pass
 /// [`check_mix`], all on `mesh`.
-pub fn mix_figures_threaded(activities: &[Activity], mesh: &CupMesh, threads: usize) -> DamageFigures {
+pub fn mix_figures_threaded(activities: &[Activity], mesh: &CupMesh, threads: &KernelThreads) -> DamageFigures {
     debug_assert!(check_mix(activities).is_ok() && activities.iter().all(|a| a.acc.contact_time.len() == mesh.len()));
     assert!(
         (1..=MAX_ACTIVITIES).contains(&activities.len()),
@@ -337,32 +338,24 @@ pub fn mix_figures_threaded(activities: &[Activity], mesh: &CupMesh, threads: us
         .map(|a| a..(a + CHUNK).min(mesh.len()))
         .collect();
     let mut partials = vec![Partial::default(); chunks.len()];
-    let threads = threads.clamp(1, chunks.len().max(1));
-    if threads == 1 {
+    if !threads.parallel() {
         for (p, r) in partials.iter_mut().zip(&chunks) {
             *p = partial(activities, mesh, r.clone());
         }
     } else {
-        // Chunks dealt round-robin (the contacted elements gather in a band of rows), each
-        // thread returning its chunks' partials by index.
+        // Chunks dealt alternately (the contacted elements gather in a band of rows), each
+        // thread keeping its chunks' partials by index.
         let chunks = &chunks;
-        let results: Vec<Vec<(usize, Partial)>> = std::thread::scope(|scope| {
-            let handles: Vec<_> = (0..threads)
-                .map(|k| {
-                    scope.spawn(move || {
-                        (k..chunks.len())
-                            .step_by(threads)
-                            .map(|i| (i, partial(activities, mesh, chunks[i].clone())))
-                            .collect()
-                    })
-                })
-                .collect();
-            handles
-                .into_iter()
-                .map(|h| h.join().expect("a damage thread does not panic"))
-                .collect()
-        });
-        for (i, p) in results.into_iter().flatten() {
+        let share = |parity: usize, out: &mut Vec<(usize, Partial)>| {
+            out.extend(
+                (parity..chunks.len())
+                    .step_by(2)
+                    .map(|i| (i, partial(activities, mesh, chunks[i].clone()))),
+            )
+        };
+        let (mut odd, mut even) = (Vec::new(), Vec::new());
+        threads.join(|| share(1, &mut odd), || share(0, &mut even));
+        for (i, p) in odd.into_iter().chain(even) {
             partials[i] = p;
         }
     }
@@ -406,14 +399,14 @@ pub fn damage_figures_threaded(
     acc: &Accumulators,
     mesh: &CupMesh,
     s: &DamageSettings,
-    threads: usize,
+    threads: &KernelThreads,
 ) -> DamageFigures {
     mix_figures_threaded(&[Activity::new(acc, *s)], mesh, threads)
 }
 
 /// The surface figures after one year of service of one run, on one thread.
 pub fn damage_figures(acc: &Accumulators, mesh: &CupMesh, s: &DamageSettings) -> DamageFigures {
-    damage_figures_threaded(acc, mesh, s, 1)
+    damage_figures_threaded(acc, mesh, s, &KernelThreads::single())
 }
 
 /// One year of service under the paper's constant geometry (MODEL.md section 7).
@@ -492,9 +485,9 @@ mod tests {
         .unwrap();
         model.advance_to(0.6).unwrap();
         let (acc, mesh, s) = (model.accumulators(), model.mesh(), model.damage_settings());
-        let one = damage_figures_threaded(acc, mesh, &s, 1);
-        assert_eq!(one, damage_figures_threaded(acc, mesh, &s, 2));
-        assert_eq!(one, damage_figures_threaded(acc, mesh, &s, 3));
+        let one = damage_figures_threaded(acc, mesh, &s, &KernelThreads::single());
+        assert_eq!(one, damage_figures_threaded(acc, mesh, &s, &KernelThreads::new(2)));
+        assert_eq!(one, damage_figures_threaded(acc, mesh, &s, &KernelThreads::new(3)));
         assert!(one.volumetric_wear[0] > 0.0 && one.cross_shear > 0.0);
     }
 

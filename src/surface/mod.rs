@@ -10,12 +10,14 @@ mod kernel;
 mod lanes;
 pub mod mesh;
 pub mod patch;
+pub mod threads;
 pub mod wear;
 
 pub use accumulate::Accumulators;
 pub use damage::{DamageFigures, DamageSettings, ElementDamage};
 pub use frame::CupFrame;
 pub use mesh::CupMesh;
+pub use threads::KernelThreads;
 
 use nalgebra::Vector3;
 

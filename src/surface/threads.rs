@@ -1,0 +1,148 @@
+//! The threads the surface work is split between: the calling thread and at most one helper,
+//! kept alive (parked) between batches. Spawning a thread for each batch cost about 0.4 ms a
+//! batch on the development machine, waking a parked one about 0.1 ms (BENCHMARKS.md); at
+//! 172 batches a walking cycle, that is the difference between 2 and 1.3 cores' worth.
+//!
+//! The helper is a one-thread `rayon_core` pool whose thread we spawn ourselves, so that
+//! dropping the [`KernelThreads`] joins it: nothing of ours still runs when a host unloads the
+//! FMU after `fmi2FreeInstance`. It starts at the first split, so that copies never stepped
+//! (FMU state snapshots) hold no thread.
+
+use std::sync::{Mutex, OnceLock};
+use std::thread::JoinHandle;
+
+/// The calling thread and, for more than one thread, a helper kept between batches.
+pub struct KernelThreads {
+    /// Threads asked for (the work splits between at most two), 1.
+    count: usize,
+    /// The helper, started at the first split (`None` inside: one thread, or it could not
+    /// be started).
+    helper: OnceLock<Option<Helper>>,
+}
+
+/// A one-thread pool and its thread's handle.
+struct Helper {
+    /// Always `Some` but while being dropped.
+    pool: Option<rayon_core::ThreadPool>,
+    thread: Mutex<Option<JoinHandle<()>>>,
+}
+
+impl KernelThreads {
+    /// `count` threads (at least 1; the work uses at most two). If the helper thread cannot be
+    /// started, the work runs on the calling thread alone, with the same results.
+    pub fn new(count: usize) -> KernelThreads {
+        KernelThreads {
+            count: count.max(1),
+            helper: OnceLock::new(),
+        }
+    }
+
+    /// The calling thread alone.
+    pub fn single() -> KernelThreads {
+        KernelThreads::new(1)
+    }
+
+    /// Threads asked for, 1.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// Whether the work is split between two threads.
+    pub fn parallel(&self) -> bool {
+        self.count > 1
+    }
+
+    fn helper(&self) -> Option<&Helper> {
+        self.helper
+            .get_or_init(|| self.parallel().then(Helper::start).flatten())
+            .as_ref()
+    }
+
+    /// Runs `theirs` on the helper (or here, without one) and `mine` on the calling thread;
+    /// returns when both have. A panic in either is resumed here.
+    pub fn join<A: FnOnce() + Send, B: FnOnce()>(&self, theirs: A, mine: B) {
+        match self.helper().and_then(|h| h.pool.as_ref()) {
+            Some(pool) => pool.in_place_scope(|scope| {
+                scope.spawn(|_| theirs());
+                mine();
+            }),
+            None => {
+                theirs();
+                mine();
+            }
+        }
+    }
+}
+
+impl Helper {
+    fn start() -> Option<Helper> {
+        let thread = Mutex::new(None);
+        let pool = rayon_core::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .thread_name(|_| "hipwear-kernel".into())
+            .spawn_handler(|worker| {
+                let handle = std::thread::Builder::new()
+                    .name("hipwear-kernel".into())
+                    .spawn(|| worker.run())?;
+                *thread.lock().unwrap_or_else(|e| e.into_inner()) = Some(handle);
+                Ok(())
+            })
+            .build()
+            .ok()?;
+        Some(Helper {
+            pool: Some(pool),
+            thread,
+        })
+    }
+}
+
+impl Drop for Helper {
+    fn drop(&mut self) {
+        // Dropping the pool tells its thread to finish; joining waits until it has.
+        drop(self.pool.take());
+        if let Some(handle) = self.thread.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            let _ = handle.join();
+        }
+    }
+}
+
+impl std::fmt::Debug for KernelThreads {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("KernelThreads")
+            .field("count", &self.count)
+            .field("helper_started", &self.helper.get().is_some_and(Option::is_some))
+            .finish()
+    }
+}
+
+impl Clone for KernelThreads {
+    /// The same number of threads, with a helper of its own once it splits work.
+    fn clone(&self) -> KernelThreads {
+        KernelThreads::new(self.count)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_helper_starts_at_the_first_split_and_a_copy_without_one() {
+        let threads = KernelThreads::new(2);
+        assert!(threads.helper.get().is_none(), "no thread before any work");
+        let caller = std::thread::current().id();
+        let mut ran_on = None;
+        threads.join(|| ran_on = Some(std::thread::current().id()), || ());
+        assert!(ran_on.is_some_and(|id| id != caller), "the helper runs the other half");
+        let copy = threads.clone();
+        assert!(
+            copy.helper.get().is_none(),
+            "a copy holds no thread until it splits work"
+        );
+        drop(threads);
+        let single = KernelThreads::single();
+        let mut here = None;
+        single.join(|| here = Some(std::thread::current().id()), || ());
+        assert_eq!(here, Some(caller));
+    }
+}
