@@ -132,5 +132,46 @@ fn sweep(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, contact_law, dynamics, maps, damage, fmu_steps, sweep);
+/// The cost of splitting a batch between two threads: a helper kept between batches (what the
+/// kernel uses) against a thread spawned for each batch, each half a 20 us job, after 100 us
+/// of work on the calling thread alone (as between two batches).
+fn thread_split(c: &mut Criterion) {
+    use hipwear::surface::KernelThreads;
+    let work = |us: u64| {
+        let start = std::time::Instant::now();
+        while start.elapsed() < Duration::from_micros(us) {
+            std::hint::spin_loop();
+        }
+    };
+    let mut group = c.benchmark_group("split_a_batch");
+    group.sample_size(20).measurement_time(Duration::from_secs(5));
+    let threads = KernelThreads::new(2);
+    group.bench_function("kept_helper", |b| {
+        b.iter(|| {
+            work(100);
+            threads.join(|| work(20), || work(20));
+        })
+    });
+    group.bench_function("spawned_thread", |b| {
+        b.iter(|| {
+            work(100);
+            std::thread::scope(|scope| {
+                scope.spawn(|| work(20));
+                work(20);
+            });
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    contact_law,
+    dynamics,
+    maps,
+    damage,
+    fmu_steps,
+    sweep,
+    thread_split
+);
 criterion_main!(benches);

@@ -8,8 +8,10 @@
 //! FMU after `fmi2FreeInstance`. It starts at the first split, so that copies never stepped
 //! (FMU state snapshots) hold no thread.
 
-use std::sync::{Mutex, OnceLock};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 /// The calling thread and, for more than one thread, a helper kept between batches.
 pub struct KernelThreads {
@@ -24,6 +26,8 @@ pub struct KernelThreads {
 struct Helper {
     /// Always `Some` but while being dropped.
     pool: Option<rayon_core::ThreadPool>,
+    /// Set when work is handed over: the helper's busy wait for it ends.
+    work_ready: Arc<AtomicBool>,
     thread: Mutex<Option<JoinHandle<()>>>,
 }
 
@@ -61,11 +65,20 @@ impl KernelThreads {
     /// Runs `theirs` on the helper (or here, without one) and `mine` on the calling thread;
     /// returns when both have. A panic in either is resumed here.
     pub fn join<A: FnOnce() + Send, B: FnOnce()>(&self, theirs: A, mine: B) {
-        match self.helper().and_then(|h| h.pool.as_ref()) {
-            Some(pool) => pool.in_place_scope(|scope| {
-                scope.spawn(|_| theirs());
-                mine();
-            }),
+        match self.helper() {
+            Some(helper) => {
+                let pool = helper
+                    .pool
+                    .as_ref()
+                    .expect("the pool lives until the helper is dropped");
+                // Call off the helper's wait, if it is still waiting, for the next job.
+                helper.work_ready.store(true, Ordering::Release);
+                pool.in_place_scope(|scope| {
+                    scope.spawn(|_| theirs());
+                    mine();
+                });
+                helper.wait_for_work(pool);
+            }
             None => {
                 theirs();
                 mine();
@@ -91,14 +104,36 @@ impl Helper {
             .ok()?;
         Some(Helper {
             pool: Some(pool),
+            work_ready: Arc::new(AtomicBool::new(false)),
             thread,
         })
     }
 }
 
+impl Helper {
+    /// Keeps the helper busy for up to [`BUSY_WAIT`] or until the next job: a thread that
+    /// sleeps lets its CPU idle, and waking an idle CPU of a virtual machine took about as long
+    /// as spawning a thread (BENCHMARKS.md).
+    fn wait_for_work(&self, pool: &rayon_core::ThreadPool) {
+        self.work_ready.store(false, Ordering::Release);
+        let ready = Arc::clone(&self.work_ready);
+        pool.spawn(move || {
+            let start = Instant::now();
+            while !ready.load(Ordering::Acquire) && start.elapsed() < BUSY_WAIT {
+                std::hint::spin_loop();
+            }
+        });
+    }
+}
+
+/// How long the helper waits busily for the next job before it sleeps.
+const BUSY_WAIT: Duration = Duration::from_millis(1);
+
 impl Drop for Helper {
     fn drop(&mut self) {
-        // Dropping the pool tells its thread to finish; joining waits until it has.
+        // Dropping the pool tells its thread to finish (after a busy wait, at most
+        // BUSY_WAIT); joining waits until it has.
+        self.work_ready.store(true, Ordering::Release);
         drop(self.pool.take());
         if let Some(handle) = self.thread.lock().unwrap_or_else(|e| e.into_inner()).take() {
             let _ = handle.join();
