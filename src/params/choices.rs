@@ -119,7 +119,7 @@ choice!(
     WearLaw {
         /// Kang et al. 2008, Eq. 32: k = 3.28e-7 ln(CS) + 1.62e-6 mm^3/(N m).
         Kang2008 = "kang2008": "Eq. 32: k = 3.28e-7 ln CS + 1.62e-6 mm^3/(N m)",
-        /// Kang et al. 2009, Eq. 33: k = exp(-13.1 + 0.19 ln CS - 0.29 p_mean[MPa]).
+        /// Kang et al. 2009, Eq. 33: k = exp(-13.1 + 0.19 ln CS - 0.29 p_mean \[MPa\]).
         Kang2009 = "kang2009": "Eq. 33: k = exp(-13.1 + 0.19 ln CS - 0.29 p_mean/MPa) mm^3/(N m)",
         /// A constant wear factor, `constant_wear_factor`.
         Constant = "constant": "the constant wear factor constant_wear_factor",

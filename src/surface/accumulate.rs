@@ -3,11 +3,12 @@
 //! over the elements of the patch only.
 //!
 //! Samples are batched ([`Batch`]): each sample's patch spans are found when it is taken, and
-//! the batch is applied row by row by [`super::kernel`], every sample of the batch on a chunk
-//! of a row while the chunk's sums sit in registers. Rows are independent, so a batch may be
-//! split between threads by rows; each element still receives its samples in time order, so
-//! the sums are bit-identical whatever the batch size or the thread count. The batch's buffers
-//! keep their capacity: nothing is allocated per sample once the first batch has run.
+//! the batch is applied row by row by the surface kernel (`surface/kernel.rs`), every sample
+//! of the batch on a chunk of a row while the chunk's sums sit in registers. Rows are
+//! independent, so a batch may be split between threads by rows; each element still receives
+//! its samples in time order, so the sums are bit-identical whatever the batch size or the
+//! thread count. The batch's buffers keep their capacity: nothing is allocated per sample once
+//! the first batch has run.
 
 use super::cross_shear::OrientationTensor;
 use super::kernel::{apply_rows, ElementTerms};
