@@ -43,7 +43,9 @@ pub(super) trait Lanes: Copy {
     fn recip_sqrt(self) -> Self;
 }
 
-/// The portable lanes: plain arrays the compiler vectorises, unfused arithmetic.
+/// The portable lanes: plain arrays the compiler vectorises (SSE2, NEON), unfused arithmetic.
+/// A condition is a lane of 0.0 or 1.0, so that selecting is a product, which vectorises
+/// where a `bool` array does not.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Portable(pub(super) [f64; 4]);
 
@@ -60,7 +62,7 @@ impl Portable {
 
 impl Lanes for Portable {
     const WIDTH: usize = 4;
-    type Mask = [bool; 4];
+    type Mask = Portable;
 
     #[inline(always)]
     fn splat(x: f64) -> Portable {
@@ -101,26 +103,23 @@ impl Lanes for Portable {
     }
 
     #[inline(always)]
-    fn positive(self) -> [bool; 4] {
-        self.0.map(|x| x > 0.0)
+    fn positive(self) -> Portable {
+        Portable(self.0.map(|x| if x > 0.0 { 1.0 } else { 0.0 }))
+    }
+
+    /// `self * mask`: exact for the finite values the kernel selects.
+    #[inline(always)]
+    fn or_zero(self, mask: Portable) -> Portable {
+        self.mul(mask)
     }
 
     #[inline(always)]
-    fn or_zero(self, mask: [bool; 4]) -> Portable {
-        let mut out = self.0;
-        for (o, m) in out.iter_mut().zip(mask) {
-            *o = if m { *o } else { 0.0 };
-        }
-        Portable(out)
-    }
-
-    #[inline(always)]
-    fn add_where(self, v: Portable, mask: [bool; 4]) -> Portable {
+    fn add_where(self, v: Portable, mask: Portable) -> Portable {
         self.add(v.or_zero(mask))
     }
 
     #[inline(always)]
-    fn mul_add_where(self, b: Portable, c: Portable, mask: [bool; 4]) -> Portable {
+    fn mul_add_where(self, b: Portable, c: Portable, mask: Portable) -> Portable {
         c.add_where(self.mul(b), mask)
     }
 
