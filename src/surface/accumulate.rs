@@ -311,10 +311,10 @@ pub fn flush(
     threads: &KernelThreads,
     depth: Option<&[f64]>,
 ) {
-    let mut row_load = std::mem::take(&mut batch.row_load);
     if batch.is_empty() {
         return;
     }
+    let mut row_load = std::mem::take(&mut batch.row_load);
     let first = batch.spans.iter().map(|s| s.row as usize).min().unwrap_or(0);
     let last = batch.spans.iter().map(|s| s.row as usize + 1).max().unwrap_or(0);
     if first < last {
