@@ -159,12 +159,18 @@ pub fn run(p: &mut Prepared, record: bool, progress: &mut Progress) -> Result<Ve
     let label = p.label.clone();
     for k in 1..=chunks {
         let t = if k == chunks { end } else { start + k as f64 * interval };
-        p.model.advance_to(t)?;
+        // The pieces for the progress bar and the series need no sums: the samples are applied
+        // in whole batches, and the rest at the end.
+        if let Err(e) = p.model.advance_to_deferred(t) {
+            p.model.apply_pending_samples();
+            return Err(e);
+        }
         if record {
             rows.push(timeseries::record(&p.model));
         }
         progress.show(k as f64, chunks as f64, &label);
     }
+    p.model.apply_pending_samples();
     progress.finish();
     Ok(rows)
 }
