@@ -335,7 +335,6 @@ impl HipModel {
             accumulate(
                 &mut self.batch,
                 &mut self.accumulators,
-                &self.mesh,
                 &self.cup,
                 &self.body.law,
                 self.params.sliding_model,

@@ -2,8 +2,8 @@
 //! contact time `sum dt`, `sum ds` and the orientation tensor, updated at each wear sample
 //! over the elements of the patch only.
 //!
-//! Samples are batched ([`Batch`]): each sample's patch spans are found when it is taken, and
-//! the batch is applied row by row by the surface kernel (`surface/kernel.rs`), every sample
+//! Samples are batched ([`Batch`]): when the batch is applied, each sample's patch spans are
+//! found (half the samples on each thread), and the batch is applied row by row by the surface kernel (`surface/kernel.rs`), every sample
 //! of the batch on a chunk of a row while the chunk's sums sit in registers. Rows are
 //! independent, so a batch may be split between threads by rows; each element still receives
 //! its samples in time order, so the sums are bit-identical whatever the batch size or the
@@ -112,6 +112,8 @@ pub(super) struct SampleTerms {
     pub(super) cup: f64,
     /// Whether the sliding model is the contact path's.
     pub(super) contact_path: bool,
+    /// The contact patch, whose spans are found when the batch is applied.
+    pub(super) patch: Patch,
     /// The constants of the per-element arithmetic.
     pub(super) element: ElementTerms,
 }
@@ -137,6 +139,9 @@ pub struct Batch {
     pub(super) spans: Vec<Span>,
     /// `spans[bounds[k]..bounds[k + 1]]` are sample k's.
     pub(super) bounds: Vec<usize>,
+    /// The spans the helper thread finds, and the end of each of its samples' (reused).
+    helper_spans: Vec<Span>,
+    helper_ends: Vec<usize>,
     /// Candidate elements per row, to split a batch between threads (reused).
     row_load: Vec<usize>,
 }
@@ -244,12 +249,10 @@ impl<'a> RowSums<'a> {
     }
 }
 
-/// Adds one sample to the batch (its patch spans found now) and its contact-path weight to
-/// the path tensor.
+/// Adds one sample to the batch and its contact-path weight to the path tensor.
 pub fn accumulate(
     batch: &mut Batch,
     acc: &mut Accumulators,
-    mesh: &CupMesh,
     cup: &CupFrame,
     law: &ContactLaw,
     sliding: SlidingModel,
@@ -282,25 +285,53 @@ pub fn accumulate(
         offset,
         cup: law.cup_radius,
         contact_path: path.is_some(),
+        patch: Patch {
+            normal: n,
+            half_angle: law.half_angle(delta),
+            chord2_limit: 2.0 * law.one_minus_cos_half_angle(delta),
+        },
         element: ElementTerms::new(law, delta, path, s.weight),
     });
-    if batch.bounds.is_empty() {
-        batch.bounds.push(0);
+}
+
+/// Appends the patch spans of `terms`' samples to `spans`, and the end of each sample's to
+/// `ends`.
+fn find_spans(terms: &[SampleTerms], mesh: &CupMesh, spans: &mut Vec<Span>, ends: &mut Vec<usize>) {
+    for t in terms {
+        mesh.patch_spans(&t.patch, |row, cols| {
+            spans.push(Span {
+                row: row as u32,
+                start: cols.start as u32,
+                end: cols.end as u32,
+            })
+        });
+        ends.push(spans.len());
     }
-    let patch = Patch {
-        normal: n,
-        half_angle: law.half_angle(delta),
-        chord2_limit: 2.0 * law.one_minus_cos_half_angle(delta),
+}
+
+/// Finds every sample's patch spans (`batch.spans`, `batch.bounds`), the second half of the
+/// samples on the helper thread.
+pub(super) fn find_batch_spans(batch: &mut Batch, mesh: &CupMesh, threads: &KernelThreads) {
+    let half = if threads.parallel() {
+        batch.terms.len() / 2
+    } else {
+        batch.terms.len()
     };
-    let spans = &mut batch.spans;
-    mesh.patch_spans(&patch, |row, cols| {
-        spans.push(Span {
-            row: row as u32,
-            start: cols.start as u32,
-            end: cols.end as u32,
-        })
-    });
-    batch.bounds.push(batch.spans.len());
+    let (mine, theirs) = batch.terms.split_at(half);
+    let (spans, bounds) = (&mut batch.spans, &mut batch.bounds);
+    let (helper_spans, helper_ends) = (&mut batch.helper_spans, &mut batch.helper_ends);
+    spans.clear();
+    bounds.clear();
+    bounds.push(0);
+    helper_spans.clear();
+    helper_ends.clear();
+    threads.join(
+        || find_spans(theirs, mesh, helper_spans, helper_ends),
+        || find_spans(mine, mesh, spans, bounds),
+    );
+    let offset = spans.len();
+    spans.extend_from_slice(helper_spans);
+    bounds.extend(helper_ends.iter().map(|end| end + offset));
 }
 
 /// Applies the batch to the sums, split by rows between `threads`, and empties it.
@@ -314,6 +345,7 @@ pub fn flush(
     if batch.is_empty() {
         return;
     }
+    find_batch_spans(batch, mesh, threads);
     let mut row_load = std::mem::take(&mut batch.row_load);
     let first = batch.spans.iter().map(|s| s.row as usize).min().unwrap_or(0);
     let last = batch.spans.iter().map(|s| s.row as usize + 1).max().unwrap_or(0);

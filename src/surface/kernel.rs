@@ -409,7 +409,8 @@ fn compression<L: Lanes>(c: &ElementTerms, chord2: L) -> L {
 
 #[cfg(test)]
 mod tests {
-    use super::super::accumulate::{accumulate, Accumulators};
+    use super::super::accumulate::{accumulate, find_batch_spans, Accumulators};
+    use super::super::threads::KernelThreads;
     use super::super::{ContactSample, CupFrame};
     use super::*;
     use crate::contact::ContactLaw;
@@ -447,11 +448,12 @@ mod tests {
                 force: Vector3::zeros(),
                 friction_moment: Vector3::zeros(),
             };
-            accumulate(&mut batch, &mut acc, &mesh, &cup, &law, SlidingModel::Kinematic, &s);
+            accumulate(&mut batch, &mut acc, &cup, &law, SlidingModel::Kinematic, &s);
         }
         assert!(
             batch.terms.iter().any(|t| t.element.long_series) && batch.terms.iter().any(|t| !t.element.long_series)
         );
+        find_batch_spans(&mut batch, &mesh, &KernelThreads::single());
         (mesh, batch, acc)
     }
 
