@@ -19,8 +19,13 @@ fn contact_law(c: &mut Criterion) {
 }
 
 fn one_cycle(params: Params, surface: bool) -> f64 {
+    one_cycle_on(params, surface, 1)
+}
+
+fn one_cycle_on(params: Params, surface: bool, threads: usize) -> f64 {
     let model = HipModel::builtin_walking(params, 1.0).unwrap();
     let mut model = if surface { model } else { model.without_surface() };
+    model.set_kernel_threads(threads);
     model.advance_to(1.1).unwrap();
     model.stats().peak_pressure
 }
@@ -46,6 +51,16 @@ fn maps(c: &mut Criterion) {
                 b.iter(|| one_cycle(params.clone(), true))
             });
         }
+    }
+    // The kernel and the damage split between the calling thread and the kept helper.
+    for dt in [1e-4, 7e-4] {
+        let params = Params {
+            wear_sample_interval: dt,
+            ..Params::default()
+        };
+        group.bench_function(format!("rho360_dt{dt:e}_2_threads"), |b| {
+            b.iter(|| one_cycle_on(params.clone(), true, 2))
+        });
     }
     group.finish();
 }
