@@ -254,7 +254,13 @@ impl HipModel {
     /// Adds the samples taken but not yet applied to the surface sums (see
     /// [`HipModel::advance_to_deferred`]).
     pub fn apply_pending_samples(&mut self) {
-        self.flush_surface();
+        flush(
+            &mut self.batch,
+            &mut self.accumulators,
+            &self.mesh,
+            &self.kernel_threads,
+            None,
+        );
     }
 
     /// Whether samples wait to be added to the surface sums.
@@ -330,7 +336,7 @@ impl HipModel {
         );
         if self.surface_enabled {
             if self.batch.is_full() {
-                self.flush_surface();
+                self.apply_pending_samples();
             }
             accumulate(
                 &mut self.batch,
@@ -348,17 +354,6 @@ impl HipModel {
     pub fn without_surface(mut self) -> HipModel {
         self.surface_enabled = false;
         self
-    }
-
-    /// Applies the samples taken but not yet added to the surface sums.
-    fn flush_surface(&mut self) {
-        flush(
-            &mut self.batch,
-            &mut self.accumulators,
-            &self.mesh,
-            &self.kernel_threads,
-            None,
-        );
     }
 
     /// Threads the surface kernel may use (1 by default; results are bit-identical for any

@@ -360,7 +360,7 @@ pub fn flush(
                 row_load[s.row as usize - first] += (s.end - s.start) as usize;
             }
             let mut running = 0;
-            let mid = first
+            let mid = (first
                 + row_load
                     .iter()
                     .position(|c| {
@@ -368,12 +368,13 @@ pub fn flush(
                         2 * running >= total
                     })
                     .unwrap_or(0)
-                + 1;
-            let (mut low, mut high) = sums.split_at_row(mid.min(last));
+                + 1)
+            .min(last);
+            let (mut low, mut high) = sums.split_at_row(mid);
             let batch = &*batch;
             threads.join(
-                || apply_rows(batch, mesh, &mut high, mid.min(last)..last),
-                || apply_rows(batch, mesh, &mut low, first..mid.min(last)),
+                || apply_rows(batch, mesh, &mut high, mid..last),
+                || apply_rows(batch, mesh, &mut low, first..mid),
             );
         } else {
             apply_rows(batch, mesh, &mut sums, first..last);
