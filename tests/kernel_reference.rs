@@ -10,22 +10,15 @@ use hipwear::params::{Params, SlidingModel};
 use hipwear::surface::accumulate::{accumulate, flush, Accumulators, Batch};
 use hipwear::surface::{ContactSample, CupFrame, CupMesh, KernelThreads};
 use nalgebra::Vector3;
+use support::fuzz::Rng;
 
-/// A small deterministic generator of uniform numbers in [0, 1).
-fn uniform(seed: u64) -> impl FnMut() -> f64 {
-    let mut state = seed;
-    move || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+mod support;
 
 /// Walking-like samples: normals scattered about a point 20 deg off the cup pole, penetrations
 /// of 5 to 30 um, head velocities and angular velocities of gait's size.
 fn samples(law: &ContactLaw, cup: &CupFrame, count: usize) -> Vec<ContactSample> {
-    let mut rand = uniform(11);
+    let mut rng = Rng(11);
+    let mut rand = || rng.uniform();
     let centre = (cup.pole * 20f64.to_radians().cos() + cup.e1 * 20f64.to_radians().sin()).normalize();
     (0..count)
         .map(|k| {
@@ -55,15 +48,28 @@ fn samples(law: &ContactLaw, cup: &CupFrame, count: usize) -> Vec<ContactSample>
         .collect()
 }
 
-/// The seven sums by brute force over every element and sample, `sum P ds dy^2` apart.
-fn reference(
-    mesh: &CupMesh,
-    cup: &CupFrame,
-    law: &ContactLaw,
+/// A comparison: the implant, its mesh, the sliding model, the samples and, on an evolved
+/// surface, each element's depth (m).
+#[derive(Clone, Copy)]
+struct Case<'a> {
+    mesh: &'a CupMesh,
+    cup: &'a CupFrame,
+    law: &'a ContactLaw,
     sliding: SlidingModel,
-    samples: &[ContactSample],
-    depth: Option<&[f64]>,
-) -> (Accumulators, Vec<f64>) {
+    samples: &'a [ContactSample],
+    depth: Option<&'a [f64]>,
+}
+
+/// The seven sums by brute force over every element and sample, `sum P ds dy^2` apart.
+fn reference(c: &Case) -> (Accumulators, Vec<f64>) {
+    let Case {
+        mesh,
+        cup,
+        law,
+        sliding,
+        samples,
+        depth,
+    } = *c;
     let mut acc = Accumulators::new(mesh.len());
     let mut yy = vec![0.0; mesh.len()];
     for s in samples {
@@ -115,15 +121,15 @@ fn reference(
 
 /// The kernel's sums: samples batched as the model batches them, the batch applied on
 /// `threads` threads whenever it is full.
-fn kernel(
-    mesh: &CupMesh,
-    cup: &CupFrame,
-    law: &ContactLaw,
-    sliding: SlidingModel,
-    samples: &[ContactSample],
-    depth: Option<&[f64]>,
-    threads: usize,
-) -> Accumulators {
+fn kernel(c: &Case, threads: usize) -> Accumulators {
+    let Case {
+        mesh,
+        cup,
+        law,
+        sliding,
+        samples,
+        depth,
+    } = *c;
     let mut acc = Accumulators::new(mesh.len());
     let mut batch = Batch::default();
     let threads = KernelThreads::new(threads);
@@ -170,15 +176,22 @@ fn check(params: Params, sliding: SlidingModel, with_depth: bool) {
     let law = ContactLaw::from_params(&params);
     let cup = CupFrame::from_params(&params);
     let mesh = CupMesh::new(params.mesh_resolution, params.cup_radius(), params.cup_opening_angle);
-    let mut rand = uniform(5);
-    let depth: Vec<f64> = (0..mesh.len()).map(|_| 4e-6 * rand()).collect();
-    let depth = with_depth.then_some(&depth[..]);
+    let mut rng = Rng(5);
+    let depth: Vec<f64> = (0..mesh.len()).map(|_| 4e-6 * rng.uniform()).collect();
     let samples = samples(&law, &cup, 150);
-    let (expected, yy) = reference(&mesh, &cup, &law, sliding, &samples, depth);
+    let case = Case {
+        mesh: &mesh,
+        cup: &cup,
+        law: &law,
+        sliding,
+        samples: &samples,
+        depth: with_depth.then_some(&depth[..]),
+    };
+    let (expected, yy) = reference(&case);
     let touched = expected.contact_time.iter().filter(|t| **t > 0.0).count();
     assert!(touched > mesh.len() / 20, "only {touched} elements in contact");
     for threads in [1, 2] {
-        let got = kernel(&mesh, &cup, &law, sliding, &samples, depth, threads);
+        let got = kernel(&case, threads);
         let worst = worst_relative_difference(&seven(&got, None), &seven(&expected, Some(&yy)));
         assert!(
             worst < 1e-12,

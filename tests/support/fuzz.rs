@@ -55,6 +55,10 @@ impl Rng {
             .wrapping_add(1442695040888963407);
         self.0 >> 11
     }
+    /// A number uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        self.next() as f64 / (1u64 << 53) as f64
+    }
     /// A number in `0..n`.
     pub fn below(&mut self, n: u64) -> u64 {
         self.next() % n.max(1)
@@ -70,7 +74,7 @@ impl Rng {
             3 => 1e300,
             4 => -1e6,
             5 => 0.0,
-            _ => (self.next() as f64 / (1u64 << 53) as f64 - 0.3) * 3000.0,
+            _ => (self.uniform() - 0.3) * 3000.0,
         }
     }
 }
