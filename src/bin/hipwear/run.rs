@@ -157,13 +157,14 @@ pub fn run(p: &mut Prepared, record: bool, progress: &mut Progress) -> Result<Ve
         rows.push(timeseries::record(&p.model));
     }
     let label = p.label.clone();
+    // The pieces for the progress bar and the series need no sums: the samples are applied in
+    // whole batches, and the rest at the end (after a failure too).
+    let mut outcome = Ok(());
     for k in 1..=chunks {
         let t = if k == chunks { end } else { start + k as f64 * interval };
-        // The pieces for the progress bar and the series need no sums: the samples are applied
-        // in whole batches, and the rest at the end.
-        if let Err(e) = p.model.advance_to_deferred(t) {
-            p.model.apply_pending_samples();
-            return Err(e);
+        outcome = p.model.advance_to_deferred(t);
+        if outcome.is_err() {
+            break;
         }
         if record {
             rows.push(timeseries::record(&p.model));
@@ -171,6 +172,7 @@ pub fn run(p: &mut Prepared, record: bool, progress: &mut Progress) -> Result<Ve
         progress.show(k as f64, chunks as f64, &label);
     }
     p.model.apply_pending_samples();
+    outcome?;
     progress.finish();
     Ok(rows)
 }
