@@ -3,8 +3,8 @@
 //! vectorises for whatever the target has (SSE2, NEON). The kernel is written once, generic
 //! over [`Lanes`]; each type computes the same formulas, to round-off: the portable type does
 //! not fuse multiply-adds (a fused one is a library call where the target lacks FMA), and the
-//! AVX-512 type refines the hardware's 14-bit reciprocal square root by two Newton steps
-//! instead of a square root and a division.
+//! AVX-512 type refines the hardware's 14-bit reciprocal square root by one step of the third
+//! order instead of a square root and a division.
 //!
 //! The AVX types call `std::arch` intrinsics. They are created only inside the kernel entry
 //! points of [`super::kernel`] compiled with the matching `target_feature` and called after
@@ -36,9 +36,15 @@ pub(super) trait Lanes: Copy {
     /// `self` where `mask` holds, else 0.
     fn or_zero(self, mask: Self::Mask) -> Self;
     /// `self + v` where `mask` holds, else `self`.
-    fn add_where(self, v: Self, mask: Self::Mask) -> Self;
+    #[inline(always)]
+    fn add_where(self, v: Self, mask: Self::Mask) -> Self {
+        self.add(v.or_zero(mask))
+    }
     /// `self * b + c` where `mask` holds, else `c`.
-    fn mul_add_where(self, b: Self, c: Self, mask: Self::Mask) -> Self;
+    #[inline(always)]
+    fn mul_add_where(self, b: Self, c: Self, mask: Self::Mask) -> Self {
+        c.add_where(self.mul(b), mask)
+    }
     /// `1 / sqrt(self)` to a few units in the last place, for `self > 0`.
     fn recip_sqrt(self) -> Self;
 }
@@ -111,16 +117,6 @@ impl Lanes for Portable {
     #[inline(always)]
     fn or_zero(self, mask: Portable) -> Portable {
         self.mul(mask)
-    }
-
-    #[inline(always)]
-    fn add_where(self, v: Portable, mask: Portable) -> Portable {
-        self.add(v.or_zero(mask))
-    }
-
-    #[inline(always)]
-    fn mul_add_where(self, b: Portable, c: Portable, mask: Portable) -> Portable {
-        c.add_where(self.mul(b), mask)
     }
 
     #[inline(always)]
@@ -311,16 +307,6 @@ mod x86 {
         #[inline(always)]
         fn or_zero(self, mask: __m256d) -> Avx2 {
             unsafe { Avx2(_mm256_and_pd(self.0, mask)) }
-        }
-
-        #[inline(always)]
-        fn add_where(self, v: Avx2, mask: __m256d) -> Avx2 {
-            self.add(v.or_zero(mask))
-        }
-
-        #[inline(always)]
-        fn mul_add_where(self, b: Avx2, c: Avx2, mask: __m256d) -> Avx2 {
-            c.add_where(self.mul(b), mask)
         }
 
         /// AVX2 has no double-precision reciprocal square root estimate: a square root and a
