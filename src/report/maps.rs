@@ -2,7 +2,7 @@
 //! (the cup surface as quads with the fields as cell data, for ParaView or meshio).
 
 use crate::model::HipModel;
-use crate::surface::damage::{element_damage, Activity};
+use crate::surface::damage::{for_each_element_damage, Activity};
 use crate::surface::mesh::CupMesh;
 use std::fmt::Write;
 
@@ -41,9 +41,8 @@ impl ElementFields {
             .iter()
             .map(|m| Activity::new(m.accumulators(), m.damage_settings()))
             .collect();
-        let d: Vec<_> = (0..models[0].mesh().len())
-            .map(|j| element_damage(&activities, j))
-            .collect();
+        let mut d = Vec::with_capacity(models[0].mesh().len());
+        for_each_element_damage(&activities, models[0].mesh().len(), |_, e| d.push(e));
         let field = |f: &dyn Fn(&crate::surface::ElementDamage) -> f64| d.iter().map(f).collect::<Vec<f64>>();
         ElementFields {
             wear_kang2008: field(&|e| e.wear_kang2008 * 1e3),

@@ -70,13 +70,8 @@ impl Accumulators {
     /// The orientation tensor of element `j` at azimuth `(sin, cos)` turned into the cup frame
     /// (e1, e2): a direction at angle alpha from e_theta has the angle `phi + alpha` there
     /// (MODEL.md section 1), so `T' = R(phi) T R(phi)^T`.
-    pub fn tensor_in_cup_frame(&self, j: usize, (sp, cp): (f64, f64)) -> OrientationTensor {
-        let t = self.tensor(j);
-        OrientationTensor {
-            xx: cp * cp * t.xx - 2.0 * sp * cp * t.xy + sp * sp * t.yy,
-            xy: sp * cp * (t.xx - t.yy) + (cp * cp - sp * sp) * t.xy,
-            yy: sp * sp * t.xx + 2.0 * sp * cp * t.xy + cp * cp * t.yy,
-        }
+    pub fn tensor_in_cup_frame(&self, j: usize, azimuth: (f64, f64)) -> OrientationTensor {
+        self.tensor(j).turned(azimuth)
     }
 }
 

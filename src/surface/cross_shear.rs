@@ -29,12 +29,25 @@ impl OrientationTensor {
         self.yy += scale * other.yy;
     }
 
+    /// This tensor, given in an element's tangent frame (e_theta, e_phi), in the cup frame
+    /// (e1, e2) at the element's azimuth `(sin, cos)`: a direction at angle alpha from e_theta
+    /// has the angle `phi + alpha` there (MODEL.md section 1), so `T' = R(phi) T R(phi)^T`.
+    #[inline]
+    pub fn turned(&self, (sp, cp): (f64, f64)) -> OrientationTensor {
+        OrientationTensor {
+            xx: cp * cp * self.xx - 2.0 * sp * cp * self.xy + sp * sp * self.yy,
+            xy: sp * cp * (self.xx - self.yy) + (cp * cp - sp * sp) * self.xy,
+            yy: sp * sp * self.xx + 2.0 * sp * cp * self.xy + cp * cp * self.yy,
+        }
+    }
+
     /// Trace, the total weight `sum w`.
     pub fn trace(&self) -> f64 {
         self.xx + self.yy
     }
 
     /// Smaller eigenvalue: `sum w sin^2(phi_f - PMO)`.
+    #[inline]
     pub fn lambda_min(&self) -> f64 {
         let half = 0.5 * (self.xx - self.yy);
         (0.5 * self.trace() - (half * half + self.xy * self.xy).sqrt()).max(0.0)
@@ -46,6 +59,7 @@ impl OrientationTensor {
     }
 
     /// The cross-shear ratio given this tensor's `lambda_min` (computed once by the caller).
+    #[inline]
     pub fn cross_shear_from(&self, lambda_min: f64) -> f64 {
         let trace = self.trace();
         if trace > 0.0 {

@@ -10,9 +10,11 @@
 
 use super::accumulate::Accumulators;
 use super::cross_shear::OrientationTensor;
+use super::damage_block::DamageBlock;
+use super::kernel::InstructionSet;
 use super::mesh::CupMesh;
 use super::threads::KernelThreads;
-use super::wear::{creep_strain, kang_factors};
+use super::wear::creep_strain;
 use crate::params::{CrossShearModel, Params, WearLaw};
 
 /// What the damage figures are computed with.
@@ -58,7 +60,7 @@ pub struct Activity<'a> {
     /// Its settings (year factor from its own cycles per year and simulated time).
     pub settings: DamageSettings,
     /// Cross-shear ratio of its contact path (the global mode), 1.
-    global_cross_shear: f64,
+    pub(super) global_cross_shear: f64,
 }
 
 impl<'a> Activity<'a> {
@@ -68,15 +70,6 @@ impl<'a> Activity<'a> {
             acc,
             settings,
             global_cross_shear: acc.path_tensor.cross_shear(),
-        }
-    }
-
-    /// The cross-shear ratio of element `j` in this activity, given its tensor's smaller
-    /// eigenvalue (MODEL.md section 5).
-    fn cross_shear(&self, tensor: &OrientationTensor, lambda_min: f64) -> f64 {
-        match self.settings.cross_shear_model {
-            CrossShearModel::Element => tensor.cross_shear_from(lambda_min),
-            CrossShearModel::Global => self.global_cross_shear,
         }
     }
 }
@@ -139,55 +132,24 @@ impl ElementDamage {
     }
 }
 
-/// Adds up one element's year over the activities; `cross_shear(a)` gives its cross-shear
-/// ratio in activity `a`, which is called only where the element was loaded.
-fn combine_element(activities: &[Activity], j: usize, mut cross_shear: impl FnMut(usize) -> f64) -> ElementDamage {
-    let mut d = ElementDamage::default();
-    let (mut pressure_time, mut cross_shear_time, mut factor_time) = (0.0, 0.0, 0.0);
-    for (a, activity) in activities.iter().enumerate() {
-        let (acc, s) = (activity.acc, &activity.settings);
-        let contact_time = acc.contact_time[j];
-        if contact_time <= 0.0 {
-            continue;
-        }
-        let cs = cross_shear(a);
-        let mean_pressure = acc.pressure_time[j] / contact_time;
-        let work = acc.pressure_distance[j] * s.year_factor;
-        let [k2008, k2009] = kang_factors(cs, mean_pressure);
-        d.wear_kang2008 += k2008 * work;
-        d.wear_kang2009 += k2009 * work;
-        d.wear_constant += s.constant_wear_factor * work;
-        d.work += work;
-        let loaded_time = contact_time * s.year_factor;
-        d.loaded_time += loaded_time;
-        pressure_time += acc.pressure_time[j] * s.year_factor;
-        cross_shear_time += cs * loaded_time;
-        factor_time += [k2008, k2009, s.constant_wear_factor][law_index(s.wear_law)] * loaded_time;
-    }
-    if d.loaded_time <= 0.0 {
-        return ElementDamage::default();
-    }
-    let s = &activities[0].settings;
-    d.wear = [d.wear_kang2008, d.wear_kang2009, d.wear_constant][law_index(s.wear_law)];
-    // Without sliding there is no wear to divide: the factor is then the time-weighted mean.
-    d.wear_factor = if d.work > 0.0 {
-        d.wear / d.work
-    } else {
-        factor_time / d.loaded_time
-    };
-    d.mean_pressure = pressure_time / d.loaded_time;
-    d.cross_shear = cross_shear_time / d.loaded_time;
-    d.creep = d.creep_after(1.0, s.liner_thickness);
-    d.total = d.wear + d.creep;
-    d
-}
-
 /// The damage of element `j` after one year of a mix of activities.
 pub fn element_damage(activities: &[Activity], j: usize) -> ElementDamage {
-    combine_element(activities, j, |a| {
-        let t = activities[a].acc.tensor(j);
-        activities[a].cross_shear(&t, t.lambda_min())
-    })
+    let mut block = DamageBlock::<1>::new();
+    block.evaluate(activities, j, 1);
+    block.element(0)
+}
+
+/// Visits the damage of every element `0..len` after one year of a mix of activities, in
+/// order: [`element_damage`] of each, evaluated a block at a time.
+pub fn for_each_element_damage(activities: &[Activity], len: usize, mut visit: impl FnMut(usize, ElementDamage)) {
+    let mut block = DamageBlock::<BLOCK>::new();
+    for start in (0..len).step_by(BLOCK) {
+        let n = BLOCK.min(len - start);
+        block.evaluate(activities, start, n);
+        for i in 0..n {
+            visit(start + i, block.element(i));
+        }
+    }
 }
 
 /// The surface's figures after one year of service.
@@ -226,7 +188,7 @@ pub fn law_index(law: WearLaw) -> usize {
 
 /// Sums and maxima over a run of elements; combined in a fixed order, so that the figures do
 /// not depend on how many threads computed them.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 struct Partial {
     linear_max: [f64; 3],
     volume: [f64; 3],
@@ -258,53 +220,98 @@ impl Partial {
     }
 }
 
-/// Elements per chunk of the damage evaluation (the unit of its fixed summation order).
+/// Elements per chunk of the damage evaluation (the unit of its fixed summation order), a
+/// multiple of [`BLOCK`].
 const CHUNK: usize = 4096;
 
-/// Most activities in a mix whose per-element cross-shear ratios are kept on the stack.
+/// Elements evaluated together in the vectorised loops ([`DamageBlock`]).
+const BLOCK: usize = 64;
+
+/// Most activities in a mix.
 pub const MAX_ACTIVITIES: usize = 16;
 
+/// The figures' sums and maxima over the elements `range`, with the best instruction set.
 fn partial(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
+    partial_as(InstructionSet::detect(), activities, mesh, range)
+}
+
+/// [`partial`] compiled for the instruction set `set`, which this CPU must have (AVX-512 with
+/// its DQ part, else AVX2 for it). Each gives the same figures: the loops are the plain
+/// ones, vectorised without fused or reordered arithmetic.
+fn partial_as(set: InstructionSet, activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
+    assert!(set.available(), "{set:?} is not available on this CPU");
+    match set {
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU has AVX-512F (asserted above) and DQ (tested here), the only
+        // requirement of a function compiled with `target_feature(enable = "avx512f,avx512dq")`.
+        InstructionSet::Avx512 if std::arch::is_x86_feature_detected!("avx512dq") => unsafe {
+            partial_avx512(activities, mesh, range)
+        },
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU has AVX2 (asserted above, or implied by AVX-512F).
+        InstructionSet::Avx512 | InstructionSet::Avx2 => unsafe { partial_avx2(activities, mesh, range) },
+        _ => partial_with(activities, mesh, range),
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn partial_avx512(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
+    partial_with(activities, mesh, range)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn partial_avx2(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
+    partial_with(activities, mesh, range)
+}
+
+/// A block at a time: the elements' geometry, their damage ([`DamageBlock`]), then their sums
+/// and maxima in element order. Elements that bore no load add zeros.
+#[inline(always)]
+fn partial_with(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
     let mut p = Partial::default();
-    let mut cross_shear = [0.0; MAX_ACTIVITIES];
-    for j in range {
-        let mut distance = 0.0;
-        let mut loaded = false;
-        let area = mesh.area(j);
-        for (a, activity) in activities.iter().enumerate() {
-            let (acc, s) = (activity.acc, &activity.settings);
-            distance += acc.distance[j] * s.year_factor;
-            if acc.contact_time[j] <= 0.0 {
-                continue;
-            }
-            loaded = true;
-            let t = acc.tensor(j);
-            let (lambda_min, trace) = (t.lambda_min(), t.trace());
-            if trace > 0.0 {
-                let weight = area * s.year_factor;
-                p.tensor
-                    .add_scaled(&acc.tensor_in_cup_frame(j, mesh.col_trig[j % mesh.cols()]), weight);
-                p.minor += weight * lambda_min;
-                p.trace += weight * trace;
-            }
-            cross_shear[a] = activity.cross_shear(&t, lambda_min);
-        }
-        p.distance_max = p.distance_max.max(distance);
-        if !loaded {
+    let mut block = DamageBlock::<BLOCK>::new();
+    let cols = mesh.cols();
+    for start in range.clone().step_by(BLOCK) {
+        let len = BLOCK.min(range.end - start);
+        // A block no activity loaded adds nothing: its sums are all zero.
+        if activities
+            .iter()
+            .all(|a| a.acc.contact_time[start..start + len].iter().all(|t| *t <= 0.0))
+        {
             continue;
         }
-        let d = combine_element(activities, j, |a| cross_shear[a]);
-        for (k, h) in [d.wear_kang2008, d.wear_kang2009, d.wear_constant]
-            .into_iter()
-            .enumerate()
-        {
-            p.linear_max[k] = p.linear_max[k].max(h);
-            p.volume[k] += h * area;
+        let (mut row, mut col) = (start / cols, start % cols);
+        for i in 0..len {
+            block.area[i] = mesh.row_area[row];
+            (block.sin_phi[i], block.cos_phi[i]) = mesh.col_trig[col];
+            col += 1;
+            if col == cols {
+                (row, col) = (row + 1, 0);
+            }
         }
-        p.creep_max = p.creep_max.max(d.creep);
-        p.total_max = p.total_max.max(d.total);
-        p.mean_pressure_max = p.mean_pressure_max.max(d.mean_pressure);
-        p.work += area * d.work;
+        block.evaluate(activities, start, len);
+        for i in 0..len {
+            let area = block.area[i];
+            p.distance_max = p.distance_max.max(block.distance[i]);
+            for k in 0..3 {
+                let h = block.wear_by_law[k][i];
+                p.linear_max[k] = p.linear_max[k].max(h);
+                p.volume[k] += h * area;
+            }
+            p.creep_max = p.creep_max.max(block.creep[i]);
+            p.total_max = p.total_max.max(block.total[i]);
+            p.mean_pressure_max = p.mean_pressure_max.max(block.mean_pressure[i]);
+            p.work += area * block.work[i];
+            p.tensor.xx += block.tensor[0][i];
+            p.tensor.xy += block.tensor[1][i];
+            p.tensor.yy += block.tensor[2][i];
+            p.minor += block.minor[i];
+            p.trace += block.trace[i];
+        }
     }
     p
 }
@@ -441,10 +448,12 @@ pub fn yearly_constant_geometry(
 ) -> Vec<YearFigures> {
     let s = &activities[0].settings;
     let law = law_index(s.wear_law);
-    let elements: Vec<ElementDamage> = (0..mesh.len())
-        .map(|j| element_damage(activities, j))
-        .filter(|d| d.loaded_time > 0.0)
-        .collect();
+    let mut elements: Vec<ElementDamage> = Vec::new();
+    for_each_element_damage(activities, mesh.len(), |_, d| {
+        if d.loaded_time > 0.0 {
+            elements.push(d)
+        }
+    });
     (1..=years)
         .map(|year| {
             let n = f64::from(year);
@@ -472,6 +481,79 @@ mod tests {
     use super::*;
     use crate::model::HipModel;
     use crate::params::Params;
+
+    /// A model after most of a walking cycle at rho 90, in the cross-shear mode `model`.
+    fn walked(cross_shear_model: CrossShearModel) -> HipModel {
+        let mut model = HipModel::builtin_walking(
+            Params {
+                mesh_resolution: 90,
+                cross_shear_model,
+                ..Params::default()
+            },
+            1.0,
+        )
+        .unwrap();
+        model.advance_to(0.8).unwrap();
+        model
+    }
+
+    #[test]
+    fn every_instruction_set_gives_the_same_figures() {
+        for mode in [CrossShearModel::Element, CrossShearModel::Global] {
+            let model = walked(mode);
+            let activities = [Activity::new(model.accumulators(), model.damage_settings())];
+            let mesh = model.mesh();
+            // The dispatched (vectorised) evaluation against the plain one, element for element
+            // and in sum: no fused or reordered arithmetic.
+            let plain = partial_as(InstructionSet::Portable, &activities, mesh, 0..mesh.len());
+            for set in [InstructionSet::Avx512, InstructionSet::Avx2] {
+                if set.available() {
+                    assert_eq!(partial_as(set, &activities, mesh, 0..mesh.len()), plain, "{set:?}");
+                }
+            }
+            assert!(plain.volume[0] > 0.0 && plain.creep_max > 0.0 && plain.trace > 0.0);
+        }
+    }
+
+    /// Each element's damage from the sums with the standard library's logarithm and
+    /// exponential, as MODEL.md sections 5-7 write it, against the vectorised evaluation; and
+    /// the figures' maxima are the elements' maxima.
+    #[test]
+    fn element_damage_follows_the_model_and_makes_the_figures() {
+        let model = walked(CrossShearModel::Element);
+        let (acc, mesh, s) = (model.accumulators(), model.mesh(), model.damage_settings());
+        let activities = [Activity::new(acc, s)];
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-13 * b.abs();
+        let (mut loaded, mut linear_max, mut creep_max) = (0, 0.0f64, 0.0f64);
+        for_each_element_damage(&activities, mesh.len(), |j, d| {
+            assert_eq!(d, element_damage(&activities, j));
+            linear_max = linear_max.max(d.wear_kang2008);
+            creep_max = creep_max.max(d.creep);
+            if acc.contact_time[j] <= 0.0 {
+                assert_eq!(d, ElementDamage::default());
+                return;
+            }
+            loaded += 1;
+            let t = acc.tensor(j);
+            let cs = (t.lambda_min() / t.trace()).min(0.5);
+            let p = acc.pressure_time[j] / acc.contact_time[j];
+            let work = acc.pressure_distance[j] * s.year_factor;
+            let k2008 = (3.28e-7 * cs.ln() + 1.62e-6).max(0.0) * 1e-9;
+            let k2009 = (-13.1 + 0.19 * cs.ln() - 0.29 * p * 1e-6).exp() * 1e-9;
+            let minutes = acc.contact_time[j] * s.year_factor / 60.0;
+            let creep = ((3.491e-3 + 7.996e-4 * (minutes.log10() - 4.0)) * p * 1e-6).max(0.0) * s.liner_thickness;
+            assert!(close(d.cross_shear, cs) && close(d.mean_pressure, p), "element {j}");
+            assert!(
+                close(d.wear_kang2008, k2008 * work) && close(d.wear_kang2009, k2009 * work),
+                "element {j}"
+            );
+            assert!(close(d.creep, creep) && close(d.total, d.wear + creep), "element {j}");
+        });
+        let figures = damage_figures(acc, mesh, &s);
+        assert!(loaded > 1000);
+        assert_eq!(figures.linear_wear[0], linear_max);
+        assert_eq!(figures.creep_max, creep_max);
+    }
 
     #[test]
     fn the_figures_do_not_depend_on_the_thread_count() {

@@ -4,6 +4,7 @@
 pub mod accumulate;
 pub mod cross_shear;
 pub mod damage;
+mod damage_block;
 pub mod evolved;
 pub mod frame;
 mod kernel;
@@ -11,6 +12,7 @@ mod lanes;
 pub mod mesh;
 pub mod patch;
 pub mod threads;
+pub mod vecmath;
 pub mod wear;
 
 pub use accumulate::Accumulators;

@@ -1,5 +1,9 @@
 //! Wear factor laws (Eqs. 32, 33), Archard wear (Eq. 23) and Lee-Pienkowski creep
-//! (Eq. 34 as MODEL.md section 6 reads it).
+//! (Eq. 34 as MODEL.md section 6 reads it). The logarithms and the exponential are
+//! [`super::vecmath`]'s (within 1-2 ulp of the library's), so that the damage evaluation's
+//! loops over elements are vectorised; the functions are branch-free for the same reason.
+
+use super::vecmath::{exp, ln, log10};
 
 /// One mm^3/(N m) in m^3/(N m): the literature's wear factor unit, converted once here.
 pub const MM3_PER_NM: f64 = 1e-9;
@@ -7,34 +11,38 @@ pub const MM3_PER_NM: f64 = 1e-9;
 /// Eq. 32 (Kang et al. 2008): `k = 3.28e-7 ln(CS) + 1.62e-6` mm^3/(N m), clamped at 0;
 /// returned in m^3/(N m).
 pub fn kang2008(cross_shear: f64) -> f64 {
-    (3.28e-7 * cross_shear.ln() + 1.62e-6).max(0.0) * MM3_PER_NM
+    (3.28e-7 * ln(cross_shear) + 1.62e-6).max(0.0) * MM3_PER_NM
 }
 
 /// Eq. 33 (Kang et al. 2009): `k = exp(-13.1 + 0.19 ln(CS) - 0.29 p_mean)` mm^3/(N m) with
 /// `p_mean` in MPa; returned in m^3/(N m). `mean_pressure` in Pa.
 pub fn kang2009(cross_shear: f64, mean_pressure: f64) -> f64 {
-    (-13.1 + 0.19 * cross_shear.ln() - 0.29 * mean_pressure * 1e-6).exp() * MM3_PER_NM
+    exp(-13.1 + 0.19 * ln(cross_shear) - 0.29 * mean_pressure * 1e-6) * MM3_PER_NM
 }
 
 /// Eq. 32 and Eq. 33 together, with one logarithm of the cross-shear ratio, m^3/(N m)
 /// (bit-identical to [`kang2008`] and [`kang2009`]). `mean_pressure` in Pa.
+#[inline]
 pub fn kang_factors(cross_shear: f64, mean_pressure: f64) -> [f64; 2] {
-    let ln_cs = cross_shear.ln();
+    let ln_cs = ln(cross_shear);
     [
         (3.28e-7 * ln_cs + 1.62e-6).max(0.0) * MM3_PER_NM,
-        (-13.1 + 0.19 * ln_cs - 0.29 * mean_pressure * 1e-6).exp() * MM3_PER_NM,
+        exp(-13.1 + 0.19 * ln_cs - 0.29 * mean_pressure * 1e-6) * MM3_PER_NM,
     ]
 }
 
 /// Creep strain of Lee & Pienkowski (Eq. 34 read as in MODEL.md section 6):
 /// `[3.491e-3 + 7.996e-4 (log10(t / min) - 4)] * p_mean / MPa`, clamped at 0.
 /// `loaded_time` in s, `mean_pressure` in Pa; returns a strain, 1.
+#[inline]
 pub fn creep_strain(loaded_time: f64, mean_pressure: f64) -> f64 {
-    if loaded_time <= 0.0 || mean_pressure <= 0.0 {
-        return 0.0;
-    }
     let minutes = loaded_time / 60.0;
-    ((3.491e-3 + 7.996e-4 * (minutes.log10() - 4.0)) * mean_pressure * 1e-6).max(0.0)
+    let strain = ((3.491e-3 + 7.996e-4 * (log10(minutes) - 4.0)) * mean_pressure * 1e-6).max(0.0);
+    if loaded_time > 0.0 && mean_pressure > 0.0 {
+        strain
+    } else {
+        0.0
+    }
 }
 
 #[cfg(test)]
