@@ -222,7 +222,7 @@ impl Partial {
 
 /// Elements per chunk of the damage evaluation (the unit of its fixed summation order), a
 /// multiple of [`BLOCK`].
-const CHUNK: usize = 4096;
+const CHUNK: usize = 1024;
 
 /// Elements evaluated together in the vectorised loops ([`DamageBlock`]).
 const BLOCK: usize = 64;
@@ -268,11 +268,27 @@ fn partial_avx2(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<
     partial_with(activities, mesh, range)
 }
 
+/// Interleaved parts of each sum and maximum of [`partial_with`], so that its additions
+/// vectorise: element `i` of a block goes to part `i % SUM_LANES`, and the parts are added in
+/// a fixed order at the end.
+const SUM_LANES: usize = 8;
+
+/// Sums of [`Partial`] in [`SUM_LANES`] parts: volume under the three laws, work, the tensor's
+/// three components, minor eigenvalue and trace.
+const SUMS: usize = 9;
+
+/// Maxima of [`Partial`] in parts: linear wear under the three laws, creep, total, mean
+/// pressure, distance.
+const MAXIMA: usize = 7;
+
+const _: () = assert!(CHUNK.is_multiple_of(BLOCK) && BLOCK.is_multiple_of(SUM_LANES));
+
 /// A block at a time: the elements' geometry, their damage ([`DamageBlock`]), then their sums
-/// and maxima in element order. Elements that bore no load add zeros.
+/// and maxima (a block's tail past the range, and elements that bore no load, add zeros).
 #[inline(always)]
 fn partial_with(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
-    let mut p = Partial::default();
+    let mut sums = [[0.0f64; SUM_LANES]; SUMS];
+    let mut maxima = [[0.0f64; SUM_LANES]; MAXIMA];
     let mut block = DamageBlock::<BLOCK>::new();
     let cols = mesh.cols();
     for start in range.clone().step_by(BLOCK) {
@@ -294,26 +310,47 @@ fn partial_with(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<
             }
         }
         block.evaluate(activities, start, len);
-        for i in 0..len {
-            let area = block.area[i];
-            p.distance_max = p.distance_max.max(block.distance[i]);
-            for k in 0..3 {
-                let h = block.wear_by_law[k][i];
-                p.linear_max[k] = p.linear_max[k].max(h);
-                p.volume[k] += h * area;
+        block.clear_tail(len);
+        for base in (0..BLOCK).step_by(SUM_LANES) {
+            for l in 0..SUM_LANES {
+                let i = base + l;
+                let area = block.area[i];
+                for k in 0..3 {
+                    let h = block.wear_by_law[k][i];
+                    sums[k][l] += h * area;
+                    maxima[k][l] = maxima[k][l].max(h);
+                }
+                sums[3][l] += area * block.work[i];
+                for k in 0..3 {
+                    sums[4 + k][l] += block.tensor[k][i];
+                }
+                sums[7][l] += block.minor[i];
+                sums[8][l] += block.trace[i];
+                maxima[3][l] = maxima[3][l].max(block.creep[i]);
+                maxima[4][l] = maxima[4][l].max(block.total[i]);
+                maxima[5][l] = maxima[5][l].max(block.mean_pressure[i]);
+                maxima[6][l] = maxima[6][l].max(block.distance[i]);
             }
-            p.creep_max = p.creep_max.max(block.creep[i]);
-            p.total_max = p.total_max.max(block.total[i]);
-            p.mean_pressure_max = p.mean_pressure_max.max(block.mean_pressure[i]);
-            p.work += area * block.work[i];
-            p.tensor.xx += block.tensor[0][i];
-            p.tensor.xy += block.tensor[1][i];
-            p.tensor.yy += block.tensor[2][i];
-            p.minor += block.minor[i];
-            p.trace += block.trace[i];
         }
     }
-    p
+    let sum = |k: usize| sums[k].iter().fold(0.0, |a, x| a + x);
+    let max = |k: usize| maxima[k].iter().fold(0.0f64, |a, x| a.max(*x));
+    Partial {
+        linear_max: [max(0), max(1), max(2)],
+        volume: [sum(0), sum(1), sum(2)],
+        creep_max: max(3),
+        total_max: max(4),
+        mean_pressure_max: max(5),
+        distance_max: max(6),
+        work: sum(3),
+        minor: sum(7),
+        trace: sum(8),
+        tensor: OrientationTensor {
+            xx: sum(4),
+            xy: sum(5),
+            yy: sum(6),
+        },
+    }
 }
 
 /// The global cross-shear ratio and PMO angle of the contact paths (the global mode):

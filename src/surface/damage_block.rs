@@ -212,6 +212,31 @@ impl<const N: usize> DamageBlock<N> {
         }
     }
 
+    /// Zeroes, past the first `len` elements, what the surface figures add up: area, wear,
+    /// creep, total, mean pressure, work, distance and the weighted tensor sums.
+    pub(super) fn clear_tail(&mut self, len: usize) {
+        let [wear08, wear09, wear_constant] = &mut self.wear_by_law;
+        let [xx, xy, yy] = &mut self.tensor;
+        for values in [
+            &mut self.area,
+            wear08,
+            wear09,
+            wear_constant,
+            &mut self.creep,
+            &mut self.total,
+            &mut self.mean_pressure,
+            &mut self.work,
+            &mut self.distance,
+            xx,
+            xy,
+            yy,
+            &mut self.minor,
+            &mut self.trace,
+        ] {
+            values[len..].fill(0.0);
+        }
+    }
+
     /// Element `i` of the block.
     pub(super) fn element(&self, i: usize) -> ElementDamage {
         ElementDamage {
