@@ -33,7 +33,7 @@ pub struct Accumulators {
     /// `sum ds` per element, m.
     pub distance: Vec<f64>,
     /// Orientation tensor component `sum P ds dx^2` per element, in the element's own tangent
-    /// frame (e_theta, e_phi); [`Accumulators::tensor_in_cup_frame`] turns it into (e1, e2), N/m.
+    /// frame (e_theta, e_phi); [`OrientationTensor::turned`] turns it into (e1, e2), N/m.
     pub tensor_xx: Vec<f64>,
     /// Orientation tensor component `sum P ds dx dy`, N/m. The third, `sum P ds dy^2`, is
     /// `sum P ds - sum P ds dx^2` (a unit direction has `dx^2 + dy^2 = 1`): see
@@ -58,20 +58,21 @@ impl Accumulators {
     }
 
     /// The orientation tensor of element `j`, in its own tangent frame (e_theta, e_phi):
-    /// `yy` is the trace `sum P ds` less `xx` (at least 0 after round-off).
+    /// [`element_tensor`] of its sums.
     pub fn tensor(&self, j: usize) -> OrientationTensor {
-        OrientationTensor {
-            xx: self.tensor_xx[j],
-            xy: self.tensor_xy[j],
-            yy: (self.pressure_distance[j] - self.tensor_xx[j]).max(0.0),
-        }
+        element_tensor(self.pressure_distance[j], self.tensor_xx[j], self.tensor_xy[j])
     }
+}
 
-    /// The orientation tensor of element `j` at azimuth `(sin, cos)` turned into the cup frame
-    /// (e1, e2): a direction at angle alpha from e_theta has the angle `phi + alpha` there
-    /// (MODEL.md section 1), so `T' = R(phi) T R(phi)^T`.
-    pub fn tensor_in_cup_frame(&self, j: usize, azimuth: (f64, f64)) -> OrientationTensor {
-        self.tensor(j).turned(azimuth)
+/// An element's orientation tensor from its sums `sum P ds`, `sum P ds dx^2` and
+/// `sum P ds dx dy` (N/m), in its own tangent frame (e_theta, e_phi): `yy` is the trace
+/// `sum P ds` less `xx` (at least 0 after round-off).
+#[inline(always)]
+pub fn element_tensor(pressure_distance: f64, xx: f64, xy: f64) -> OrientationTensor {
+    OrientationTensor {
+        xx,
+        xy,
+        yy: (pressure_distance - xx).max(0.0),
     }
 }
 

@@ -6,7 +6,7 @@
 //! An element's year adds up over the activities of a mix in their order; each activity
 //! contributes only where the element was in contact in it.
 
-use super::cross_shear::OrientationTensor;
+use super::accumulate::element_tensor;
 use super::damage::{law_index, Activity, ElementDamage};
 use super::wear::{creep_strain, kang_factors};
 use crate::params::CrossShearModel;
@@ -96,17 +96,13 @@ impl<const N: usize> DamageBlock<N> {
     /// activities that pass [`super::damage::check_mix`], with the geometry set before.
     #[inline(always)]
     pub(super) fn evaluate(&mut self, activities: &[Activity], start: usize, len: usize) {
-        assert!(len <= N && !activities.is_empty());
+        assert!(len <= N);
         let (first, rest) = activities.split_first().expect("a mix has an activity");
         self.add_activity::<true>(first, start, len);
         for activity in rest {
             self.add_activity::<false>(activity, start, len);
         }
-        self.finish(
-            activities[0].settings.wear_law,
-            activities[0].settings.liner_thickness,
-            len,
-        );
+        self.finish(first.settings.wear_law, first.settings.liner_thickness, len);
     }
 
     /// Adds one activity's year to the sums of the elements `start..start + len` (with
@@ -131,12 +127,7 @@ impl<const N: usize> DamageBlock<N> {
         for i in 0..len {
             let loaded = contact_time[i] > 0.0;
             add_where::<FIRST>(true, &mut self.distance[i], distance[i] * year_factor);
-            // The element's tensor in its tangent frame, as Accumulators::tensor gives it.
-            let t = OrientationTensor {
-                xx: tensor_xx[i],
-                xy: tensor_xy[i],
-                yy: (pressure_distance[i] - tensor_xx[i]).max(0.0),
-            };
+            let t = element_tensor(pressure_distance[i], tensor_xx[i], tensor_xy[i]);
             let (lambda_min, trace) = (t.lambda_min(), t.trace());
             let weighed = loaded && trace > 0.0;
             let weight = self.area[i] * year_factor;
