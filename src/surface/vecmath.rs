@@ -153,15 +153,10 @@ mod tests {
         (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
     }
 
-    /// A deterministic sequence of uniform numbers in [0, 1).
+    /// `n` uniform numbers in [0, 1), from the unit tests' seeded generator.
     fn uniforms(n: usize) -> impl Iterator<Item = f64> {
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        (0..n).map(move |_| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        })
+        let mut next = crate::testing::uniform(0x9e37_79b9_7f4a_7c15);
+        (0..n).map(move |_| next())
     }
 
     fn worst(f: impl Fn(f64) -> f64, reference: impl Fn(f64) -> f64, args: impl Iterator<Item = f64>) -> u64 {
