@@ -47,12 +47,12 @@ impl Accumulators {
     /// Zeroed sums for `len` elements.
     pub fn new(len: usize) -> Accumulators {
         Accumulators {
-            pressure_distance: vec![0.0; len],
-            pressure_time: vec![0.0; len],
-            contact_time: vec![0.0; len],
-            distance: vec![0.0; len],
-            tensor_xx: vec![0.0; len],
-            tensor_xy: vec![0.0; len],
+            pressure_distance: written_zeros(len),
+            pressure_time: written_zeros(len),
+            contact_time: written_zeros(len),
+            distance: written_zeros(len),
+            tensor_xx: written_zeros(len),
+            tensor_xy: written_zeros(len),
             path_tensor: OrientationTensor::default(),
         }
     }
@@ -62,6 +62,20 @@ impl Accumulators {
     pub fn tensor(&self, j: usize) -> OrientationTensor {
         element_tensor(self.pressure_distance[j], self.tensor_xx[j], self.tensor_xy[j])
     }
+}
+
+/// `len` zeros, written into memory now rather than left to the allocator's untouched pages.
+///
+/// Large zeroed allocations come from fresh pages that the kernel maps to its shared zero page
+/// on the first read. The surface kernel reads a chunk's sums before it writes them, so that
+/// every page of the sums would fault twice during the run, the second time (copy-on-write)
+/// with a TLB flush of every CPU the process runs on: a quarter of a run's time at the
+/// paper's settings (BENCHMARKS.md). Writing them here faults each page once, before the
+/// helper thread exists.
+fn written_zeros(len: usize) -> Vec<f64> {
+    let mut zeros = Vec::with_capacity(len);
+    zeros.resize(len, 0.0);
+    zeros
 }
 
 /// An element's orientation tensor from its sums `sum P ds`, `sum P ds dx^2` and
