@@ -14,8 +14,10 @@
 //! between threads; the instruction sets agree to round-off.
 //!
 //! Cost (one walking cycle at rho = 360 and 1e-4 s, 5.8e8 element-samples, 97% of them inside
-//! the patch): about 37 vector operations per chunk and sample, which the two vector ports of
-//! this machine's cores retire in about 20 cycles: 2.5 cycles per element-sample with AVX-512.
+//! the patch): 32 vector operations per chunk and sample with AVX-512 (the `(K / Gamma) dt` of
+//! the pressure folded into the compression's constants, the masks into the sums' additions),
+//! which the two vector ports of this machine's cores retire in 16 cycles at best: 2 to 2.4
+//! cycles per element-sample measured.
 
 use super::accumulate::{Batch, RowSums, SampleTerms, Span, BATCH_SAMPLES};
 #[cfg(target_arch = "x86_64")]
@@ -74,18 +76,19 @@ const SQRT_SERIES: [f64; 8] = [
     0.013092041015625,
 ];
 
-/// A sample's constants of the per-element arithmetic.
+/// A sample's constants of the per-element arithmetic. The compression's are scaled by the
+/// sample's `(K / Gamma) dt`, so that [`compression`] gives `P dt = (K / Gamma) dt S` at once.
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct ElementTerms {
-    /// Penetration `delta`, m.
+    /// `(K / Gamma) dt delta`, Pa s.
     delta: f64,
-    /// `-e/2`, m.
+    /// `-(K / Gamma) dt e/2`, Pa s.
     minus_half_ecc: f64,
     /// `(e / R_h)^2`, 1.
     ecc2_over_head2: f64,
     /// `-(e / R_h)^2 / 4`, 1.
     minus_quarter_ecc2_over_head2: f64,
-    /// `-R_h c_m` of Eq. 11's series (see [`compression`]), m.
+    /// `-(K / Gamma) dt R_h c_m` of Eq. 11's series (see [`compression`]), Pa s.
     series: [f64; 8],
     /// Whether the series needs its eight terms: its remainder after four,
     /// `sum_{m>4} c_m x^m <= c_5 x^5 / (1 - x)` at `x <= (e/R_h)^2`, times `R_h`, exceeds
@@ -112,14 +115,15 @@ impl ElementTerms {
         let x = (ecc / law.head_radius) * (ecc / law.head_radius);
         let remainder = law.head_radius * SQRT_SERIES[4] * x.powi(5) / (1.0 - x);
         let (path_speed, path_g1, path_g2) = path.unwrap_or((0.0, 0.0, 0.0));
+        let stiffness_dt = law.stiffness * dt;
         ElementTerms {
-            delta,
-            minus_half_ecc: -0.5 * ecc,
+            delta: stiffness_dt * delta,
+            minus_half_ecc: stiffness_dt * -0.5 * ecc,
             ecc2_over_head2: x,
             minus_quarter_ecc2_over_head2: -0.25 * x,
-            series: SQRT_SERIES.map(|c| -law.head_radius * c),
+            series: SQRT_SERIES.map(|c| stiffness_dt * -law.head_radius * c),
             long_series: remainder > delta * 2f64.powi(-60),
-            stiffness_dt: law.stiffness * dt,
+            stiffness_dt,
             dt,
             path_speed,
             path_ds: path_speed * dt,
@@ -331,12 +335,36 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
                 covering &= covering - 1;
                 let c = &terms[e.sample as usize].element;
                 let linear = |[a, b, c]: [f64; 3]| L::splat(a).mul_add(cp, L::splat(b).mul_add(sp, L::splat(c)));
-                let s = compression(c, linear(e.chord2));
-                let s = if EVOLVED { s.sub(depth) } else { s };
-                let inside = s.positive();
-                // P dt.
-                let pressure_dt = L::splat(c.stiffness_dt).mul(s).or_zero(inside);
-                pt = pt.add(pressure_dt);
+                // P dt = (K / Gamma) dt S, positive inside the patch.
+                let pressure_dt = compression(c, linear(e.chord2));
+                let pressure_dt = if EVOLVED {
+                    depth.mul_add(L::splat(-c.stiffness_dt), pressure_dt)
+                } else {
+                    pressure_dt
+                };
+                let inside = pressure_dt.positive();
+                // The sums P dt enters are masked where masked arithmetic costs nothing
+                // (AVX-512), else P dt is zeroed outside the patch once: the same sums.
+                let pressure_dt = if L::FREE_MASKS {
+                    pressure_dt
+                } else {
+                    pressure_dt.or_zero(inside)
+                };
+                let add_p = |sum: L, term: L| {
+                    if L::FREE_MASKS {
+                        sum.add_where(term, inside)
+                    } else {
+                        sum.add(term)
+                    }
+                };
+                let mul_add_p = |a: L, b: L, sum: L| {
+                    if L::FREE_MASKS {
+                        a.mul_add_where(b, sum, inside)
+                    } else {
+                        a.mul_add(b, sum)
+                    }
+                };
+                pt = add_p(pt, pressure_dt);
                 time = time.add_where(L::splat(c.dt), inside);
                 if PATH {
                     let (g1, g2) = (L::splat(c.path_g1), L::splat(c.path_g2));
@@ -346,11 +374,11 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
                     let dy = cp.mul_add(g2, sp.mul(L::splat(-c.path_g1)));
                     // w = P ds = P dt |v_c|.
                     let work = pressure_dt.mul(L::splat(c.path_speed));
-                    pd = pd.add(work);
+                    pd = add_p(pd, work);
                     dist = dist.add_where(L::splat(c.path_ds), inside);
                     let work_dx = work.mul(dx);
-                    txx = work_dx.mul_add(dx, txx);
-                    txy = work_dx.mul_add(dy, txy);
+                    txx = mul_add_p(work_dx, dx, txx);
+                    txy = mul_add_p(work_dx, dy, txy);
                 } else {
                     let v_t = linear(e.slip_theta);
                     let v_p = linear(e.slip_phi);
@@ -360,12 +388,12 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
                     let inverse_speed = speed2.recip_sqrt();
                     let speed = speed2.mul(inverse_speed);
                     // w = P ds = P dt |v|.
-                    pd = pressure_dt.mul_add(speed, pd);
+                    pd = mul_add_p(pressure_dt, speed, pd);
                     dist = speed.mul_add_where(L::splat(c.dt), dist, inside);
                     // w d d^T with d = v/|v|: P dt v v^T / |v|.
                     let scale_vt = pressure_dt.mul(inverse_speed).mul(v_t);
-                    txx = scale_vt.mul_add(v_t, txx);
-                    txy = scale_vt.mul_add(v_p, txy);
+                    txx = mul_add_p(scale_vt, v_t, txx);
+                    txy = mul_add_p(scale_vt, v_p, txy);
                 }
             }
         }
@@ -378,20 +406,21 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
     }
 }
 
-/// Spring compression `S` (Eq. 11) at `chord2 = |u - n|^2`, without square root or division:
-/// `S = e cos psi - R + sqrt(r^2 - e^2 sin^2 psi) = delta - e chord2/2 - r (1 - sqrt(1 - x))`
+/// `P dt = (K / Gamma) dt S` (Pa s) of the spring compression `S` (Eq. 11) at
+/// `chord2 = |u - n|^2`, without square root or division, the constants scaled by
+/// `(K / Gamma) dt` (see [`ElementTerms`]): `S = e cos psi - R + sqrt(r^2 - e^2 sin^2 psi) = delta - e chord2/2 - r (1 - sqrt(1 - x))`
 /// with `x = e^2 sin^2 psi / r^2 <= (e/r)^2` and `sin^2 psi = chord2 (1 - chord2/4)`, and
 /// `1 - sqrt(1 - x)` by its Taylor series (`SQRT_SERIES`) in Horner's form, to `x^4` where
 /// that truncates below `2^-60 delta` (see [`ElementTerms`]), else to `x^8`: the validation
 /// keeps `e < 0.11 r`, so `x < 0.013` and the truncation is below `r 0.013^9 < 1e-19 m`. The
 /// terms are exact differences of numbers of the order of delta, so the absolute error is
-/// round-off of delta, as for the chord form of the contact law.
+/// round-off of delta, as for the chord form of the contact law (times `(K / Gamma) dt`).
 #[inline(always)]
 fn compression<L: Lanes>(c: &ElementTerms, chord2: L) -> L {
-    // x = a chord2 - (a/4) chord2^2, two independent products and a multiply-add.
+    // x = (a - (a/4) chord2) chord2: a multiply-add and a product.
     let x = chord2
-        .mul(L::splat(c.minus_quarter_ecc2_over_head2))
-        .mul_add(chord2, chord2.mul(L::splat(c.ecc2_over_head2)));
+        .mul_add(L::splat(c.minus_quarter_ecc2_over_head2), L::splat(c.ecc2_over_head2))
+        .mul(chord2);
     let horner = |terms: &[f64]| {
         let (last, rest) = terms.split_last().unwrap_or((&0.0, &[]));
         rest.iter()
@@ -490,7 +519,8 @@ mod tests {
     }
 
     /// The kernel's series form of Eq. 11 equals the contact law's chord form to round-off of
-    /// delta, across the validated geometries, with the series length each sample chooses.
+    /// delta, across the validated geometries, with the series length each sample chooses:
+    /// `P dt` is `(K / Gamma) dt S` to round-off of `(K / Gamma) dt delta`.
     #[test]
     fn the_compression_series_is_the_contact_laws_compression() {
         for (head, clearance) in [(0.022, 20e-6), (0.028, 80e-6), (0.036, 200e-6), (0.022, 1.1e-3)] {
@@ -501,13 +531,14 @@ mod tests {
             });
             for delta in [1e-9, 1e-6, 2e-5, 3e-4] {
                 let terms = ElementTerms::new(&law, delta, None, 1e-4);
+                let scale = law.stiffness * 1e-4;
                 let limit = 2.0 * law.one_minus_cos_half_angle(delta);
                 for k in 0..=200 {
                     let chord2 = limit * k as f64 / 200.0;
-                    let exact = law.compression_from_chord2(delta, chord2);
+                    let exact = law.compression_from_chord2(delta, chord2) * scale;
                     let Portable(series) = compression(&terms, Portable::splat(chord2));
                     assert!(
-                        (series[0] - exact).abs() <= 8.0 * f64::EPSILON * delta,
+                        (series[0] - exact).abs() <= 9.0 * f64::EPSILON * delta * scale,
                         "head {head}, c {clearance}, delta {delta}, chord2 {chord2}: {} vs {exact}",
                         series[0]
                     );

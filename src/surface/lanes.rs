@@ -15,6 +15,9 @@
 pub(super) trait Lanes: Copy {
     /// Number of lanes.
     const WIDTH: usize;
+    /// Whether masked arithmetic (`add_where`, `mul_add_where`) costs no more than unmasked:
+    /// then the kernel masks every sum a value enters rather than zeroing the value first.
+    const FREE_MASKS: bool;
     /// A per-lane condition.
     type Mask: Copy;
     /// Every lane `x`.
@@ -25,8 +28,6 @@ pub(super) trait Lanes: Copy {
     fn store(self, dst: &mut [f64]);
     /// Lane-wise sum.
     fn add(self, other: Self) -> Self;
-    /// Lane-wise difference.
-    fn sub(self, other: Self) -> Self;
     /// Lane-wise product.
     fn mul(self, other: Self) -> Self;
     /// `self * b + c`, fused where the instruction set fuses it.
@@ -68,6 +69,7 @@ impl Portable {
 
 impl Lanes for Portable {
     const WIDTH: usize = 4;
+    const FREE_MASKS: bool = false;
     type Mask = Portable;
 
     #[inline(always)]
@@ -91,11 +93,6 @@ impl Lanes for Portable {
     #[inline(always)]
     fn add(self, other: Portable) -> Portable {
         self.map2(other, |a, b| a + b)
-    }
-
-    #[inline(always)]
-    fn sub(self, other: Portable) -> Portable {
-        self.map2(other, |a, b| a - b)
     }
 
     #[inline(always)]
@@ -146,6 +143,7 @@ mod x86 {
 
     impl Lanes for Avx512 {
         const WIDTH: usize = 8;
+        const FREE_MASKS: bool = true;
         type Mask = __mmask8;
 
         // SAFETY (every block of this impl): the CPU has AVX-512F; see the module's doc.
@@ -181,11 +179,6 @@ mod x86 {
         #[inline(always)]
         fn add(self, other: Avx512) -> Avx512 {
             unsafe { Avx512(_mm512_add_pd(self.0, other.0)) }
-        }
-
-        #[inline(always)]
-        fn sub(self, other: Avx512) -> Avx512 {
-            unsafe { Avx512(_mm512_sub_pd(self.0, other.0)) }
         }
 
         #[inline(always)]
@@ -247,6 +240,7 @@ mod x86 {
 
     impl Lanes for Avx2 {
         const WIDTH: usize = 4;
+        const FREE_MASKS: bool = false;
         type Mask = __m256d;
 
         // SAFETY (every block of this impl): the CPU has AVX2 and FMA; see the module's doc.
@@ -282,11 +276,6 @@ mod x86 {
         #[inline(always)]
         fn add(self, other: Avx2) -> Avx2 {
             unsafe { Avx2(_mm256_add_pd(self.0, other.0)) }
-        }
-
-        #[inline(always)]
-        fn sub(self, other: Avx2) -> Avx2 {
-            unsafe { Avx2(_mm256_sub_pd(self.0, other.0)) }
         }
 
         #[inline(always)]
