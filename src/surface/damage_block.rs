@@ -102,11 +102,17 @@ impl<const N: usize> DamageBlock<N> {
         for activity in rest {
             self.add_activity::<false>(activity, start, len);
         }
-        self.finish(first.settings.wear_law, first.settings.liner_thickness, len);
+        let (law, liner) = (first.settings.wear_law, first.settings.liner_thickness);
+        if rest.is_empty() {
+            self.finish::<true>(law, liner, len);
+        } else {
+            self.finish::<false>(law, liner, len);
+        }
     }
 
     /// Adds one activity's year to the sums of the elements `start..start + len` (with
-    /// `FIRST`, starts them).
+    /// `FIRST`, starts them, and keeps the activity's own cross-shear ratio, mean pressure and
+    /// selected wear factor, which are the year's when it is the only one).
     #[inline(always)]
     fn add_activity<const FIRST: bool>(&mut self, activity: &Activity, start: usize, len: usize) {
         let (acc, s) = (activity.acc, &activity.settings);
@@ -158,35 +164,46 @@ impl<const N: usize> DamageBlock<N> {
             add_where::<FIRST>(loaded, &mut self.pressure_time[i], pressure_time[i] * year_factor);
             add_where::<FIRST>(loaded, &mut self.cross_shear_time[i], cross_shear * loaded_time);
             add_where::<FIRST>(loaded, &mut self.factor_time[i], factor * loaded_time);
+            if FIRST {
+                self.cross_shear[i] = cross_shear;
+                self.mean_pressure[i] = mean_pressure;
+                self.wear_factor[i] = factor;
+            }
         }
     }
 
-    /// The elements' year from the sums: zero where an element bore no load.
+    /// The elements' year from the sums: zero where an element bore no load. With `SINGLE`
+    /// (a mix of one activity) the year's cross-shear ratio, mean pressure and wear factor are
+    /// the activity's, kept by [`DamageBlock::add_activity`]: the quotients of its year-scaled
+    /// sums are the same numbers to round-off, at three divisions per element more.
     #[inline(always)]
     // One index over a dozen arrays in step is the loop the compiler vectorises.
     #[allow(clippy::needless_range_loop)]
-    fn finish(&mut self, law: crate::params::WearLaw, liner_thickness: f64, len: usize) {
+    fn finish<const SINGLE: bool>(&mut self, law: crate::params::WearLaw, liner_thickness: f64, len: usize) {
         let law = law_index(law);
         let selected = self.wear_by_law[law];
         for i in 0..len {
             let loaded_time = self.loaded_time[i];
             let loaded = loaded_time > 0.0;
             let (wear, work) = (selected[i], self.work[i]);
-            // Without sliding there is no wear to divide: the factor is then the time-weighted
-            // mean.
-            let (numerator, denominator) = if work > 0.0 {
-                (wear, work)
+            let (wear_factor, mean_pressure, cross_shear) = if SINGLE {
+                (self.wear_factor[i], self.mean_pressure[i], self.cross_shear[i])
             } else {
-                (self.factor_time[i], loaded_time)
+                // Without sliding there is no wear to divide: the factor is then the
+                // time-weighted mean.
+                let (numerator, denominator) = if work > 0.0 {
+                    (wear, work)
+                } else {
+                    (self.factor_time[i], loaded_time)
+                };
+                (
+                    numerator / denominator,
+                    self.pressure_time[i] / loaded_time,
+                    self.cross_shear_time[i] / loaded_time,
+                )
             };
-            let wear_factor = numerator / denominator;
-            let mean_pressure = self.pressure_time[i] / loaded_time;
             let creep = creep_strain(loaded_time, mean_pressure) * liner_thickness;
-            self.cross_shear[i] = if loaded {
-                self.cross_shear_time[i] / loaded_time
-            } else {
-                0.0
-            };
+            self.cross_shear[i] = if loaded { cross_shear } else { 0.0 };
             self.wear_factor[i] = if loaded { wear_factor } else { 0.0 };
             self.wear[i] = if loaded { wear } else { 0.0 };
             self.creep[i] = if loaded { creep } else { 0.0 };
