@@ -192,8 +192,49 @@ fn thread_split(c: &mut Criterion) {
     group.finish();
 }
 
+/// Independent eight-lane multiply-adds a step of [`reference`]: ten chains, more than the
+/// two vector ports times the four cycles of a multiply-add's latency.
+const REFERENCE_CHAINS: usize = 10;
+/// Steps of [`reference`]: 1e8 vector multiply-adds in all.
+const REFERENCE_STEPS: usize = 10_000_000;
+
+/// `REFERENCE_STEPS` steps of `REFERENCE_CHAINS` independent AVX-512 multiply-adds.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn multiply_adds_avx512(seed: f64) -> f64 {
+    use std::arch::x86_64::*;
+    let (b, c) = (_mm512_set1_pd(0.999_999_999), _mm512_set1_pd(1e-10));
+    let mut chains = [_mm512_set1_pd(seed); REFERENCE_CHAINS];
+    for _ in 0..REFERENCE_STEPS {
+        for x in chains.iter_mut() {
+            *x = _mm512_fmadd_pd(*x, b, c);
+        }
+    }
+    chains.iter().map(|x| _mm512_reduce_add_pd(*x)).sum()
+}
+
+/// The machine's own speed, to read the other figures against on a shared and noisy VM
+/// (BENCHMARKS.md): 1e8 eight-lane multiply-adds in independent chains, so that the vector
+/// ports, not a latency, bound them. Vector multiply-adds per second are 1e8 over the time;
+/// this machine's cores retire two a cycle. Skipped on CPUs without AVX-512.
+fn reference(c: &mut Criterion) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        let mut group = c.benchmark_group("reference");
+        group.sample_size(20);
+        group.bench_function("1e8_avx512_multiply_adds", |b| {
+            // SAFETY: the CPU has AVX-512F (checked above), all the function requires.
+            #[allow(unsafe_code)]
+            b.iter(|| unsafe { multiply_adds_avx512(black_box(1.0)) })
+        });
+        group.finish();
+    }
+    let _ = c;
+}
+
 criterion_group!(
     benches,
+    reference,
     contact_law,
     dynamics,
     maps,
