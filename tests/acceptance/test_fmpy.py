@@ -2,6 +2,7 @@
 derivatives, several instances, reset, serialized states, errors as exceptions, logging."""
 import logging
 import shutil
+import threading
 
 import numpy as np
 import pytest
@@ -38,6 +39,14 @@ def test_host_inputs_at_1_ms_agree_with_the_cli_within_1_percent(fmu):
     assert rel(last["annual_creep_depth"] * 1e3, cli["creep_mm"]) < 0.01
 
 
+# FMPy changes the process's working directory while it loads an FMU's library (into the
+# unzip directory, and back to the directory it found), so two threads loading at once can
+# leave the process in the other's unzip directory, which is deleted after its run: every
+# later `os.getcwd()` fails, in forked workers too, and libcosim crashed loading an FMU there.
+# Loads are therefore taken one at a time; the runs themselves are concurrent.
+_LOADING = threading.Lock()
+
+
 class Slave:
     """An FMU2Slave with value references by name."""
 
@@ -45,8 +54,9 @@ class Slave:
         self.md = read_model_description(fmu)
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.dir = extract(fmu)
-        self.slave = FMU2Slave(guid=kwargs.pop("guid", self.md.guid), unzipDirectory=self.dir,
-                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        with _LOADING:
+            self.slave = FMU2Slave(guid=kwargs.pop("guid", self.md.guid), unzipDirectory=self.dir,
+                                   modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
         self.slave.instantiate(**kwargs)
 
     def real(self, *names):
@@ -147,9 +157,20 @@ def test_log_messages_reach_pythons_logger(fmu, caplog):
 
 
 def _one_run(fmu, rho=16):
-    result = simulate_fmu(fmu, stop_time=0.3, step_size=1e-3, output_interval=1e-3,
-                          start_values={"input_source": 2, "mesh_resolution": rho}, output=OUTPUTS)
-    return result[-1].tolist()
+    """0.3 s of the builtin cycle at 1 ms steps, every output read after each step (as
+    `simulate_fmu` with a 1 ms output interval), by FMPy's FMU2Slave so that the library loads
+    can be serialized (see `_LOADING`); the last values read."""
+    s = Slave(fmu)
+    s.slave.setupExperiment(startTime=0.0, stopTime=0.3)
+    s.slave.setInteger([s.vr["input_source"], s.vr["mesh_resolution"]], [2, rho])
+    s.slave.enterInitializationMode()
+    s.slave.exitInitializationMode()
+    for k in range(300):
+        s.slave.doStep(k * 1e-3, 1e-3)
+        last = s.real(*OUTPUTS)
+    s.slave.terminate()
+    s.free()
+    return list(last)
 
 
 def test_threads_and_processes_give_bit_identical_results(fmu):
@@ -160,5 +181,6 @@ def test_threads_and_processes_give_bit_identical_results(fmu):
         threads = list(pool.map(lambda k: _one_run(fmu, 16 + 2 * k), range(4)))
     with ProcessPoolExecutor(max_workers=2) as pool:
         processes = list(pool.map(_one_run, [fmu] * 4, [16 + 2 * k for k in range(4)]))
+    assert all(run[0] > 0 for run in sequential) and len({tuple(run) for run in sequential}) == 4
     assert threads == sequential
     assert processes == sequential
