@@ -16,8 +16,9 @@
 //! Cost (one walking cycle at rho = 360 and 1e-4 s, 5.8e8 element-samples, 97% of them inside
 //! the patch): 32 vector operations per chunk and sample with AVX-512 (the `(K / Gamma) dt` of
 //! the pressure folded into the compression's constants, the masks into the sums' additions),
-//! which the two vector ports of this machine's cores retire in 16 cycles at best: 2 to 2.4
-//! cycles per element-sample measured.
+//! which the two vector ports of this machine's cores retire in 16 cycles at best; measured
+//! about 22 (0.49 s of kernel in one thread's cycle at 3.2 GHz over 7.2e7 chunk-samples,
+//! BENCHMARKS.md), 2.7 cycles per element-sample.
 
 use super::accumulate::{Batch, RowSums, SampleTerms, Span, BATCH_SAMPLES};
 #[cfg(target_arch = "x86_64")]
@@ -408,7 +409,8 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
 
 /// `P dt = (K / Gamma) dt S` (Pa s) of the spring compression `S` (Eq. 11) at
 /// `chord2 = |u - n|^2`, without square root or division, the constants scaled by
-/// `(K / Gamma) dt` (see [`ElementTerms`]): `S = e cos psi - R + sqrt(r^2 - e^2 sin^2 psi) = delta - e chord2/2 - r (1 - sqrt(1 - x))`
+/// `(K / Gamma) dt` (see [`ElementTerms`]):
+/// `S = e cos psi - R + sqrt(r^2 - e^2 sin^2 psi) = delta - e chord2/2 - r (1 - sqrt(1 - x))`
 /// with `x = e^2 sin^2 psi / r^2 <= (e/r)^2` and `sin^2 psi = chord2 (1 - chord2/4)`, and
 /// `1 - sqrt(1 - x)` by its Taylor series (`SQRT_SERIES`) in Horner's form, to `x^4` where
 /// that truncates below `2^-60 delta` (see [`ElementTerms`]), else to `x^8`: the validation
