@@ -98,23 +98,25 @@ impl<const N: usize> DamageBlock<N> {
     pub(super) fn evaluate(&mut self, activities: &[Activity], start: usize, len: usize) {
         assert!(len <= N);
         let (first, rest) = activities.split_first().expect("a mix has an activity");
-        self.add_activity::<true>(first, start, len);
-        for activity in rest {
-            self.add_activity::<false>(activity, start, len);
-        }
         let (law, liner) = (first.settings.wear_law, first.settings.liner_thickness);
         if rest.is_empty() {
+            self.add_activity::<true, true>(first, start, len);
             self.finish::<true>(law, liner, len);
         } else {
+            self.add_activity::<true, false>(first, start, len);
+            for activity in rest {
+                self.add_activity::<false, false>(activity, start, len);
+            }
             self.finish::<false>(law, liner, len);
         }
     }
 
     /// Adds one activity's year to the sums of the elements `start..start + len` (with
-    /// `FIRST`, starts them, and keeps the activity's own cross-shear ratio, mean pressure and
-    /// selected wear factor, which are the year's when it is the only one).
+    /// `FIRST`, starts them). With `ONLY` (the mix's only activity, so also `FIRST`) it keeps
+    /// the activity's own cross-shear ratio, mean pressure and selected wear factor, which are
+    /// the year's, instead of the time-weighted sums [`DamageBlock::finish`] divides for a mix.
     #[inline(always)]
-    fn add_activity<const FIRST: bool>(&mut self, activity: &Activity, start: usize, len: usize) {
+    fn add_activity<const FIRST: bool, const ONLY: bool>(&mut self, activity: &Activity, start: usize, len: usize) {
         let (acc, s) = (activity.acc, &activity.settings);
         let range = start..start + len;
         let contact_time = &acc.contact_time[range.clone()];
@@ -161,13 +163,14 @@ impl<const N: usize> DamageBlock<N> {
             add_where::<FIRST>(loaded, &mut self.wear_by_law[2][i], constant * work);
             add_where::<FIRST>(loaded, &mut self.work[i], work);
             add_where::<FIRST>(loaded, &mut self.loaded_time[i], loaded_time);
-            add_where::<FIRST>(loaded, &mut self.pressure_time[i], pressure_time[i] * year_factor);
-            add_where::<FIRST>(loaded, &mut self.cross_shear_time[i], cross_shear * loaded_time);
-            add_where::<FIRST>(loaded, &mut self.factor_time[i], factor * loaded_time);
-            if FIRST {
+            if ONLY {
                 self.cross_shear[i] = cross_shear;
                 self.mean_pressure[i] = mean_pressure;
                 self.wear_factor[i] = factor;
+            } else {
+                add_where::<FIRST>(loaded, &mut self.pressure_time[i], pressure_time[i] * year_factor);
+                add_where::<FIRST>(loaded, &mut self.cross_shear_time[i], cross_shear * loaded_time);
+                add_where::<FIRST>(loaded, &mut self.factor_time[i], factor * loaded_time);
             }
         }
     }
@@ -175,7 +178,8 @@ impl<const N: usize> DamageBlock<N> {
     /// The elements' year from the sums: zero where an element bore no load. With `SINGLE`
     /// (a mix of one activity) the year's cross-shear ratio, mean pressure and wear factor are
     /// the activity's, kept by [`DamageBlock::add_activity`]: the quotients of its year-scaled
-    /// sums are the same numbers to round-off, at three divisions per element more.
+    /// sums would be the same numbers to round-off, at three sums and three divisions per
+    /// element more.
     #[inline(always)]
     // One index over a dozen arrays in step is the loop the compiler vectorises.
     #[allow(clippy::needless_range_loop)]
