@@ -11,13 +11,25 @@ pub const MM3_PER_NM: f64 = 1e-9;
 /// Eq. 32 (Kang et al. 2008): `k = 3.28e-7 ln(CS) + 1.62e-6` mm^3/(N m), clamped at 0;
 /// returned in m^3/(N m).
 pub fn kang2008(cross_shear: f64) -> f64 {
-    (3.28e-7 * ln(cross_shear) + 1.62e-6).max(0.0) * MM3_PER_NM
+    kang2008_of_ln(ln(cross_shear))
+}
+
+/// Eq. 32 of `ln(CS)`, m^3/(N m).
+#[inline]
+fn kang2008_of_ln(ln_cs: f64) -> f64 {
+    (3.28e-7 * ln_cs + 1.62e-6).max(0.0) * MM3_PER_NM
 }
 
 /// Eq. 33 (Kang et al. 2009): `k = exp(-13.1 + 0.19 ln(CS) - 0.29 p_mean)` mm^3/(N m) with
 /// `p_mean` in MPa; returned in m^3/(N m). `mean_pressure` in Pa.
 pub fn kang2009(cross_shear: f64, mean_pressure: f64) -> f64 {
-    exp(-13.1 + 0.19 * ln(cross_shear) - 0.29 * mean_pressure * 1e-6) * MM3_PER_NM
+    kang2009_of_ln(ln(cross_shear), mean_pressure)
+}
+
+/// Eq. 33 of `ln(CS)` and the mean pressure (Pa), m^3/(N m).
+#[inline]
+fn kang2009_of_ln(ln_cs: f64, mean_pressure: f64) -> f64 {
+    exp(-13.1 + 0.19 * ln_cs - 0.29 * mean_pressure * 1e-6) * MM3_PER_NM
 }
 
 /// Eq. 32 and Eq. 33 together, with one logarithm of the cross-shear ratio, m^3/(N m)
@@ -25,10 +37,7 @@ pub fn kang2009(cross_shear: f64, mean_pressure: f64) -> f64 {
 #[inline]
 pub fn kang_factors(cross_shear: f64, mean_pressure: f64) -> [f64; 2] {
     let ln_cs = ln(cross_shear);
-    [
-        (3.28e-7 * ln_cs + 1.62e-6).max(0.0) * MM3_PER_NM,
-        exp(-13.1 + 0.19 * ln_cs - 0.29 * mean_pressure * 1e-6) * MM3_PER_NM,
-    ]
+    [kang2008_of_ln(ln_cs), kang2009_of_ln(ln_cs, mean_pressure)]
 }
 
 /// Creep strain of Lee & Pienkowski (Eq. 34 read as in MODEL.md section 6):
