@@ -3,11 +3,11 @@
 //! over the elements of the patch only.
 //!
 //! Samples are batched ([`Batch`]): when the batch is applied, each sample's patch spans are
-//! found (half the samples on each thread), and the batch is applied row by row by the surface kernel (`surface/kernel.rs`), every sample
-//! of the batch on a chunk of a row while the chunk's sums sit in registers. Rows are
-//! independent, so a batch may be split between threads by rows; each element still receives
-//! its samples in time order, so the sums are bit-identical whatever the batch size or the
-//! thread count. The batch's buffers keep their capacity: nothing is allocated per sample once
+//! found (half the samples on each thread), and the batch is applied row by row by the
+//! surface kernel (`surface/kernel.rs`), every sample of the batch on a chunk of a row while
+//! the chunk's sums sit in registers. Rows are independent, so a batch may be split between
+//! threads by rows; each element still receives its samples in time order, so the sums are
+//! bit-identical whatever the batch size or the thread count. The batch's buffers keep their capacity: nothing is allocated per sample once
 //! the first batch has run.
 
 use super::cross_shear::OrientationTensor;
@@ -149,8 +149,9 @@ pub struct Batch {
     pub(super) spans: Vec<Span>,
     /// `spans[bounds[k]..bounds[k + 1]]` are sample k's.
     pub(super) bounds: Vec<usize>,
-    /// The spans the helper thread finds, and the end of each of its samples' (reused).
+    /// The spans the helper thread finds (reused).
     helper_spans: Vec<Span>,
+    /// The end of each of the helper's samples' spans in `helper_spans` (reused).
     helper_ends: Vec<usize>,
     /// Candidate elements per row, to split a batch between threads (reused).
     row_load: Vec<usize>,

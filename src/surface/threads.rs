@@ -108,9 +108,7 @@ impl Helper {
             thread,
         })
     }
-}
 
-impl Helper {
     /// Keeps the helper busy for up to [`BUSY_WAIT`] or until the next job: a thread that
     /// sleeps lets its CPU idle, and waking an idle CPU of a virtual machine took about as long
     /// as spawning a thread (BENCHMARKS.md).
