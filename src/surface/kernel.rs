@@ -65,8 +65,9 @@ impl InstructionSet {
     }
 }
 
-/// `1 - sqrt(1 - x) = sum_m c_m x^m`: `c_1..c_8`.
-const SQRT_SERIES: [f64; 8] = [
+/// `1 - sqrt(1 - x) = sum_m c_m x^m`: `c_1..c_9` (the kernel sums at most eight terms; the
+/// ninth bounds their remainder).
+const SQRT_SERIES: [f64; 9] = [
     0.5,
     0.125,
     0.0625,
@@ -75,6 +76,7 @@ const SQRT_SERIES: [f64; 8] = [
     0.0205078125,
     0.01611328125,
     0.013092041015625,
+    0.0109100341796875,
 ];
 
 /// A sample's constants of the per-element arithmetic. The compression's are scaled by the
@@ -91,10 +93,8 @@ pub(super) struct ElementTerms {
     minus_quarter_ecc2_over_head2: f64,
     /// `-(K / Gamma) dt R_h c_m` of Eq. 11's series (see [`compression`]), Pa s.
     series: [f64; 8],
-    /// Whether the series needs its eight terms: its remainder after four,
-    /// `sum_{m>4} c_m x^m <= c_5 x^5 / (1 - x)` at `x <= (e/R_h)^2`, times `R_h`, exceeds
-    /// `2^-60 delta`.
-    long_series: bool,
+    /// The series' terms the sample needs (3, 4 or 8): see [`series_terms`].
+    series_terms: usize,
     /// `(K / Gamma) dt`, Pa s/m.
     stiffness_dt: f64,
     /// Sample weight, s.
@@ -109,12 +109,27 @@ pub(super) struct ElementTerms {
 }
 
 impl ElementTerms {
+    /// All zero: the constants of no sample.
+    const ZERO: ElementTerms = ElementTerms {
+        delta: 0.0,
+        minus_half_ecc: 0.0,
+        ecc2_over_head2: 0.0,
+        minus_quarter_ecc2_over_head2: 0.0,
+        series: [0.0; 8],
+        series_terms: 3,
+        stiffness_dt: 0.0,
+        dt: 0.0,
+        path_speed: 0.0,
+        path_ds: 0.0,
+        path_g1: 0.0,
+        path_g2: 0.0,
+    };
+
     /// The constants of a sample of penetration `delta` (m) and weight `dt` (s), with the
     /// contact centre's slip speed (m/s) and direction in (e1, e2) in contact-path mode.
     pub(super) fn new(law: &ContactLaw, delta: f64, path: Option<(f64, f64, f64)>, dt: f64) -> ElementTerms {
         let ecc = law.clearance + delta;
         let x = (ecc / law.head_radius) * (ecc / law.head_radius);
-        let remainder = law.head_radius * SQRT_SERIES[4] * x.powi(5) / (1.0 - x);
         let (path_speed, path_g1, path_g2) = path.unwrap_or((0.0, 0.0, 0.0));
         let stiffness_dt = law.stiffness * dt;
         ElementTerms {
@@ -122,8 +137,8 @@ impl ElementTerms {
             minus_half_ecc: stiffness_dt * -0.5 * ecc,
             ecc2_over_head2: x,
             minus_quarter_ecc2_over_head2: -0.25 * x,
-            series: SQRT_SERIES.map(|c| stiffness_dt * -law.head_radius * c),
-            long_series: remainder > delta * 2f64.powi(-60),
+            series: std::array::from_fn(|m| stiffness_dt * -law.head_radius * SQRT_SERIES[m]),
+            series_terms: series_terms(law, delta),
             stiffness_dt,
             dt,
             path_speed,
@@ -134,26 +149,60 @@ impl ElementTerms {
     }
 }
 
+/// The terms of Eq. 11's series, `1 - sqrt(1 - x) = sum_m c_m x^m`, that a sample of
+/// penetration `delta` (m) needs: the fewest of 3, 4 and 8 whose remainder,
+/// `R_h sum_{m>n} c_m x^m <= R_h c_{n+1} x^{n+1} / (1 - x)`, is at most `2^-54 delta` (a
+/// quarter of the last unit of delta, against the several units of the sum's round-off)
+/// everywhere in the patch, where `x = (e/R_h)^2 sin^2 psi` is below its value at the patch's
+/// edge, `sin^2 psi_max = C (1 - C/4)` with `C = 2 (1 - cos psi_max)` (Eq. 10). Outside the
+/// patch the truncation only raises `S`, by a remainder that grows as `sin^(2n+2) psi`,
+/// while `S` falls below zero as `e (cos psi_max - cos psi)`, at least ten million times
+/// faster at the validated geometries (`e < 0.11 R_h`): an element outside can come out
+/// inside only within round-off of the edge. Eight terms leave at most
+/// `R_h 0.013^9 < 1e-19 m` (see [`compression`]).
+fn series_terms(law: &ContactLaw, delta: f64) -> usize {
+    let ecc = law.clearance + delta;
+    let edge_chord2 = (2.0 * law.one_minus_cos_half_angle(delta)).min(2.0);
+    let x = (ecc / law.head_radius).powi(2) * edge_chord2 * (1.0 - 0.25 * edge_chord2);
+    let remainder = |n: usize| law.head_radius * SQRT_SERIES[n] * x.powi(n as i32 + 1) / (1.0 - x);
+    [3, 4]
+        .into_iter()
+        .find(|&n| remainder(n) <= delta * 2f64.powi(-54))
+        .unwrap_or(8)
+}
+
 /// A sample's linear forms on one row, and the chunks its patch span covers there.
-#[derive(Debug, Clone, Copy, Default)]
-struct RowTerms {
+#[derive(Debug, Clone, Copy)]
+struct RowTerms<'a> {
     /// `|u - n|^2 = a cos phi + b sin phi + c`: `(a, b, c)`, 1.
     chord2: [f64; 3],
     /// Head surface slip along e_theta, the same linear form, m/s.
     slip_theta: [f64; 3],
     /// Head surface slip along e_phi, m/s.
     slip_phi: [f64; 3],
-    /// The sample's index in the batch.
-    sample: u32,
+    /// The sample's constants of the per-element arithmetic (a reference rather than an index
+    /// into the batch, so that the kernel's loop finds them without an index computation or a
+    /// bounds check).
+    element: &'a ElementTerms,
     /// Chunks `first..end` of the row that the sample's span covers.
     first_chunk: u32,
     end_chunk: u32,
 }
 
-impl RowTerms {
-    /// The forms of sample `t` (index `sample`) on a row at polar `(sin, cos)`, for its span
-    /// `span`, in chunks of `width` columns.
-    fn new(t: &SampleTerms, sample: usize, (st, ct): (f64, f64), span: Span, width: usize) -> RowTerms {
+impl<'a> RowTerms<'a> {
+    /// No sample: what the entries not yet filled hold.
+    const NONE: RowTerms<'static> = RowTerms {
+        chord2: [0.0; 3],
+        slip_theta: [0.0; 3],
+        slip_phi: [0.0; 3],
+        element: &ElementTerms::ZERO,
+        first_chunk: 0,
+        end_chunk: 0,
+    };
+
+    /// The forms of sample `t` on a row at polar `(sin, cos)`, for its span `span`, in chunks
+    /// of `width` columns.
+    fn new(t: &'a SampleTerms, (st, ct): (f64, f64), span: Span, width: usize) -> RowTerms<'a> {
         let (n, w, b) = (&t.normal, &t.omega, &t.offset);
         // u = (st cp, st sp, ct), e_theta = (ct cp, ct sp, -st), e_phi = (-sp, cp, 0):
         // |u - n|^2 = 2 (1 - u.n); v_theta = R_c omega . e_phi + b . e_theta and
@@ -162,7 +211,7 @@ impl RowTerms {
             chord2: [-2.0 * st * n.x, -2.0 * st * n.y, 2.0 - 2.0 * ct * n.z],
             slip_theta: [t.cup * w.y + ct * b.x, ct * b.y - t.cup * w.x, -st * b.z],
             slip_phi: [b.y - t.cup * ct * w.x, -b.x - t.cup * ct * w.y, t.cup * st * w.z],
-            sample: sample as u32,
+            element: &t.element,
             first_chunk: span.start / width as u32,
             end_chunk: (span.end as usize).div_ceil(width) as u32,
         }
@@ -233,7 +282,7 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
         let spans = &batch.spans[batch.bounds[k]..batch.bounds[k + 1]];
         *cursor = batch.bounds[k] + spans.partition_point(|s| (s.row as usize) < rows.start);
     }
-    let mut entries = [RowTerms::default(); MAX_ENTRIES];
+    let mut entries = [RowTerms::NONE; MAX_ENTRIES];
     // Bit i of `toggles[c - first]` flips where entry i's chunks start or end.
     let mut toggles = [[0u64; MASK_WORDS]; MAX_CHUNKS];
     let path = batch.terms[0].contact_path;
@@ -244,15 +293,10 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
     for row in rows {
         let mut count = 0;
         let (mut first_chunk, mut end_chunk) = (u32::MAX, 0);
-        for (k, ((cursor, terms), end)) in cursors[..n]
-            .iter_mut()
-            .zip(&batch.terms)
-            .zip(&batch.bounds[1..])
-            .enumerate()
-        {
+        for ((cursor, terms), end) in cursors[..n].iter_mut().zip(&batch.terms).zip(&batch.bounds[1..]) {
             let sample_start = count;
             while *cursor < *end && batch.spans[*cursor].row as usize == row {
-                let entry = RowTerms::new(terms, k, mesh.row_trig[row], batch.spans[*cursor], L::WIDTH);
+                let entry = RowTerms::new(terms, mesh.row_trig[row], batch.spans[*cursor], L::WIDTH);
                 first_chunk = first_chunk.min(entry.first_chunk);
                 end_chunk = end_chunk.max(entry.end_chunk);
                 match entries[sample_start..count].last_mut() {
@@ -276,20 +320,19 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
         if count == 0 {
             continue;
         }
-        let entries = (&entries[..count], &batch.terms[..]);
         let toggles = &mut toggles[..=(end_chunk - first_chunk) as usize];
         toggles.fill([0; MASK_WORDS]);
-        for (i, e) in entries.0.iter().enumerate() {
+        for (i, e) in entries[..count].iter().enumerate() {
             toggles[(e.first_chunk - first_chunk) as usize][i / 64] ^= 1 << (i % 64);
             toggles[(e.end_chunk - first_chunk) as usize][i / 64] ^= 1 << (i % 64);
         }
         let chunks = (first_chunk..end_chunk, &*toggles);
         // One copy of the loop per case, so that neither test sits inside it.
         match (sums.depth.is_some(), path) {
-            (false, false) => row_kernel::<L, false, false>(sums, mesh, row, entries, chunks),
-            (false, true) => row_kernel::<L, false, true>(sums, mesh, row, entries, chunks),
-            (true, false) => row_kernel::<L, true, false>(sums, mesh, row, entries, chunks),
-            (true, true) => row_kernel::<L, true, true>(sums, mesh, row, entries, chunks),
+            (false, false) => row_kernel::<L, false, false>(sums, mesh, row, &entries, chunks),
+            (false, true) => row_kernel::<L, false, true>(sums, mesh, row, &entries, chunks),
+            (true, false) => row_kernel::<L, true, false>(sums, mesh, row, &entries, chunks),
+            (true, true) => row_kernel::<L, true, true>(sums, mesh, row, &entries, chunks),
         }
     }
 }
@@ -297,13 +340,14 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
 /// One row: for each chunk, its sums loaded once, every covering sample added, stored once.
 /// Pressure from Eq. 11 (less the element's depth on an evolved surface, `EVOLVED`), slip of
 /// the head surface or of the contact path (`PATH`); the orientation tensor's `yy` is left to
-/// [`super::Accumulators::tensor`].
+/// [`super::Accumulators::tensor`]. `entries` is the whole array, so that an entry's index
+/// (below `64 MASK_WORDS`) needs no bounds check; the bits of `toggles` select filled ones.
 #[inline(always)]
 fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
     sums: &mut RowSums,
     mesh: &CupMesh,
     row: usize,
-    (entries, terms): (&[RowTerms], &[SampleTerms]),
+    entries: &[RowTerms; MAX_ENTRIES],
     (chunks, toggles): (Range<u32>, &[EntryMask]),
 ) {
     let cols = mesh.cols();
@@ -334,7 +378,7 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
             while covering != 0 {
                 let e = &entries[64 * word + covering.trailing_zeros() as usize];
                 covering &= covering - 1;
-                let c = &terms[e.sample as usize].element;
+                let c = e.element;
                 let linear = |[a, b, c]: [f64; 3]| L::splat(a).mul_add(cp, L::splat(b).mul_add(sp, L::splat(c)));
                 // P dt = (K / Gamma) dt S, positive inside the patch.
                 let pressure_dt = compression(c, linear(e.chord2));
@@ -412,9 +456,10 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
 /// `(K / Gamma) dt` (see [`ElementTerms`]):
 /// `S = e cos psi - R + sqrt(r^2 - e^2 sin^2 psi) = delta - e chord2/2 - r (1 - sqrt(1 - x))`
 /// with `x = e^2 sin^2 psi / r^2 <= (e/r)^2` and `sin^2 psi = chord2 (1 - chord2/4)`, and
-/// `1 - sqrt(1 - x)` by its Taylor series (`SQRT_SERIES`) in Horner's form, to `x^4` where
-/// that truncates below `2^-60 delta` (see [`ElementTerms`]), else to `x^8`: the validation
-/// keeps `e < 0.11 r`, so `x < 0.013` and the truncation is below `r 0.013^9 < 1e-19 m`. The
+/// `1 - sqrt(1 - x)` by its Taylor series (`SQRT_SERIES`) in Horner's form, to `x^3` or `x^4`
+/// where that truncates below `2^-54 delta` in the patch (see [`series_terms`]), else to
+/// `x^8`: the validation keeps `e < 0.11 r`, so `x < 0.013` and the truncation is below
+/// `r 0.013^9 < 1e-19 m`. The
 /// terms are exact differences of numbers of the order of delta, so the absolute error is
 /// round-off of delta, as for the chord form of the contact law (times `(K / Gamma) dt`).
 #[inline(always)]
@@ -430,10 +475,10 @@ fn compression<L: Lanes>(c: &ElementTerms, chord2: L) -> L {
             .fold(L::splat(*last), |p, t| p.mul_add(x, L::splat(*t)))
     };
     // -r (1 - sqrt(1 - x)) = x sum_m (-r c_m) x^(m-1).
-    let series = if c.long_series {
-        horner(&c.series)
-    } else {
-        horner(&c.series[..4])
+    let series = match c.series_terms {
+        3 => horner(&c.series[..3]),
+        4 => horner(&c.series[..4]),
+        _ => horner(&c.series),
     };
     x.mul_add(series, L::splat(c.minus_half_ecc).mul_add(chord2, L::splat(c.delta)))
 }
@@ -463,8 +508,14 @@ mod tests {
         let mut rand = crate::testing::uniform(3);
         for k in 0..BATCH_SAMPLES {
             let normal = (cup.pole * 2.0 + Vector3::new(rand() - 0.5, rand() - 0.5, rand() - 0.5)).normalize();
-            // Some penetrations of 1 nm, where Eq. 11 needs the long series.
-            let delta = if k % 5 == 0 { 1e-9 } else { 5e-6 + 2e-5 * rand() };
+            // Penetrations whose patches need each length of Eq. 11's series: 3 terms at 1 nm
+            // and up to about 20 um, 4 at 60 um, 8 at 300 um.
+            let delta = match k % 5 {
+                0 => 1e-9,
+                1 => 3e-4,
+                2 => 6e-5,
+                _ => 5e-6 + 2e-5 * rand(),
+            };
             let s = ContactSample {
                 time: k as f64 * 1e-4,
                 weight: 1e-4,
@@ -482,7 +533,10 @@ mod tests {
             accumulate(&mut batch, &mut acc, &cup, &law, SlidingModel::Kinematic, &s);
         }
         assert!(
-            batch.terms.iter().any(|t| t.element.long_series) && batch.terms.iter().any(|t| !t.element.long_series)
+            [3, 4, 8]
+                .iter()
+                .all(|n| batch.terms.iter().any(|t| t.element.series_terms == *n)),
+            "the batch has every length of the series"
         );
         find_batch_spans(&mut batch, &mesh, &KernelThreads::single());
         (mesh, batch, acc)
@@ -525,14 +579,16 @@ mod tests {
     /// `P dt` is `(K / Gamma) dt S` to round-off of `(K / Gamma) dt delta`.
     #[test]
     fn the_compression_series_is_the_contact_laws_compression() {
+        let mut lengths = Vec::new();
         for (head, clearance) in [(0.022, 20e-6), (0.028, 80e-6), (0.036, 200e-6), (0.022, 1.1e-3)] {
             let law = ContactLaw::from_params(&Params {
                 head_diameter: head,
                 radial_clearance: clearance,
                 ..Params::default()
             });
-            for delta in [1e-9, 1e-6, 2e-5, 3e-4] {
+            for delta in [1e-9, 1e-6, 2e-5, 6e-5, 3e-4] {
                 let terms = ElementTerms::new(&law, delta, None, 1e-4);
+                lengths.push(terms.series_terms);
                 let scale = law.stiffness * 1e-4;
                 let limit = 2.0 * law.one_minus_cos_half_angle(delta);
                 for k in 0..=200 {
@@ -546,6 +602,9 @@ mod tests {
                     );
                 }
             }
+        }
+        for n in [3, 4, 8] {
+            assert!(lengths.contains(&n), "no case of {n} terms: {lengths:?}");
         }
     }
 }
