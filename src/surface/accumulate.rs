@@ -2,13 +2,13 @@
 //! contact time `sum dt`, `sum ds` and the orientation tensor, updated at each wear sample
 //! over the elements of the patch only.
 //!
-//! Samples are batched ([`Batch`]): when the batch is applied, each sample's patch spans are
-//! found (half the samples on each thread), and the batch is applied row by row by the
-//! surface kernel (`surface/kernel.rs`), every sample of the batch on a chunk of a row while
-//! the chunk's sums sit in registers. Rows are independent, so a batch may be split between
-//! threads by rows; each element still receives its samples in time order, so the sums are
-//! bit-identical whatever the batch size or the thread count. The batch's buffers keep their capacity: nothing is allocated per sample once
-//! the first batch has run.
+//! Samples are batched ([`Batch`]) and applied row by row by the surface kernel
+//! (`surface/kernel.rs`), every sample of the batch on a chunk of a row while the chunk's sums
+//! sit in registers. Rows are independent, so a batch is split between the threads by rows,
+//! each thread finding every sample's patch spans on its own rows and then applying them: one
+//! hand-over per batch. Each element still receives its samples in time order, so the sums are
+//! bit-identical whatever the batch size, the thread count or the split. The batch's buffers
+//! keep their capacity: nothing is allocated per sample once the first batch has run.
 
 use super::cross_shear::OrientationTensor;
 use super::kernel::{apply_rows, ElementTerms};
@@ -20,6 +20,7 @@ use crate::contact::ContactLaw;
 use crate::params::SlidingModel;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
+use std::ops::Range;
 
 /// The accumulated sums of every element, row-major like the mesh.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -139,22 +140,76 @@ pub(super) struct Span {
     pub(super) end: u32,
 }
 
-/// Samples taken but not yet applied to the sums: their constants and patch spans (each
-/// sample's spans in increasing row order).
+/// Samples taken but not yet applied to the sums: their constants, and the buffers their patch
+/// spans are found into when the batch is applied.
 #[derive(Debug, Clone, Default)]
 pub struct Batch {
     /// Each sample's constants.
     pub(super) terms: Vec<SampleTerms>,
-    /// Every sample's spans, sample after sample.
-    pub(super) spans: Vec<Span>,
-    /// `spans[bounds[k]..bounds[k + 1]]` are sample k's.
-    pub(super) bounds: Vec<usize>,
-    /// The spans the helper thread finds (reused).
-    helper_spans: Vec<Span>,
-    /// The end of each of the helper's samples' spans in `helper_spans` (reused).
-    helper_ends: Vec<usize>,
-    /// Candidate elements per row, to split a batch between threads (reused).
+    /// The spans of the rows the calling thread applies (reused).
+    mine: BatchSpans,
+    /// The spans of the rows the helper thread applies (reused).
+    theirs: BatchSpans,
+    /// Candidate elements per row of a few samples, to split the batch between threads
+    /// (reused).
     row_load: Vec<usize>,
+}
+
+/// Every sample's patch spans on a range of rows, sample after sample, each sample's in
+/// increasing row order.
+#[derive(Debug, Clone, Default)]
+pub(super) struct BatchSpans {
+    spans: Vec<Span>,
+    /// `spans[bounds[k]..bounds[k + 1]]` are sample k's.
+    bounds: Vec<usize>,
+}
+
+impl BatchSpans {
+    /// Finds the spans of `terms`' samples on the rows `rows` (replacing any held).
+    pub(super) fn find(&mut self, terms: &[SampleTerms], mesh: &CupMesh, rows: Range<usize>) {
+        self.spans.clear();
+        self.bounds.clear();
+        self.bounds.push(0);
+        for t in terms {
+            mesh.patch_spans_in(&t.patch, rows.clone(), |row, cols| {
+                self.spans.push(Span {
+                    row: row as u32,
+                    start: cols.start as u32,
+                    end: cols.end as u32,
+                })
+            });
+            self.bounds.push(self.spans.len());
+        }
+    }
+
+    /// The samples `terms` with these spans, for the kernel.
+    pub(super) fn part<'a>(&'a self, terms: &'a [SampleTerms]) -> BatchPart<'a> {
+        BatchPart {
+            terms,
+            spans: &self.spans,
+            bounds: &self.bounds,
+        }
+    }
+}
+
+/// What the kernel applies: the samples' constants and their spans on some rows.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct BatchPart<'a> {
+    /// Each sample's constants.
+    pub(super) terms: &'a [SampleTerms],
+    /// Every sample's spans on the rows, sample after sample.
+    pub(super) spans: &'a [Span],
+    /// `spans[bounds[k]..bounds[k + 1]]` are sample k's.
+    pub(super) bounds: &'a [usize],
+}
+
+impl BatchPart<'_> {
+    /// The rows the spans lie in (empty without spans).
+    pub(super) fn rows(&self) -> Range<usize> {
+        let first = self.spans.iter().map(|s| s.row as usize).min().unwrap_or(0);
+        let end = self.spans.iter().map(|s| s.row as usize + 1).max().unwrap_or(0);
+        first..end.max(first)
+    }
 }
 
 /// Samples per batch: a row's sums are read and written once per batch.
@@ -171,10 +226,34 @@ impl Batch {
         self.terms.len() >= BATCH_SAMPLES
     }
 
-    fn clear(&mut self) {
-        self.terms.clear();
-        self.spans.clear();
-        self.bounds.clear();
+    /// The row where the batch splits between two threads: where half the candidate elements
+    /// of its first, middle and last samples lie on either side (the patch moves little
+    /// within a batch; the split changes only the balance, never the sums). `None` where the
+    /// patches cover fewer than eight rows.
+    fn split_row(&mut self, mesh: &CupMesh) -> Option<usize> {
+        let n = self.terms.len();
+        let probes = [0, n / 2, n - 1];
+        let (row_load, rows) = (&mut self.row_load, mesh.rows());
+        row_load.clear();
+        row_load.resize(rows, 0);
+        let mut total = 0;
+        for k in probes {
+            mesh.patch_spans_in(&self.terms[k].patch, 0..rows, |row, cols| {
+                row_load[row] += cols.len();
+                total += cols.len();
+            });
+        }
+        let first = row_load.iter().position(|&c| c > 0)?;
+        let end = row_load.iter().rposition(|&c| c > 0)? + 1;
+        if end - first < 8 {
+            return None;
+        }
+        let mut running = 0;
+        let half = row_load[first..end].iter().position(|c| {
+            running += c;
+            2 * running >= total
+        })?;
+        Some((first + half + 1).min(end - 1))
     }
 }
 
@@ -305,47 +384,8 @@ pub fn accumulate(
     });
 }
 
-/// Appends the patch spans of `terms`' samples to `spans`, and the end of each sample's to
-/// `ends`.
-fn find_spans(terms: &[SampleTerms], mesh: &CupMesh, spans: &mut Vec<Span>, ends: &mut Vec<usize>) {
-    for t in terms {
-        mesh.patch_spans(&t.patch, |row, cols| {
-            spans.push(Span {
-                row: row as u32,
-                start: cols.start as u32,
-                end: cols.end as u32,
-            })
-        });
-        ends.push(spans.len());
-    }
-}
-
-/// Finds every sample's patch spans (`batch.spans`, `batch.bounds`), the second half of the
-/// samples on the helper thread.
-pub(super) fn find_batch_spans(batch: &mut Batch, mesh: &CupMesh, threads: &KernelThreads) {
-    let half = if threads.parallel() {
-        batch.terms.len() / 2
-    } else {
-        batch.terms.len()
-    };
-    let (mine, theirs) = batch.terms.split_at(half);
-    let (spans, bounds) = (&mut batch.spans, &mut batch.bounds);
-    let (helper_spans, helper_ends) = (&mut batch.helper_spans, &mut batch.helper_ends);
-    spans.clear();
-    bounds.clear();
-    bounds.push(0);
-    helper_spans.clear();
-    helper_ends.clear();
-    threads.join(
-        || find_spans(theirs, mesh, helper_spans, helper_ends),
-        || find_spans(mine, mesh, spans, bounds),
-    );
-    let offset = spans.len();
-    spans.extend_from_slice(helper_spans);
-    bounds.extend(helper_ends.iter().map(|end| end + offset));
-}
-
-/// Applies the batch to the sums, split by rows between `threads`, and empties it.
+/// Applies the batch to the sums, split by rows between `threads` (each thread finds the
+/// spans of every sample on its own rows, then applies them), and empties it.
 pub fn flush(
     batch: &mut Batch,
     acc: &mut Accumulators,
@@ -356,41 +396,34 @@ pub fn flush(
     if batch.is_empty() {
         return;
     }
-    find_batch_spans(batch, mesh, threads);
-    let mut row_load = std::mem::take(&mut batch.row_load);
-    let first = batch.spans.iter().map(|s| s.row as usize).min().unwrap_or(0);
-    let last = batch.spans.iter().map(|s| s.row as usize + 1).max().unwrap_or(0);
-    if first < last {
-        let mut sums = RowSums::all(acc, mesh.cols(), depth);
-        if threads.parallel() && last - first >= 8 {
-            // Split where half of the batch's candidate elements lie on either side.
-            let total: usize = batch.spans.iter().map(|s| (s.end - s.start) as usize).sum();
-            row_load.clear();
-            row_load.resize(last - first, 0);
-            for s in &batch.spans {
-                row_load[s.row as usize - first] += (s.end - s.start) as usize;
-            }
-            let mut running = 0;
-            let mid = (first
-                + row_load
-                    .iter()
-                    .position(|c| {
-                        running += c;
-                        2 * running >= total
-                    })
-                    .unwrap_or(0)
-                + 1)
-            .min(last);
+    let mut sums = RowSums::all(acc, mesh.cols(), depth);
+    let split = if threads.parallel() {
+        batch.split_row(mesh)
+    } else {
+        None
+    };
+    let Batch {
+        terms, mine, theirs, ..
+    } = batch;
+    let terms = &terms[..];
+    match split {
+        Some(mid) => {
             let (mut low, mut high) = sums.split_at_row(mid);
-            let batch = &*batch;
             threads.join(
-                || apply_rows(batch, mesh, &mut high, mid..last),
-                || apply_rows(batch, mesh, &mut low, first..mid),
+                || {
+                    theirs.find(terms, mesh, mid..mesh.rows());
+                    apply_rows(theirs.part(terms), mesh, &mut high);
+                },
+                || {
+                    mine.find(terms, mesh, 0..mid);
+                    apply_rows(mine.part(terms), mesh, &mut low);
+                },
             );
-        } else {
-            apply_rows(batch, mesh, &mut sums, first..last);
+        }
+        None => {
+            mine.find(terms, mesh, 0..mesh.rows());
+            apply_rows(mine.part(terms), mesh, &mut sums);
         }
     }
-    batch.clear();
-    batch.row_load = row_load;
+    batch.terms.clear();
 }

@@ -20,7 +20,7 @@
 //! about 22 (0.49 s of kernel in one thread's cycle at 3.2 GHz over 7.2e7 chunk-samples,
 //! BENCHMARKS.md), 2.7 cycles per element-sample.
 
-use super::accumulate::{Batch, RowSums, SampleTerms, Span, BATCH_SAMPLES};
+use super::accumulate::{BatchPart, RowSums, SampleTerms, Span, BATCH_SAMPLES};
 #[cfg(target_arch = "x86_64")]
 use super::lanes::{Avx2, Avx512};
 use super::lanes::{Lanes, Portable};
@@ -229,20 +229,17 @@ type EntryMask = [u64; MASK_WORDS];
 /// Chunks of the widest row (`2 rho` columns) at the narrowest lanes (four), and one more.
 const MAX_CHUNKS: usize = 2 * MAX_MESH_RESOLUTION as usize / 4 + 2;
 
-/// Applies the batch's samples to the rows `rows` of `sums` with the best instruction set.
-pub(super) fn apply_rows(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, rows: Range<usize>) {
-    apply_rows_as(InstructionSet::detect(), batch, mesh, sums, rows)
+/// Applies the batch part's samples to the rows of its spans in `sums` (which hold them) with
+/// the best instruction set.
+pub(super) fn apply_rows(batch: BatchPart, mesh: &CupMesh, sums: &mut RowSums) {
+    apply_rows_as(InstructionSet::detect(), batch, mesh, sums)
 }
 
 /// [`apply_rows`] with the instruction set `set`, which this CPU must have.
-pub(super) fn apply_rows_as(
-    set: InstructionSet,
-    batch: &Batch,
-    mesh: &CupMesh,
-    sums: &mut RowSums,
-    rows: Range<usize>,
-) {
+pub(super) fn apply_rows_as(set: InstructionSet, batch: BatchPart, mesh: &CupMesh, sums: &mut RowSums) {
     assert!(set.available(), "{set:?} is not available on this CPU");
+    let rows = batch.rows();
+    let batch = &batch;
     match set {
         #[cfg(target_arch = "x86_64")]
         #[allow(unsafe_code)]
@@ -259,19 +256,19 @@ pub(super) fn apply_rows_as(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn apply_rows_avx512(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, rows: Range<usize>) {
+fn apply_rows_avx512(batch: &BatchPart, mesh: &CupMesh, sums: &mut RowSums, rows: Range<usize>) {
     apply_rows_with::<Avx512>(batch, mesh, sums, rows)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn apply_rows_avx2(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, rows: Range<usize>) {
+fn apply_rows_avx2(batch: &BatchPart, mesh: &CupMesh, sums: &mut RowSums, rows: Range<usize>) {
     apply_rows_with::<Avx2>(batch, mesh, sums, rows)
 }
 
 /// Rows outer; on each row the constants of every sample with a span there, then the chunks.
 #[inline(always)]
-fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, rows: Range<usize>) {
+fn apply_rows_with<L: Lanes>(batch: &BatchPart, mesh: &CupMesh, sums: &mut RowSums, rows: Range<usize>) {
     let n = batch.terms.len();
     if n == 0 {
         return;
@@ -293,7 +290,7 @@ fn apply_rows_with<L: Lanes>(batch: &Batch, mesh: &CupMesh, sums: &mut RowSums, 
     for row in rows {
         let mut count = 0;
         let (mut first_chunk, mut end_chunk) = (u32::MAX, 0);
-        for ((cursor, terms), end) in cursors[..n].iter_mut().zip(&batch.terms).zip(&batch.bounds[1..]) {
+        for ((cursor, terms), end) in cursors[..n].iter_mut().zip(batch.terms).zip(&batch.bounds[1..]) {
             let sample_start = count;
             while *cursor < *end && batch.spans[*cursor].row as usize == row {
                 let entry = RowTerms::new(terms, mesh.row_trig[row], batch.spans[*cursor], L::WIDTH);
@@ -485,8 +482,7 @@ fn compression<L: Lanes>(c: &ElementTerms, chord2: L) -> L {
 
 #[cfg(test)]
 mod tests {
-    use super::super::accumulate::{accumulate, find_batch_spans, Accumulators};
-    use super::super::threads::KernelThreads;
+    use super::super::accumulate::{accumulate, Accumulators, Batch, BatchSpans};
     use super::super::{ContactSample, CupFrame};
     use super::*;
     use crate::contact::ContactLaw;
@@ -495,7 +491,7 @@ mod tests {
 
     /// A batch of walking-like samples on a mesh of resolution 90 (a row of 180 columns: a
     /// partial last chunk of every width).
-    fn batch() -> (CupMesh, Batch, Accumulators) {
+    fn batch() -> (CupMesh, Batch, BatchSpans, Accumulators) {
         let p = Params {
             mesh_resolution: 90,
             ..Params::default()
@@ -538,18 +534,19 @@ mod tests {
                 .all(|n| batch.terms.iter().any(|t| t.element.series_terms == *n)),
             "the batch has every length of the series"
         );
-        find_batch_spans(&mut batch, &mesh, &KernelThreads::single());
-        (mesh, batch, acc)
+        let mut spans = BatchSpans::default();
+        spans.find(&batch.terms, &mesh, 0..mesh.rows());
+        (mesh, batch, spans, acc)
     }
 
     /// Every instruction set of this CPU gives the portable lanes' sums to round-off.
     #[test]
     fn every_instruction_set_gives_the_same_sums() {
-        let (mesh, batch, acc) = batch();
+        let (mesh, batch, spans, acc) = batch();
         let run = |set: InstructionSet| {
             let mut acc = acc.clone();
-            let rows = 0..mesh.rows();
-            apply_rows_as(set, &batch, &mesh, &mut RowSums::all(&mut acc, mesh.cols(), None), rows);
+            let part = spans.part(&batch.terms);
+            apply_rows_as(set, part, &mesh, &mut RowSums::all(&mut acc, mesh.cols(), None));
             acc
         };
         let portable = run(InstructionSet::Portable);

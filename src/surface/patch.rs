@@ -32,7 +32,12 @@ impl CupMesh {
     /// Calls `visit(row, columns)` for every run of candidate columns of the patch (at most
     /// two per row, where it wraps past azimuth 0). Candidates are the exact span widened by
     /// one column each side; test each with [`inside`].
-    pub fn patch_spans(&self, patch: &Patch, mut visit: impl FnMut(usize, Range<usize>)) {
+    pub fn patch_spans(&self, patch: &Patch, visit: impl FnMut(usize, Range<usize>)) {
+        self.patch_spans_in(patch, 0..self.rows(), visit)
+    }
+
+    /// [`CupMesh::patch_spans`] on the rows `within` only.
+    pub fn patch_spans_in(&self, patch: &Patch, within: Range<usize>, mut visit: impl FnMut(usize, Range<usize>)) {
         let n = &patch.normal;
         let theta_n = n.xy().norm().atan2(n.z);
         let phi_n = n.y.atan2(n.x).rem_euclid(std::f64::consts::TAU);
@@ -45,7 +50,7 @@ impl CupMesh {
         let last = (last.max(0.0) as usize).min(rows.saturating_sub(1));
         let cols = self.cols();
         let cos_limit = 1.0 - 0.5 * patch.chord2_limit;
-        for row in first..=last.min(rows - 1) {
+        for row in first.max(within.start)..(last + 1).min(within.end).min(rows) {
             let (sin_r, cos_r) = self.row_trig[row];
             let denominator = sin_r * sin_n;
             let half_width = if denominator < 1e-12 {
