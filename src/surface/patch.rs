@@ -144,4 +144,30 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn spans_within_rows_are_the_spans_of_those_rows() {
+        let mesh = CupMesh::new(90, 0.01408, 80f64.to_radians() + 0.3 * PI / 90.0);
+        let normal = Vector3::new(0.5f64.sin(), 0.0, 0.5f64.cos());
+        let patch = Patch {
+            normal,
+            half_angle: 0.4,
+            chord2_limit: 2.0 * (1.0 - 0.4f64.cos()),
+        };
+        let mut all = Vec::new();
+        mesh.patch_spans(&patch, |row, cols| all.push((row, cols)));
+        let rows = all.first().unwrap().0..all.last().unwrap().0 + 1;
+        assert!(rows.len() > 10);
+        for within in [
+            0..mesh.rows(),
+            rows.start + 3..rows.end - 4,
+            0..rows.start,
+            rows.end..mesh.rows() + 5,
+        ] {
+            let mut got = Vec::new();
+            mesh.patch_spans_in(&patch, within.clone(), |row, cols| got.push((row, cols)));
+            let expected: Vec<_> = all.iter().filter(|(row, _)| within.contains(row)).cloned().collect();
+            assert_eq!(got, expected, "rows {within:?}");
+        }
+    }
 }
