@@ -134,7 +134,7 @@ fn kernel(c: &Case, threads: usize) -> Accumulators {
     let mut batch = Batch::default();
     let threads = KernelThreads::new(threads);
     for s in samples {
-        accumulate(&mut batch, &mut acc, cup, law, sliding, s);
+        accumulate(&mut batch, cup, law, sliding, s);
         if batch.is_full() {
             flush(&mut batch, &mut acc, mesh, &threads, depth);
         }

@@ -176,7 +176,7 @@ pub fn cycle_on_surface(s: &Setting, depth: &[f64]) -> Result<SurfaceCycle, Plac
         if batch.is_full() {
             flush(&mut batch, &mut acc, s.mesh, s.threads, Some(depth));
         }
-        accumulate(&mut batch, &mut acc, &cup, &body.law, p.sliding_model, &state);
+        accumulate(&mut batch, &cup, &body.law, p.sliding_model, &state);
     }
     flush(&mut batch, &mut acc, s.mesh, s.threads, Some(depth));
     Ok(SurfaceCycle {

@@ -340,7 +340,6 @@ impl HipModel {
             }
             accumulate(
                 &mut self.batch,
-                &mut self.accumulators,
                 &self.cup,
                 &self.body.law,
                 self.params.sliding_model,

@@ -127,6 +127,11 @@ pub(super) struct SampleTerms {
     pub(super) patch: Patch,
     /// The constants of the per-element arithmetic.
     pub(super) element: ElementTerms,
+    /// The sample's weight in the contact-path tensor, `f_n |v_c| dt`, N m, and the
+    /// direction `(g1, g2)` of the contact centre's slip in (e1, e2), added when the batch is
+    /// applied.
+    path_weight: f64,
+    path_direction: (f64, f64),
 }
 
 /// One run of candidate columns of a sample's patch on one row.
@@ -339,15 +344,9 @@ impl<'a> RowSums<'a> {
     }
 }
 
-/// Adds one sample to the batch and its contact-path weight to the path tensor.
-pub fn accumulate(
-    batch: &mut Batch,
-    acc: &mut Accumulators,
-    cup: &CupFrame,
-    law: &ContactLaw,
-    sliding: SlidingModel,
-    s: &ContactSample,
-) {
+/// Adds one sample to the batch (its contact-path weight goes into the path tensor when the
+/// batch is applied, in the samples' order).
+pub fn accumulate(batch: &mut Batch, cup: &CupFrame, law: &ContactLaw, sliding: SlidingModel, s: &ContactSample) {
     let delta = s.penetration;
     if delta <= 0.0 {
         return;
@@ -363,7 +362,6 @@ pub fn accumulate(
     } else {
         (1.0, 0.0)
     };
-    acc.path_tensor.add(s.normal_force * path_speed * s.weight, gx, gy);
     let path = match sliding {
         SlidingModel::Kinematic => None,
         SlidingModel::ContactPath => Some((path_speed, gx, gy)),
@@ -381,6 +379,8 @@ pub fn accumulate(
             chord2_limit: 2.0 * law.one_minus_cos_half_angle(delta),
         },
         element: ElementTerms::new(law, delta, path, s.weight),
+        path_weight: s.normal_force * path_speed * s.weight,
+        path_direction: (gx, gy),
     });
 }
 
@@ -395,6 +395,10 @@ pub fn flush(
 ) {
     if batch.is_empty() {
         return;
+    }
+    for t in &batch.terms {
+        let (gx, gy) = t.path_direction;
+        acc.path_tensor.add(t.path_weight, gx, gy);
     }
     let mut sums = RowSums::all(acc, mesh.cols(), depth);
     let split = if threads.parallel() {

@@ -526,7 +526,7 @@ mod tests {
                 force: Vector3::zeros(),
                 friction_moment: Vector3::zeros(),
             };
-            accumulate(&mut batch, &mut acc, &cup, &law, SlidingModel::Kinematic, &s);
+            accumulate(&mut batch, &cup, &law, SlidingModel::Kinematic, &s);
         }
         assert!(
             [3, 4, 8]
