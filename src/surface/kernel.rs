@@ -500,7 +500,7 @@ mod tests {
         let cup = CupFrame::from_params(&p);
         let mesh = CupMesh::new(p.mesh_resolution, p.cup_radius(), p.cup_opening_angle);
         let mut batch = Batch::default();
-        let mut acc = Accumulators::new(mesh.len());
+        let acc = Accumulators::new(mesh.len());
         let mut rand = crate::testing::uniform(3);
         for k in 0..BATCH_SAMPLES {
             let normal = (cup.pole * 2.0 + Vector3::new(rand() - 0.5, rand() - 0.5, rand() - 0.5)).normalize();
