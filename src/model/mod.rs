@@ -6,6 +6,7 @@ pub mod evolution;
 pub mod limits;
 pub mod outputs;
 pub mod stats;
+mod stepping;
 
 pub use clock::{Sample, SampleClock};
 pub use limits::{LimitMonitor, Violation};
@@ -13,13 +14,14 @@ pub use outputs::Outputs;
 pub use stats::RunStats;
 
 use crate::dynamics::stepper::StepError;
-use crate::dynamics::{split_state, HeadBody, HeadDynamics};
+use crate::dynamics::{HeadBody, HeadDynamics};
 use crate::gait::conventions::resolve;
 use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
 use crate::params::{InputSource, ParamError, Params};
-use crate::surface::accumulate::{accumulate, flush, Batch};
+use crate::surface::accumulate::{flush, flush_while, Batch};
 use crate::surface::damage::damage_figures_threaded;
 use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh, DamageFigures, DamageSettings, KernelThreads};
+use stepping::{contact_at, Stepping};
 
 /// Why a model could not be built or advanced.
 #[derive(Debug, Clone, PartialEq)]
@@ -109,6 +111,8 @@ pub struct HipModel {
     time: f64,
     surface_enabled: bool,
     batch: Batch,
+    /// The batch being applied to the sums while `batch` fills (empty between).
+    applying: Batch,
     /// The threads of the surface kernel and the damage evaluation (a copy gets its own).
     kernel_threads: KernelThreads,
     limits: LimitMonitor,
@@ -146,6 +150,7 @@ impl HipModel {
             time: window.start,
             surface_enabled: true,
             batch: Batch::default(),
+            applying: Batch::default(),
             kernel_threads: KernelThreads::single(),
             limits: LimitMonitor::new(&params),
             warnings: Vec::new(),
@@ -228,24 +233,49 @@ impl HipModel {
             });
         }
         let limit = self.signal.is_host_driven().then_some(t);
-        loop {
-            let reach = self.dynamics.stepper.t.min(t);
-            while let Some(sample) = self.clock.next_until(reach) {
-                self.take_sample(sample);
-            }
-            if self.dynamics.stepper.t >= t {
-                break;
-            }
-            if let Err(e) = self.dynamics.step(&self.body, self.signal.as_ref(), self.spec, limit) {
-                // The run is valid up to the last accepted step: outputs are read there.
-                self.time = self.dynamics.stepper.t.clamp(self.time, t);
-                return Err(e.into());
-            }
-            if let Err(v) = self.check_limits() {
-                // The run is valid up to the start of this step.
-                self.time = self.dynamics.stepper.last_step().t0.clamp(self.time, t);
-                return Err(ModelError::Limit(v));
-            }
+        let HipModel {
+            params,
+            signal,
+            spec,
+            body,
+            cup,
+            dynamics,
+            mesh,
+            accumulators,
+            clock,
+            stats,
+            time,
+            surface_enabled,
+            batch,
+            applying,
+            kernel_threads,
+            limits,
+            warnings,
+        } = self;
+        let mut stepping = Stepping {
+            params,
+            signal: signal.as_ref(),
+            spec: *spec,
+            body,
+            cup,
+            dynamics,
+            clock,
+            stats,
+            limits,
+            warnings,
+            time,
+            surface_enabled: *surface_enabled,
+            batch,
+        };
+        let mut due = stepping.run_until(t, limit)?;
+        while let Some(sample) = due {
+            // The batch is full and a sample is due: the full batch is applied while the
+            // stepping fills the other one.
+            std::mem::swap(stepping.batch, applying);
+            stepping.take_sample(sample);
+            due = flush_while(applying, accumulators, mesh, kernel_threads, || {
+                stepping.run_until(t, limit)
+            })?;
         }
         self.time = t;
         Ok(())
@@ -268,29 +298,6 @@ impl HipModel {
         !self.batch.is_empty()
     }
 
-    /// Checks the validity limits at the end of the last accepted step; a warning episode's
-    /// first sentence is kept for [`HipModel::take_warnings`].
-    fn check_limits(&mut self) -> Result<(), Violation> {
-        let stepper = &self.dynamics.stepper;
-        let (x, v) = split_state(&stepper.y);
-        let forces = self.body.contact(&x, &v, None, self.dynamics.impact_speed);
-        let peak = self.body.law.peak_pressure(forces.penetration);
-        let t = stepper.t;
-        if let Some(w) = self.limits.check(
-            t,
-            peak,
-            forces.penetration,
-            &forces.normal,
-            forces.normal_force,
-            &self.cup,
-        )? {
-            if self.warnings.len() < 100 {
-                self.warnings.push(w);
-            }
-        }
-        Ok(())
-    }
-
     /// The warnings since the last call (the first sentence of each episode above
     /// `contact_pressure_warning`), emptied.
     pub fn take_warnings(&mut self) -> Vec<String> {
@@ -299,53 +306,7 @@ impl HipModel {
 
     /// The contact state at time `t` inside the last accepted step (or at its end).
     fn contact_at(&self, t: f64, weight: f64) -> ContactSample {
-        let stepper = &self.dynamics.stepper;
-        let y = if t == stepper.t {
-            stepper.y
-        } else {
-            stepper.last_step().eval(t)
-        };
-        let (x, v) = split_state(&y);
-        let drive = resolve(&self.signal.sample(t), self.spec, self.body.side);
-        let forces = self
-            .body
-            .contact(&x, &v, Some(&drive.omega), self.dynamics.impact_speed);
-        ContactSample {
-            time: t,
-            weight,
-            position: x,
-            velocity: v,
-            omega: drive.omega,
-            penetration: forces.penetration,
-            normal: forces.normal,
-            normal_force: forces.normal_force,
-            slip_velocity: forces.slip_velocity,
-            drive: drive.force,
-            force: forces.force,
-            friction_moment: forces.friction_moment,
-        }
-    }
-
-    fn take_sample(&mut self, sample: Sample) {
-        let state = self.contact_at(sample.time, sample.weight);
-        self.stats.add(
-            &state,
-            &self.body.law,
-            &self.cup,
-            self.params.dislocation_force_threshold,
-        );
-        if self.surface_enabled {
-            if self.batch.is_full() {
-                self.apply_pending_samples();
-            }
-            accumulate(
-                &mut self.batch,
-                &self.cup,
-                &self.body.law,
-                self.params.sliding_model,
-                &state,
-            );
-        }
+        contact_at(&self.dynamics, self.signal.as_ref(), self.spec, &self.body, t, weight)
     }
 
     /// The same model without the surface: dynamics and run figures only (wear and creep
@@ -456,6 +417,7 @@ impl Clone for HipModel {
             time: self.time,
             surface_enabled: self.surface_enabled,
             batch: self.batch.clone(),
+            applying: Batch::default(),
             kernel_threads: self.kernel_threads.clone(),
             limits: self.limits,
             warnings: self.warnings.clone(),
@@ -580,6 +542,7 @@ impl HipModel {
             time: s.time,
             surface_enabled: s.surface_enabled,
             batch: Batch::default(),
+            applying: Batch::default(),
             kernel_threads: KernelThreads::single(),
             limits: s.limits,
             warnings: Vec::new(),

@@ -21,6 +21,8 @@ use crate::params::SlidingModel;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
 
 /// The accumulated sums of every element, row-major like the mesh.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -231,11 +233,12 @@ impl Batch {
         self.terms.len() >= BATCH_SAMPLES
     }
 
-    /// The row where the batch splits between two threads: where half the candidate elements
-    /// of its first, middle and last samples lie on either side (the patch moves little
-    /// within a batch; the split changes only the balance, never the sums). `None` where the
-    /// patches cover fewer than eight rows.
-    fn split_row(&mut self, mesh: &CupMesh) -> Option<usize> {
+    /// The row where the batch splits between two threads: where the share `caller_share`
+    /// of the candidate elements of its first, middle and last samples lies below (the
+    /// calling thread takes the rows below, the helper the rest; the patch moves little
+    /// within a batch, and the split changes only the balance, never the sums). `None` where
+    /// the patches cover fewer than eight rows.
+    fn split_row(&mut self, mesh: &CupMesh, caller_share: f64) -> Option<usize> {
         let n = self.terms.len();
         let probes = [0, n / 2, n - 1];
         let (row_load, rows) = (&mut self.row_load, mesh.rows());
@@ -253,12 +256,13 @@ impl Batch {
         if end - first < 8 {
             return None;
         }
+        let wanted = caller_share * total as f64;
         let mut running = 0;
-        let half = row_load[first..end].iter().position(|c| {
+        let below = row_load[first..end].iter().position(|&c| {
             running += c;
-            2 * running >= total
+            running as f64 >= wanted
         })?;
-        Some((first + half + 1).min(end - 1))
+        Some((first + below + 1).clamp(first + 1, end - 1))
     }
 }
 
@@ -393,7 +397,39 @@ pub fn flush(
     threads: &KernelThreads,
     depth: Option<&[f64]>,
 ) {
+    apply_batch(batch, acc, mesh, threads, depth, None::<fn()>);
+}
+
+/// [`flush`] (without an evolved surface) while `run` runs on the calling thread before its
+/// share of the rows: the helper takes the larger share that keeps the two threads busy
+/// alike ([`KernelThreads::overlap_share`]). Returns what `run` returns. With one thread the
+/// batch is applied first.
+pub fn flush_while<R>(
+    batch: &mut Batch,
+    acc: &mut Accumulators,
+    mesh: &CupMesh,
+    threads: &KernelThreads,
+    run: impl FnOnce() -> R,
+) -> R {
+    let mut result = None;
+    apply_batch(batch, acc, mesh, threads, None, Some(|| result = Some(run())));
+    result.expect("apply_batch calls `run` once")
+}
+
+/// [`flush`] and `run`, once: where the batch splits between two threads on the calling
+/// thread before its rows, else after the batch.
+fn apply_batch(
+    batch: &mut Batch,
+    acc: &mut Accumulators,
+    mesh: &CupMesh,
+    threads: &KernelThreads,
+    depth: Option<&[f64]>,
+    run: Option<impl FnOnce()>,
+) {
     if batch.is_empty() {
+        if let Some(run) = run {
+            run();
+        }
         return;
     }
     for t in &batch.terms {
@@ -401,8 +437,9 @@ pub fn flush(
         acc.path_tensor.add(t.path_weight, gx, gy);
     }
     let mut sums = RowSums::all(acc, mesh.cols(), depth);
+    let helper_share = if run.is_some() { threads.overlap_share() } else { 0.5 };
     let split = if threads.parallel() {
-        batch.split_row(mesh)
+        batch.split_row(mesh, 1.0 - helper_share)
     } else {
         None
     };
@@ -413,20 +450,37 @@ pub fn flush(
     match split {
         Some(mid) => {
             let (mut low, mut high) = sums.split_at_row(mid);
+            let start = Instant::now();
+            let helper_done = AtomicU64::new(0);
+            let mut caller_done = Duration::ZERO;
             threads.join(
                 || {
                     theirs.find(terms, mesh, mid..mesh.rows());
                     apply_rows(theirs.part(terms), mesh, &mut high);
+                    helper_done.store(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
                 },
                 || {
+                    let overlapping = run.is_some();
+                    if let Some(run) = run {
+                        run();
+                    }
                     mine.find(terms, mesh, 0..mid);
                     apply_rows(mine.part(terms), mesh, &mut low);
+                    if overlapping {
+                        caller_done = start.elapsed();
+                    }
                 },
             );
+            if caller_done > Duration::ZERO {
+                threads.record_overlap(caller_done, Duration::from_nanos(helper_done.into_inner()));
+            }
         }
         None => {
             mine.find(terms, mesh, 0..mesh.rows());
             apply_rows(mine.part(terms), mesh, &mut sums);
+            if let Some(run) = run {
+                run();
+            }
         }
     }
     batch.terms.clear();

@@ -8,7 +8,7 @@
 //! FMU after `fmi2FreeInstance`. It starts at the first split, so that copies never stepped
 //! (FMU state snapshots) hold no thread.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -20,6 +20,9 @@ pub struct KernelThreads {
     /// The helper, started at the first split (`None` inside: one thread, or it could not
     /// be started).
     helper: OnceLock<Option<Helper>>,
+    /// The helper's share of a batch applied while the calling thread steps on
+    /// ([`KernelThreads::overlap_share`]): the bits of an `f64`.
+    overlap_share: AtomicU64,
 }
 
 /// A one-thread pool and its thread's handle.
@@ -38,7 +41,31 @@ impl KernelThreads {
         KernelThreads {
             count: count.max(1),
             helper: OnceLock::new(),
+            overlap_share: AtomicU64::new(0.5f64.to_bits()),
         }
+    }
+
+    /// The helper's share of the candidate elements of a batch applied while the calling
+    /// thread steps the dynamics on before taking its own share: learnt from the batches
+    /// before ([`KernelThreads::record_overlap`]), between 0.2 and 0.9, 0.5 at first. The
+    /// share changes the balance only, never the sums.
+    pub fn overlap_share(&self) -> f64 {
+        f64::from_bits(self.overlap_share.load(Ordering::Relaxed))
+    }
+
+    /// Learns from one overlapped batch: with the share `f`, the calling thread was done
+    /// after `caller` (stepping and its rows) and the helper after `helper`. The share that
+    /// would have made them equal, the helper's rows taking time in proportion, is
+    /// `f (caller + helper) / (2 helper)`; the share moves half way to it.
+    pub fn record_overlap(&self, caller: Duration, helper: Duration) {
+        let (caller, helper) = (caller.as_secs_f64(), helper.as_secs_f64());
+        if helper <= 0.0 {
+            return;
+        }
+        let share = self.overlap_share();
+        let balanced = share * (caller + helper) / (2.0 * helper);
+        let next = (0.5 * (share + balanced)).clamp(0.2, 0.9);
+        self.overlap_share.store(next.to_bits(), Ordering::Relaxed);
     }
 
     /// The calling thread alone.
@@ -177,5 +204,25 @@ mod tests {
         let mut here = None;
         single.join(|| here = Some(std::thread::current().id()), || ());
         assert_eq!(here, Some(caller));
+    }
+
+    #[test]
+    fn the_overlap_share_moves_towards_balance_and_stays_bounded() {
+        let threads = KernelThreads::new(2);
+        assert_eq!(threads.overlap_share(), 0.5);
+        // The caller stepped for as long as its rows took: at 0.5 the helper was done in
+        // half the caller's time, and the balanced share is 0.75; half way is 0.625.
+        threads.record_overlap(Duration::from_millis(2), Duration::from_millis(1));
+        assert!((threads.overlap_share() - 0.625).abs() < 1e-12);
+        for _ in 0..50 {
+            threads.record_overlap(Duration::from_millis(10), Duration::from_millis(1));
+        }
+        assert_eq!(threads.overlap_share(), 0.9);
+        for _ in 0..50 {
+            threads.record_overlap(Duration::from_millis(1), Duration::from_millis(10));
+        }
+        assert_eq!(threads.overlap_share(), 0.2);
+        threads.record_overlap(Duration::from_millis(1), Duration::ZERO);
+        assert_eq!(threads.overlap_share(), 0.2, "a helper with no time teaches nothing");
     }
 }

@@ -115,6 +115,11 @@ impl Progress {
         }
     }
 
+    /// Whether the bar is shown.
+    pub fn visible(&self) -> bool {
+        self.shown
+    }
+
     /// Shows `done` of `total` with a label.
     pub fn show(&mut self, done: f64, total: f64, what: &str) {
         if !self.shown {
@@ -146,12 +151,19 @@ impl Progress {
 pub const SERIES_INTERVAL: f64 = 1e-3;
 
 /// Runs the model to the end of its window, recording the time series when asked (then in
-/// steps of [`SERIES_INTERVAL`]; else in hundredths of the run, for the progress bar only:
-/// the step sequence does not depend on them).
+/// steps of [`SERIES_INTERVAL`]; else, with the progress bar shown, in hundredths of the run,
+/// and otherwise in one call, so that each full batch is applied while the next one fills:
+/// the step sequence does not depend on the pieces).
 pub fn run(p: &mut Prepared, record: bool, progress: &mut Progress) -> Result<Vec<Row>, ModelError> {
     let (start, end) = p.window;
     let mut rows = Vec::new();
-    let interval = if record { SERIES_INTERVAL } else { (end - start) / 100.0 };
+    let interval = if record {
+        SERIES_INTERVAL
+    } else if progress.visible() {
+        (end - start) / 100.0
+    } else {
+        end - start
+    };
     let chunks = ((end - start) / interval).round().max(1.0) as usize;
     if record {
         rows.push(timeseries::record(&p.model));
