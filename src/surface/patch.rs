@@ -67,8 +67,8 @@ impl CupMesh {
                 x.clamp(-1.0, 1.0).acos()
             };
             // Columns whose centre azimuth (j + 1/2) step lies within half_width of phi_n.
-            let lo = ((phi_n - half_width) / self.azimuth_step - 0.5).floor() as i64 - 1;
-            let hi = ((phi_n + half_width) / self.azimuth_step - 0.5).ceil() as i64 + 1;
+            let lo = floor_to_int((phi_n - half_width) / self.azimuth_step - 0.5) - 1;
+            let hi = ceil_to_int((phi_n + half_width) / self.azimuth_step - 0.5) + 1;
             if hi - lo + 1 >= cols as i64 {
                 visit(row, 0..cols);
                 continue;
@@ -83,6 +83,21 @@ impl CupMesh {
             }
         }
     }
+}
+
+/// `floor(x)` as an integer, for `|x| < 2^62`: `f64::floor` is a library call on the
+/// baseline x86_64 target (no SSE4.1), a twentieth of the patch search's time per row.
+#[inline(always)]
+fn floor_to_int(x: f64) -> i64 {
+    let t = x as i64;
+    t - i64::from(t as f64 > x)
+}
+
+/// `ceil(x)` as an integer, for `|x| < 2^62`.
+#[inline(always)]
+fn ceil_to_int(x: f64) -> i64 {
+    let t = x as i64;
+    t + i64::from((t as f64) < x)
 }
 
 #[cfg(test)]
@@ -168,6 +183,29 @@ mod tests {
             mesh.patch_spans_in(&patch, within.clone(), |row, cols| got.push((row, cols)));
             let expected: Vec<_> = all.iter().filter(|(row, _)| within.contains(row)).cloned().collect();
             assert_eq!(got, expected, "rows {within:?}");
+        }
+    }
+
+    #[test]
+    fn integer_floor_and_ceiling_are_the_library_ones() {
+        let mut rand = crate::testing::uniform(11);
+        let mut cases: Vec<f64> = (0..10_000).map(|_| (rand() - 0.5) * 2e4).collect();
+        cases.extend([
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            -0.5,
+            1e-300,
+            -1e-300,
+            719.999999999,
+            -720.0,
+            3.0e15,
+        ]);
+        for x in cases {
+            assert_eq!(floor_to_int(x), x.floor() as i64, "floor {x}");
+            assert_eq!(ceil_to_int(x), x.ceil() as i64, "ceil {x}");
         }
     }
 }
