@@ -73,7 +73,7 @@ impl CupMesh {
                 visit(row, 0..cols);
                 continue;
             }
-            let start = lo.rem_euclid(cols as i64) as usize;
+            let start = wrap_column(lo, cols as i64) as usize;
             let count = (hi - lo + 1) as usize;
             if start + count <= cols {
                 visit(row, start..start + count);
@@ -85,12 +85,35 @@ impl CupMesh {
     }
 }
 
-/// `floor(x)` as an integer, for `|x| < 2^62`: `f64::floor` is a library call on the
-/// baseline x86_64 target (no SSE4.1), a twentieth of the patch search's time per row.
+/// `floor(x)` as an integer, for `|x| < 2^62`: `f64::floor` and `f64::ceil` are library
+/// calls on the baseline x86_64 target (no SSE4.1), which took a fifth of the patch search's
+/// time (`perf`, one walking cycle).
 #[inline(always)]
 fn floor_to_int(x: f64) -> i64 {
     let t = x as i64;
     t - i64::from(t as f64 > x)
+}
+
+/// `column mod cols` in `0..cols`: `rem_euclid` without its integer division (about a
+/// twentieth of the patch search's time) where `column` lies in `-cols..2 cols`, as the first
+/// column of a span does (the patch's azimuth in `[0, 2 pi)`, its half-width at most pi).
+#[inline(always)]
+fn wrap_column(column: i64, cols: i64) -> i64 {
+    if column < 0 {
+        if column >= -cols {
+            column + cols
+        } else {
+            column.rem_euclid(cols)
+        }
+    } else if column >= cols {
+        if column < 2 * cols {
+            column - cols
+        } else {
+            column.rem_euclid(cols)
+        }
+    } else {
+        column
+    }
 }
 
 /// `ceil(x)` as an integer, for `|x| < 2^62`.
@@ -183,6 +206,15 @@ mod tests {
             mesh.patch_spans_in(&patch, within.clone(), |row, cols| got.push((row, cols)));
             let expected: Vec<_> = all.iter().filter(|(row, _)| within.contains(row)).cloned().collect();
             assert_eq!(got, expected, "rows {within:?}");
+        }
+    }
+
+    #[test]
+    fn wrapped_columns_are_the_remainders() {
+        for cols in [16i64, 720] {
+            for column in -3 * cols..3 * cols {
+                assert_eq!(wrap_column(column, cols), column.rem_euclid(cols), "{column} of {cols}");
+            }
         }
     }
 
