@@ -13,18 +13,29 @@ use crate::surface::{ContactSample, CupFrame};
 
 /// The parts of a model that stepping reads and writes.
 pub(super) struct Stepping<'a> {
+    /// The parameters.
     pub(super) params: &'a Params,
+    /// The input signal.
     pub(super) signal: &'a dyn GaitSignal,
+    /// How to read the signal's loads.
     pub(super) spec: LoadSpec,
+    /// The head body (mass, contact law).
     pub(super) body: &'a HeadBody,
+    /// The cup frame.
     pub(super) cup: &'a CupFrame,
+    /// The head dynamics, advanced step by step.
     pub(super) dynamics: &'a mut HeadDynamics,
+    /// The wear samples' clock.
     pub(super) clock: &'a mut SampleClock,
+    /// Figures gathered at the samples.
     pub(super) stats: &'a mut RunStats,
+    /// The validity limits' monitor.
     pub(super) limits: &'a mut LimitMonitor,
+    /// The warnings kept for the driver.
     pub(super) warnings: &'a mut Vec<String>,
     /// The model's time, s: where the run is valid up to after a failure.
     pub(super) time: &'a mut f64,
+    /// Whether the samples go into the batch (false: dynamics and run figures only).
     pub(super) surface_enabled: bool,
     /// The batch the samples go into.
     pub(super) batch: &'a mut Batch,
