@@ -19,11 +19,15 @@ for b in $builds; do
         exit 2
     fi
 done
+summary=$(mktemp)
+trap 'rm -f "$summary"' EXIT
 declare -A times
 for _ in $(seq "$runs"); do
     for b in $builds; do
-        t=$(taskset -c "$cpus" "$b" simulate --json --quiet "$@" |
-            python3 -c 'import json, sys; print(json.load(sys.stdin)["run_time_s"])')
+        # The summary is read after the run: a reader started beside it (a pipe into
+        # Python) takes a core from a two-thread run for its own start-up.
+        taskset -c "$cpus" "$b" simulate --json --quiet "$@" >"$summary"
+        t=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["run_time_s"])' "$summary")
         times[$b]+=" $t"
     done
 done
