@@ -293,21 +293,25 @@ fn partial_with(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<
     let cols = mesh.cols();
     for start in range.clone().step_by(BLOCK) {
         let len = BLOCK.min(range.end - start);
-        // A block no activity loaded adds nothing: its sums are all zero.
-        if activities
-            .iter()
-            .all(|a| a.acc.contact_time[start..start + len].iter().all(|t| *t <= 0.0))
-        {
+        // A block no activity loaded adds nothing: its sums are all zero. (A fold without an
+        // early exit, so that the test vectorises.)
+        let loaded = activities.iter().any(|a| {
+            a.acc.contact_time[start..start + len]
+                .iter()
+                .fold(false, |any, t| any | (*t > 0.0))
+        });
+        if !loaded {
             continue;
         }
-        let (mut row, mut col) = (start / cols, start % cols);
-        for i in 0..len {
-            block.area[i] = mesh.row_area[row];
-            (block.sin_phi[i], block.cos_phi[i]) = mesh.col_trig[col];
-            col += 1;
-            if col == cols {
-                (row, col) = (row + 1, 0);
-            }
+        // The block's geometry, a run of columns of each row it crosses at a time.
+        let mut i = 0;
+        while i < len {
+            let (row, col) = ((start + i) / cols, (start + i) % cols);
+            let n = (cols - col).min(len - i);
+            block.area[i..i + n].fill(mesh.row_area[row]);
+            block.sin_phi[i..i + n].copy_from_slice(&mesh.col_sin[col..col + n]);
+            block.cos_phi[i..i + n].copy_from_slice(&mesh.col_cos[col..col + n]);
+            i += n;
         }
         block.evaluate(activities, start, len);
         block.clear_tail(len);
