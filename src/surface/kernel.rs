@@ -14,11 +14,12 @@
 //! between threads; the instruction sets agree to round-off.
 //!
 //! Cost (one walking cycle at rho = 360 and 1e-4 s, 5.8e8 element-samples, 97% of them inside
-//! the patch): 32 vector operations per chunk and sample with AVX-512 (the `(K / Gamma) dt` of
-//! the pressure folded into the compression's constants, the masks into the sums' additions),
-//! which the two vector ports of this machine's cores retire in 16 cycles at best; measured
-//! about 22 (0.49 s of kernel in one thread's cycle at 3.2 GHz over 7.2e7 chunk-samples,
-//! BENCHMARKS.md), 2.7 cycles per element-sample.
+//! the patch): 31 vector operations per chunk and sample with AVX-512 where Eq. 11's series
+//! takes three terms, 32 where it takes four (the `(K / Gamma) dt` of the pressure folded into
+//! the compression's constants, the masks into the sums' additions), which the two vector
+//! ports of this machine's cores retire in 16 cycles at best; measured about 22 (0.49 s of
+//! kernel in one thread's cycle at 3.2 GHz over 7.2e7 chunk-samples, BENCHMARKS.md), 2.7
+//! cycles per element-sample.
 
 use super::accumulate::{BatchPart, RowSums, SampleTerms, Span, BATCH_SAMPLES};
 #[cfg(target_arch = "x86_64")]
@@ -81,7 +82,7 @@ const SQRT_SERIES: [f64; 9] = [
 
 /// A sample's constants of the per-element arithmetic. The compression's are scaled by the
 /// sample's `(K / Gamma) dt`, so that [`compression`] gives `P dt = (K / Gamma) dt S` at once.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 pub(super) struct ElementTerms {
     /// `(K / Gamma) dt delta`, Pa s.
     delta: f64,
@@ -138,7 +139,7 @@ impl ElementTerms {
             ecc2_over_head2: x,
             minus_quarter_ecc2_over_head2: -0.25 * x,
             series: std::array::from_fn(|m| stiffness_dt * -law.head_radius * SQRT_SERIES[m]),
-            series_terms: series_terms(law, delta),
+            series_terms: series_terms(law, delta, x),
             stiffness_dt,
             dt,
             path_speed,
@@ -150,7 +151,7 @@ impl ElementTerms {
 }
 
 /// The terms of Eq. 11's series, `1 - sqrt(1 - x) = sum_m c_m x^m`, that a sample of
-/// penetration `delta` (m) needs: the fewest of 3, 4 and 8 whose remainder,
+/// penetration `delta` (m) and `(e / R_h)^2 = ecc2_over_head2` needs: the fewest of 3, 4 and 8 whose remainder,
 /// `R_h sum_{m>n} c_m x^m <= R_h c_{n+1} x^{n+1} / (1 - x)`, is at most `2^-54 delta` (a
 /// quarter of the last unit of delta, against the several units of the sum's round-off)
 /// everywhere in the patch, where `x = (e/R_h)^2 sin^2 psi` is below its value at the patch's
@@ -160,10 +161,9 @@ impl ElementTerms {
 /// faster at the validated geometries (`e < 0.11 R_h`): an element outside can come out
 /// inside only within round-off of the edge. Eight terms leave at most
 /// `R_h 0.013^9 < 1e-19 m` (see [`compression`]).
-fn series_terms(law: &ContactLaw, delta: f64) -> usize {
-    let ecc = law.clearance + delta;
+fn series_terms(law: &ContactLaw, delta: f64, ecc2_over_head2: f64) -> usize {
     let edge_chord2 = (2.0 * law.one_minus_cos_half_angle(delta)).min(2.0);
-    let x = (ecc / law.head_radius).powi(2) * edge_chord2 * (1.0 - 0.25 * edge_chord2);
+    let x = ecc2_over_head2 * edge_chord2 * (1.0 - 0.25 * edge_chord2);
     let remainder = |n: usize| law.head_radius * SQRT_SERIES[n] * x.powi(n as i32 + 1) / (1.0 - x);
     [3, 4]
         .into_iter()
