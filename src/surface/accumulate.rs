@@ -452,7 +452,8 @@ fn apply_batch(
             let (mut low, mut high) = sums.split_at_row(mid);
             let start = Instant::now();
             let helper_done = AtomicU64::new(0);
-            let mut caller_done = Duration::ZERO;
+            // When the calling thread was done, where it ran `run` first.
+            let mut caller_done = None;
             threads.join(
                 || {
                     theirs.find(terms, mesh, mid..mesh.rows());
@@ -460,19 +461,20 @@ fn apply_batch(
                     helper_done.store(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
                 },
                 || {
-                    let overlapping = run.is_some();
-                    if let Some(run) = run {
-                        run();
-                    }
+                    let overlapped = match run {
+                        Some(run) => {
+                            run();
+                            true
+                        }
+                        None => false,
+                    };
                     mine.find(terms, mesh, 0..mid);
                     apply_rows(mine.part(terms), mesh, &mut low);
-                    if overlapping {
-                        caller_done = start.elapsed();
-                    }
+                    caller_done = overlapped.then(|| start.elapsed());
                 },
             );
-            if caller_done > Duration::ZERO {
-                threads.record_overlap(caller_done, Duration::from_nanos(helper_done.into_inner()));
+            if let Some(caller) = caller_done {
+                threads.record_overlap(caller, Duration::from_nanos(helper_done.into_inner()));
             }
         }
         None => {
