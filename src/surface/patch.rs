@@ -94,6 +94,13 @@ fn floor_to_int(x: f64) -> i64 {
     t - i64::from(t as f64 > x)
 }
 
+/// `ceil(x)` as an integer, for `|x| < 2^62`.
+#[inline(always)]
+fn ceil_to_int(x: f64) -> i64 {
+    let t = x as i64;
+    t + i64::from((t as f64) < x)
+}
+
 /// `column mod cols` in `0..cols`: `rem_euclid` without its integer division (about a
 /// twentieth of the patch search's time) where `column` lies in `-cols..2 cols`, as the first
 /// column of a span does (the patch's azimuth in `[0, 2 pi)`, its half-width at most pi).
@@ -114,13 +121,6 @@ fn wrap_column(column: i64, cols: i64) -> i64 {
     } else {
         column
     }
-}
-
-/// `ceil(x)` as an integer, for `|x| < 2^62`.
-#[inline(always)]
-fn ceil_to_int(x: f64) -> i64 {
-    let t = x as i64;
-    t + i64::from((t as f64) < x)
 }
 
 #[cfg(test)]
