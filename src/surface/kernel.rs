@@ -14,12 +14,12 @@
 //! between threads; the instruction sets agree to round-off.
 //!
 //! Cost (one walking cycle at rho = 360 and 1e-4 s, 5.8e8 element-samples, 97% of them inside
-//! the patch): 31 vector operations per chunk and sample with AVX-512 where Eq. 11's series
-//! takes three terms, 32 where it takes four (the `(K / Gamma) dt` of the pressure folded into
-//! the compression's constants, the masks into the sums' additions), which the two vector
-//! ports of this machine's cores retire in 16 cycles at best; measured about 22 (0.49 s of
-//! kernel in one thread's cycle at 3.2 GHz over 7.2e7 chunk-samples, BENCHMARKS.md), 2.7
-//! cycles per element-sample.
+//! the patch): 30 vector operations per chunk and sample with AVX-512 where Eq. 11's series
+//! takes three terms, 31 where it takes four (the `(K / Gamma) dt` of the pressure folded into
+//! the compression's constants, the compression written in `cos psi` so that `sin^2 psi` is
+//! one operation, the masks into the sums' additions), which the two vector ports of this
+//! machine's cores retire in 15 cycles at best; measured about 21 (BENCHMARKS.md), 2.6 cycles
+//! per element-sample.
 
 use super::accumulate::{BatchPart, RowSums, SampleTerms, Span, BATCH_SAMPLES};
 #[cfg(target_arch = "x86_64")]
@@ -84,15 +84,12 @@ const SQRT_SERIES: [f64; 9] = [
 /// sample's `(K / Gamma) dt`, so that [`compression`] gives `P dt = (K / Gamma) dt S` at once.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct ElementTerms {
-    /// `(K / Gamma) dt delta`, Pa s.
-    delta: f64,
-    /// `-(K / Gamma) dt e/2`, Pa s.
-    minus_half_ecc: f64,
-    /// `(e / R_h)^2`, 1.
-    ecc2_over_head2: f64,
-    /// `-(e / R_h)^2 / 4`, 1.
-    minus_quarter_ecc2_over_head2: f64,
-    /// `-(K / Gamma) dt R_h c_m` of Eq. 11's series (see [`compression`]), Pa s.
+    /// `(K / Gamma) dt e`, Pa s.
+    ecc: f64,
+    /// `(K / Gamma) dt (delta - e) = -(K / Gamma) dt c`, Pa s.
+    delta_minus_ecc: f64,
+    /// `-(K / Gamma) dt R_h c_m (e / R_h)^(2m)` of Eq. 11's series in `sin^2 psi` (see
+    /// [`compression`]), Pa s.
     series: [f64; 8],
     /// The series' terms the sample needs (3, 4 or 8): see [`series_terms`].
     series_terms: usize,
@@ -112,10 +109,8 @@ pub(super) struct ElementTerms {
 impl ElementTerms {
     /// All zero: the constants of no sample.
     const ZERO: ElementTerms = ElementTerms {
-        delta: 0.0,
-        minus_half_ecc: 0.0,
-        ecc2_over_head2: 0.0,
-        minus_quarter_ecc2_over_head2: 0.0,
+        ecc: 0.0,
+        delta_minus_ecc: 0.0,
         series: [0.0; 8],
         series_terms: 3,
         stiffness_dt: 0.0,
@@ -134,11 +129,9 @@ impl ElementTerms {
         let (path_speed, path_g1, path_g2) = path.unwrap_or((0.0, 0.0, 0.0));
         let stiffness_dt = law.stiffness * dt;
         ElementTerms {
-            delta: stiffness_dt * delta,
-            minus_half_ecc: stiffness_dt * -0.5 * ecc,
-            ecc2_over_head2: x,
-            minus_quarter_ecc2_over_head2: -0.25 * x,
-            series: std::array::from_fn(|m| stiffness_dt * -law.head_radius * SQRT_SERIES[m]),
+            ecc: stiffness_dt * ecc,
+            delta_minus_ecc: stiffness_dt * delta - stiffness_dt * ecc,
+            series: std::array::from_fn(|m| stiffness_dt * -law.head_radius * SQRT_SERIES[m] * x.powi(m as i32 + 1)),
             series_terms: series_terms(law, delta, x),
             stiffness_dt,
             dt,
@@ -174,8 +167,8 @@ fn series_terms(law: &ContactLaw, delta: f64, ecc2_over_head2: f64) -> usize {
 /// A sample's linear forms on one row, and the chunks its patch span covers there.
 #[derive(Debug, Clone, Copy)]
 struct RowTerms<'a> {
-    /// `|u - n|^2 = a cos phi + b sin phi + c`: `(a, b, c)`, 1.
-    chord2: [f64; 3],
+    /// `cos psi = u . n = a cos phi + b sin phi + c`: `(a, b, c)`, 1.
+    cos_psi: [f64; 3],
     /// Head surface slip along e_theta, the same linear form, m/s.
     slip_theta: [f64; 3],
     /// Head surface slip along e_phi, m/s.
@@ -192,7 +185,7 @@ struct RowTerms<'a> {
 impl<'a> RowTerms<'a> {
     /// No sample: what the entries not yet filled hold.
     const NONE: RowTerms<'static> = RowTerms {
-        chord2: [0.0; 3],
+        cos_psi: [0.0; 3],
         slip_theta: [0.0; 3],
         slip_phi: [0.0; 3],
         element: &ElementTerms::ZERO,
@@ -205,10 +198,10 @@ impl<'a> RowTerms<'a> {
     fn new(t: &'a SampleTerms, (st, ct): (f64, f64), span: Span, width: usize) -> RowTerms<'a> {
         let (n, w, b) = (&t.normal, &t.omega, &t.offset);
         // u = (st cp, st sp, ct), e_theta = (ct cp, ct sp, -st), e_phi = (-sp, cp, 0):
-        // |u - n|^2 = 2 (1 - u.n); v_theta = R_c omega . e_phi + b . e_theta and
+        // v_theta = R_c omega . e_phi + b . e_theta and
         // v_phi = b . e_phi - R_c omega . e_theta with b = x' - omega x x.
         RowTerms {
-            chord2: [-2.0 * st * n.x, -2.0 * st * n.y, 2.0 - 2.0 * ct * n.z],
+            cos_psi: [st * n.x, st * n.y, ct * n.z],
             slip_theta: [t.cup * w.y + ct * b.x, ct * b.y - t.cup * w.x, -st * b.z],
             slip_phi: [b.y - t.cup * ct * w.x, -b.x - t.cup * ct * w.y, t.cup * st * w.z],
             element: &t.element,
@@ -378,7 +371,7 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
                 let c = e.element;
                 let linear = |[a, b, c]: [f64; 3]| L::splat(a).mul_add(cp, L::splat(b).mul_add(sp, L::splat(c)));
                 // P dt = (K / Gamma) dt S, positive inside the patch.
-                let pressure_dt = compression(c, linear(e.chord2));
+                let pressure_dt = compression(c, linear(e.cos_psi));
                 let pressure_dt = if EVOLVED {
                     depth.mul_add(L::splat(-c.stiffness_dt), pressure_dt)
                 } else {
@@ -449,35 +442,33 @@ fn row_kernel<L: Lanes, const EVOLVED: bool, const PATH: bool>(
 }
 
 /// `P dt = (K / Gamma) dt S` (Pa s) of the spring compression `S` (Eq. 11) at
-/// `chord2 = |u - n|^2`, without square root or division, the constants scaled by
+/// `cos_psi = u . n`, without square root or division, the constants scaled by
 /// `(K / Gamma) dt` (see [`ElementTerms`]):
-/// `S = e cos psi - R + sqrt(r^2 - e^2 sin^2 psi) = delta - e chord2/2 - r (1 - sqrt(1 - x))`
-/// with `x = e^2 sin^2 psi / r^2 <= (e/r)^2` and `sin^2 psi = chord2 (1 - chord2/4)`, and
-/// `1 - sqrt(1 - x)` by its Taylor series (`SQRT_SERIES`) in Horner's form, to `x^3` or `x^4`
-/// where that truncates below `2^-54 delta` in the patch (see [`series_terms`]), else to
-/// `x^8`: the validation keeps `e < 0.11 r`, so `x < 0.013` and the truncation is below
-/// `r 0.013^9 < 1e-19 m`. The
-/// terms are exact differences of numbers of the order of delta, so the absolute error is
-/// round-off of delta, as for the chord form of the contact law (times `(K / Gamma) dt`).
+/// `S = e cos psi - R + sqrt(r^2 - e^2 sin^2 psi) = (e cos psi - c) - r (1 - sqrt(1 - x))`
+/// with `x = (e/r)^2 z`, `z = sin^2 psi = 1 - cos^2 psi`, and `1 - sqrt(1 - x)` by its Taylor
+/// series (`SQRT_SERIES`, the powers of `(e/r)^2` folded into the constants) in Horner's form
+/// in `z`, to `x^3` or `x^4` where that truncates below `2^-54 delta` in the patch (see
+/// [`series_terms`]), else to `x^8`: the validation keeps `e < 0.11 r`, so `x < 0.013` and the
+/// truncation is below `r 0.013^9 < 1e-19 m`. `e cos psi - c` is one fused operation, exact
+/// but for one rounding of the result; the error is then that of `cos psi` times `e`, as the
+/// error of the chord `|u - n|^2 = 2 (1 - cos psi)` was, and the series' terms are below
+/// `e^2 / (2 r)` (times `(K / Gamma) dt`).
 #[inline(always)]
-fn compression<L: Lanes>(c: &ElementTerms, chord2: L) -> L {
-    // x = (a - (a/4) chord2) chord2: a multiply-add and a product.
-    let x = chord2
-        .mul_add(L::splat(c.minus_quarter_ecc2_over_head2), L::splat(c.ecc2_over_head2))
-        .mul(chord2);
+fn compression<L: Lanes>(c: &ElementTerms, cos_psi: L) -> L {
+    let z = cos_psi.neg_mul_add(cos_psi, L::splat(1.0));
     let horner = |terms: &[f64]| {
         let (last, rest) = terms.split_last().unwrap_or((&0.0, &[]));
         rest.iter()
             .rev()
-            .fold(L::splat(*last), |p, t| p.mul_add(x, L::splat(*t)))
+            .fold(L::splat(*last), |p, t| p.mul_add(z, L::splat(*t)))
     };
-    // -r (1 - sqrt(1 - x)) = x sum_m (-r c_m) x^(m-1).
+    // -r (1 - sqrt(1 - x)) = z sum_m (-r c_m (e/r)^(2m)) z^(m-1).
     let series = match c.series_terms {
         3 => horner(&c.series[..3]),
         4 => horner(&c.series[..4]),
         _ => horner(&c.series),
     };
-    x.mul_add(series, L::splat(c.minus_half_ecc).mul_add(chord2, L::splat(c.delta)))
+    z.mul_add(series, L::splat(c.ecc).mul_add(cos_psi, L::splat(c.delta_minus_ecc)))
 }
 
 #[cfg(test)]
@@ -572,8 +563,9 @@ mod tests {
     }
 
     /// The kernel's series form of Eq. 11 equals the contact law's chord form to round-off of
-    /// delta, across the validated geometries, with the series length each sample chooses:
-    /// `P dt` is `(K / Gamma) dt S` to round-off of `(K / Gamma) dt delta`.
+    /// the eccentricity, across the validated geometries, with the series length each sample
+    /// chooses: `P dt` is `(K / Gamma) dt S` to a few units of `(K / Gamma) dt e` in the last
+    /// place, the error that `cos psi`'s own rounding brings anyway.
     #[test]
     fn the_compression_series_is_the_contact_laws_compression() {
         let mut lengths = Vec::new();
@@ -588,12 +580,14 @@ mod tests {
                 lengths.push(terms.series_terms);
                 let scale = law.stiffness * 1e-4;
                 let limit = 2.0 * law.one_minus_cos_half_angle(delta);
+                let ecc = law.clearance + delta;
                 for k in 0..=200 {
-                    let chord2 = limit * k as f64 / 200.0;
+                    let cos_psi = 1.0 - 0.5 * limit * k as f64 / 200.0;
+                    let chord2 = 2.0 * (1.0 - cos_psi);
                     let exact = law.compression_from_chord2(delta, chord2) * scale;
-                    let Portable(series) = compression(&terms, Portable::splat(chord2));
+                    let Portable(series) = compression(&terms, Portable::splat(cos_psi));
                     assert!(
-                        (series[0] - exact).abs() <= 9.0 * f64::EPSILON * delta * scale,
+                        (series[0] - exact).abs() <= 4.0 * f64::EPSILON * ecc * scale,
                         "head {head}, c {clearance}, delta {delta}, chord2 {chord2}: {} vs {exact}",
                         series[0]
                     );

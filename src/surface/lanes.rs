@@ -32,6 +32,8 @@ pub(super) trait Lanes: Copy {
     fn mul(self, other: Self) -> Self;
     /// `self * b + c`, fused where the instruction set fuses it.
     fn mul_add(self, b: Self, c: Self) -> Self;
+    /// `c - self * b`, fused where the instruction set fuses it.
+    fn neg_mul_add(self, b: Self, c: Self) -> Self;
     /// Lanes greater than zero.
     fn positive(self) -> Self::Mask;
     /// `self` where `mask` holds, else 0.
@@ -103,6 +105,11 @@ impl Lanes for Portable {
     #[inline(always)]
     fn mul_add(self, b: Portable, c: Portable) -> Portable {
         self.mul(b).add(c)
+    }
+
+    #[inline(always)]
+    fn neg_mul_add(self, b: Portable, c: Portable) -> Portable {
+        c.map2(self.mul(b), |c, ab| c - ab)
     }
 
     #[inline(always)]
@@ -189,6 +196,11 @@ mod x86 {
         #[inline(always)]
         fn mul_add(self, b: Avx512, c: Avx512) -> Avx512 {
             unsafe { Avx512(_mm512_fmadd_pd(self.0, b.0, c.0)) }
+        }
+
+        #[inline(always)]
+        fn neg_mul_add(self, b: Avx512, c: Avx512) -> Avx512 {
+            unsafe { Avx512(_mm512_fnmadd_pd(self.0, b.0, c.0)) }
         }
 
         #[inline(always)]
@@ -286,6 +298,11 @@ mod x86 {
         #[inline(always)]
         fn mul_add(self, b: Avx2, c: Avx2) -> Avx2 {
             unsafe { Avx2(_mm256_fmadd_pd(self.0, b.0, c.0)) }
+        }
+
+        #[inline(always)]
+        fn neg_mul_add(self, b: Avx2, c: Avx2) -> Avx2 {
+            unsafe { Avx2(_mm256_fnmadd_pd(self.0, b.0, c.0)) }
         }
 
         #[inline(always)]
