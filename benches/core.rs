@@ -124,6 +124,10 @@ fn fmu_steps(c: &mut Criterion) {
         v + values.iter().sum::<f64>()
     };
     group.bench_function("cycle_of_1100_do_steps", |b| b.iter(|| cycle(None)));
+    // FMPy at 1 ms communication steps (its steps are its output interval) reads every step.
+    group.bench_function("cycle_reading_every_real_output_each_step", |b| {
+        b.iter(|| cycle(Some(1)))
+    });
     group.bench_function("cycle_reading_every_real_output_each_2_ms", |b| {
         b.iter(|| cycle(Some(2)))
     });
