@@ -1,15 +1,20 @@
 //! The threads the surface work is split between: the calling thread and at most one helper,
-//! kept alive (parked) between batches. Spawning a thread for each batch cost about 0.4 ms a
-//! batch on the development machine, waking a parked one about 0.1 ms (BENCHMARKS.md); at
-//! 172 batches a walking cycle, that is the difference between 2 and 1.3 cores' worth.
+//! kept alive between batches. Spawning a thread for each batch cost about 0.4 ms a batch on
+//! the development machine, waking a parked one about 0.1 ms (BENCHMARKS.md); at 172 batches a
+//! walking cycle, that is the difference between 2 and 1.3 cores' worth.
 //!
-//! The helper is a one-thread `rayon_core` pool whose thread we spawn ourselves, so that
-//! dropping the [`KernelThreads`] joins it: nothing of ours still runs when a host unloads the
-//! FMU after `fmi2FreeInstance`. It starts at the first split, so that copies never stepped
-//! (FMU state snapshots) hold no thread.
+//! The helper is a thread of our own that takes one job at a time from a slot: the job is the
+//! caller's closure, borrowed (a pointer to it and the function that calls it), so that handing
+//! work over allocates nothing, and [`KernelThreads::join`] returns only once the helper is done
+//! with it, also when the caller's own half panics. Dropping the [`KernelThreads`] joins the
+//! helper: nothing of ours still runs when a host unloads the FMU after `fmi2FreeInstance`. It
+//! starts at the first split, so that copies never stepped (FMU state snapshots) hold no
+//! thread.
 
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::any::Any;
+use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard, OnceLock};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -25,13 +30,58 @@ pub struct KernelThreads {
     overlap_share: AtomicU64,
 }
 
-/// A one-thread pool and its thread's handle.
+/// The helper thread and the slot it takes its jobs from.
 struct Helper {
+    shared: Arc<Shared>,
     /// Always `Some` but while being dropped.
-    pool: Option<rayon_core::ThreadPool>,
-    /// Set when work is handed over: the helper's busy wait for it ends.
-    work_ready: Arc<AtomicBool>,
-    thread: Mutex<Option<JoinHandle<()>>>,
+    thread: Option<JoinHandle<()>>,
+}
+
+/// What the calling thread and the helper share.
+struct Shared {
+    slot: Mutex<Slot>,
+    /// Signalled when a job is posted or the helper is to quit.
+    posted: Condvar,
+    /// Signalled when the helper is done with its job.
+    finished: Condvar,
+    /// Jobs posted so far: the helper's busy wait watches it without the lock.
+    jobs_posted: AtomicU64,
+}
+
+/// The job slot.
+#[derive(Default)]
+struct Slot {
+    job: Option<Job>,
+    /// Set when the job taken last is done.
+    done: bool,
+    /// Its panic, to be resumed on the calling thread.
+    panic: Option<Box<dyn Any + Send>>,
+    quit: bool,
+}
+
+/// A closure of the calling thread's, borrowed: a pointer to an `Option` holding it and the
+/// function that takes it out and calls it.
+struct Job {
+    closure: *mut (),
+    call: unsafe fn(*mut ()),
+}
+
+// SAFETY: a `Job` only ever points to an `Option<A>` with `A: Send` (see `KernelThreads::join`),
+// which the helper takes out and calls while the calling thread waits.
+#[allow(unsafe_code)]
+unsafe impl Send for Job {}
+
+/// Calls the closure of type `A` that `closure` points to, in its `Option`.
+///
+/// # Safety
+/// `closure` points to a live `Option<A>`, that nothing else touches during the call.
+#[allow(unsafe_code)]
+unsafe fn call_once<A: FnOnce()>(closure: *mut ()) {
+    // SAFETY: the caller's contract.
+    let closure = unsafe { &mut *(closure as *mut Option<A>) };
+    if let Some(f) = closure.take() {
+        f()
+    }
 }
 
 impl KernelThreads {
@@ -90,64 +140,116 @@ impl KernelThreads {
     }
 
     /// Runs `theirs` on the helper (or here, without one) and `mine` on the calling thread;
-    /// returns when both have. A panic in either is resumed here.
+    /// returns when both have. A panic in either is resumed here. Allocates nothing.
     pub fn join<A: FnOnce() + Send, B: FnOnce()>(&self, theirs: A, mine: B) {
-        match self.helper() {
-            Some(helper) => {
-                let pool = helper
-                    .pool
-                    .as_ref()
-                    .expect("the pool lives until the helper is dropped");
-                // Call off the helper's wait, if it is still waiting, for the next job.
-                helper.work_ready.store(true, Ordering::Release);
-                pool.in_place_scope(|scope| {
-                    scope.spawn(|_| theirs());
-                    mine();
-                });
-                helper.wait_for_work(pool);
-            }
-            None => {
-                theirs();
-                mine();
+        let Some(helper) = self.helper() else {
+            theirs();
+            mine();
+            return;
+        };
+        let mut theirs = Some(theirs);
+        helper.post(Job {
+            closure: &mut theirs as *mut Option<A> as *mut (),
+            call: call_once::<A>,
+        });
+        // `theirs` lives on this frame: wait for the helper before leaving it, also when
+        // `mine` panics.
+        struct WaitForHelper<'a>(&'a Helper);
+        impl Drop for WaitForHelper<'_> {
+            fn drop(&mut self) {
+                if let Some(panic) = self.0.wait() {
+                    if !std::thread::panicking() {
+                        resume_unwind(panic)
+                    }
+                }
             }
         }
+        let wait = WaitForHelper(helper);
+        mine();
+        drop(wait);
     }
 }
 
 impl Helper {
     fn start() -> Option<Helper> {
-        let thread = Mutex::new(None);
-        let pool = rayon_core::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .thread_name(|_| "hipwear-kernel".into())
-            .spawn_handler(|worker| {
-                let handle = std::thread::Builder::new()
-                    .name("hipwear-kernel".into())
-                    .spawn(|| worker.run())?;
-                *thread.lock().unwrap_or_else(|e| e.into_inner()) = Some(handle);
-                Ok(())
-            })
-            .build()
+        let shared = Arc::new(Shared {
+            slot: Mutex::new(Slot::default()),
+            posted: Condvar::new(),
+            finished: Condvar::new(),
+            jobs_posted: AtomicU64::new(0),
+        });
+        let theirs = Arc::clone(&shared);
+        let thread = std::thread::Builder::new()
+            .name("hipwear-kernel".into())
+            .spawn(move || theirs.serve())
             .ok()?;
         Some(Helper {
-            pool: Some(pool),
-            work_ready: Arc::new(AtomicBool::new(false)),
-            thread,
+            shared,
+            thread: Some(thread),
         })
     }
 
-    /// Keeps the helper busy for up to [`BUSY_WAIT`] or until the next job: a thread that
-    /// sleeps lets its CPU idle, and waking an idle CPU of a virtual machine took about as long
-    /// as spawning a thread (BENCHMARKS.md).
-    fn wait_for_work(&self, pool: &rayon_core::ThreadPool) {
-        self.work_ready.store(false, Ordering::Release);
-        let ready = Arc::clone(&self.work_ready);
-        pool.spawn(move || {
+    /// Hands `job` to the helper.
+    fn post(&self, job: Job) {
+        let mut slot = self.shared.lock();
+        debug_assert!(slot.job.is_none(), "a job is posted while one is pending");
+        slot.job = Some(job);
+        slot.done = false;
+        self.shared.jobs_posted.fetch_add(1, Ordering::Release);
+        drop(slot);
+        self.shared.posted.notify_one();
+    }
+
+    /// Waits until the helper is done with the job posted last; its panic, if it panicked.
+    fn wait(&self) -> Option<Box<dyn Any + Send>> {
+        let mut slot = self.shared.lock();
+        while !slot.done {
+            slot = self.shared.finished.wait(slot).unwrap_or_else(|e| e.into_inner());
+        }
+        slot.panic.take()
+    }
+}
+
+impl Shared {
+    /// The slot, also after a panic elsewhere (the slot's state stays consistent: every
+    /// change is made in one piece under the lock).
+    fn lock(&self) -> MutexGuard<'_, Slot> {
+        self.slot.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The helper's loop: take a job, run it, say it is done; between jobs wait busily for
+    /// up to [`BUSY_WAIT`] before sleeping, since a thread that sleeps lets its CPU idle, and
+    /// waking an idle CPU of a virtual machine took about as long as spawning a thread
+    /// (BENCHMARKS.md).
+    fn serve(&self) {
+        let mut taken = 0;
+        loop {
             let start = Instant::now();
-            while !ready.load(Ordering::Acquire) && start.elapsed() < BUSY_WAIT {
+            while self.jobs_posted.load(Ordering::Acquire) == taken && start.elapsed() < BUSY_WAIT {
                 std::hint::spin_loop();
             }
-        });
+            let mut slot = self.lock();
+            let job = loop {
+                if slot.quit {
+                    return;
+                }
+                if let Some(job) = slot.job.take() {
+                    break job;
+                }
+                slot = self.posted.wait(slot).unwrap_or_else(|e| e.into_inner());
+            };
+            drop(slot);
+            taken = self.jobs_posted.load(Ordering::Acquire);
+            // SAFETY: the job's closure lives until the poster has seen `done` (see
+            // `KernelThreads::join`), and nothing else touches it meanwhile.
+            #[allow(unsafe_code)]
+            let outcome = catch_unwind(AssertUnwindSafe(|| unsafe { (job.call)(job.closure) }));
+            let mut slot = self.lock();
+            slot.panic = outcome.err();
+            slot.done = true;
+            drop(slot);
+            self.finished.notify_one();
+        }
     }
 }
 
@@ -156,12 +258,10 @@ const BUSY_WAIT: Duration = Duration::from_millis(1);
 
 impl Drop for Helper {
     fn drop(&mut self) {
-        // Dropping the pool tells its thread to finish (after a busy wait, at most
-        // BUSY_WAIT); joining waits until it has.
-        self.work_ready.store(true, Ordering::Release);
-        drop(self.pool.take());
-        if let Some(handle) = self.thread.lock().unwrap_or_else(|e| e.into_inner()).take() {
-            let _ = handle.join();
+        self.shared.lock().quit = true;
+        self.shared.posted.notify_one();
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
         }
     }
 }
