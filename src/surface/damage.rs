@@ -372,42 +372,28 @@ fn path_figures(activities: &[Activity]) -> (f64, f64) {
 }
 
 /// The surface figures after one year of service of a mix of activities (MODEL.md sections
-/// 5-7), computed over chunks of elements split between `threads`; the chunks are combined
-/// in order, so the result is the same for any thread count. 1 to 16 activities that pass
-/// [`check_mix`], all on `mesh`.
+/// 5-7), computed over chunks of elements split between `threads`: the even chunks combined
+/// in order, the odd ones likewise, then the two, so the result is the same for any thread
+/// count; nothing is allocated. 1 to 16 activities that pass [`check_mix`], all on `mesh`.
 pub fn mix_figures_threaded(activities: &[Activity], mesh: &CupMesh, threads: &KernelThreads) -> DamageFigures {
     debug_assert!(check_mix(activities).is_ok() && activities.iter().all(|a| a.acc.contact_time.len() == mesh.len()));
     assert!(
         (1..=MAX_ACTIVITIES).contains(&activities.len()),
         "a mix has 1 to {MAX_ACTIVITIES} activities"
     );
-    let chunks: Vec<std::ops::Range<usize>> = (0..mesh.len())
-        .step_by(CHUNK)
-        .map(|a| a..(a + CHUNK).min(mesh.len()))
-        .collect();
-    let mut partials = vec![Partial::default(); chunks.len()];
-    if !threads.parallel() {
-        for (p, r) in partials.iter_mut().zip(&chunks) {
-            *p = partial(activities, mesh, r.clone());
-        }
-    } else {
-        // Chunks dealt alternately (the contacted elements gather in a band of rows), each
-        // thread keeping its chunks' partials by index.
-        let chunks = &chunks;
-        let share = |parity: usize, out: &mut Vec<(usize, Partial)>| {
-            out.extend(
-                (parity..chunks.len())
-                    .step_by(2)
-                    .map(|i| (i, partial(activities, mesh, chunks[i].clone()))),
-            )
-        };
-        let (mut odd, mut even) = (Vec::new(), Vec::new());
-        threads.join(|| share(1, &mut odd), || share(0, &mut even));
-        for (i, p) in odd.into_iter().chain(even) {
-            partials[i] = p;
-        }
-    }
-    let total = partials.iter().fold(Partial::default(), |a, p| a.merge(p));
+    // Chunks dealt alternately to two folds (the contacted elements gather in a band of
+    // rows), each in chunk order, the even one's total then merged with the odd one's: the
+    // same order on one thread as on two, and nothing to keep per chunk.
+    let fold = |parity: usize| {
+        (parity * CHUNK..mesh.len())
+            .step_by(2 * CHUNK)
+            .fold(Partial::default(), |sum, start| {
+                sum.merge(&partial(activities, mesh, start..(start + CHUNK).min(mesh.len())))
+            })
+    };
+    let (mut even, mut odd) = (Partial::default(), Partial::default());
+    threads.join(|| odd = fold(1), || even = fold(0));
+    let total = even.merge(&odd);
     let s = &activities[0].settings;
     let (cross_shear, pmo_angle) = match s.cross_shear_model {
         CrossShearModel::Global => path_figures(activities),
