@@ -370,6 +370,20 @@ simple_export!(
     fmi2CancelStep => cancel_step
 );
 
+/// Values a get or set call converts on the stack; longer calls use the heap.
+const SCRATCH_VALUES: usize = 256;
+
+/// Runs `f` on `n` default values: on the stack up to [`SCRATCH_VALUES`], so that the calls a
+/// host makes every step allocate nothing.
+fn with_scratch<T: Default, R>(n: usize, f: impl FnOnce(&mut [T]) -> R) -> R {
+    if n <= SCRATCH_VALUES {
+        let mut stack: [T; SCRATCH_VALUES] = std::array::from_fn(|_| T::default());
+        f(&mut stack[..n])
+    } else {
+        f(&mut (0..n).map(|_| T::default()).collect::<Vec<T>>())
+    }
+}
+
 macro_rules! get_export {
     ($(#[$doc:meta])* $name:ident, $c_ty:ty, $rust_ty:ty, $method:ident, $convert:expr) => {
         $(#[$doc])*
@@ -383,14 +397,16 @@ macro_rules! get_export {
                     let (Some(refs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
                         return null_array(i, stringify!($name));
                     };
-                    let mut values: Vec<$rust_ty> = vec![Default::default(); refs.len()];
-                    let status = i.$method(refs, &mut values);
-                    if status == Status::Ok {
-                        for (o, v) in out.iter_mut().zip(values) {
-                            *o = $convert(v);
+                    // Read into scratch first: `value` is written only if every read succeeds.
+                    with_scratch(refs.len(), |values: &mut [$rust_ty]| {
+                        let status = i.$method(refs, values);
+                        if status == Status::Ok {
+                            for (o, v) in out.iter_mut().zip(values.iter()) {
+                                *o = $convert(*v);
+                            }
                         }
-                    }
-                    status
+                        status
+                    })
                 })
             }
         }
@@ -452,8 +468,12 @@ macro_rules! set_export {
                     let (Some(refs), Some(values)) = (slice(vr, nvr), slice(value, nvr)) else {
                         return null_array(i, stringify!($name));
                     };
-                    let converted: Vec<_> = values.iter().map($convert).collect();
-                    i.$method(refs, &converted)
+                    with_scratch(values.len(), |converted| {
+                        for (c, v) in converted.iter_mut().zip(values) {
+                            *c = $convert(v);
+                        }
+                        i.$method(refs, converted)
+                    })
                 })
             }
         }
