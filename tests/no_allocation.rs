@@ -1,0 +1,109 @@
+//! The hot loop never allocates: once a model has run a walking cycle (its buffers grow to
+//! the largest batch they have held, and keep that capacity), stepping it through a second
+//! cycle (the library's `advance_to`, the FMU's `fmi2DoStep`) and reading every output of the
+//! FMU after each step allocate nothing, on the calling thread or the kernel's helper. A
+//! counting allocator counts every allocation of the process; this binary holds one test, so
+//! that no other test allocates beside it.
+
+mod support;
+
+use hipwear::fmi2::variables::{variables, Causality, VarType};
+use hipwear::model::HipModel;
+use hipwear::params::Params;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use support::fmu::{fmi2GetBoolean, fmi2GetReal, Fmu, OK};
+
+/// The system allocator, counting allocations and reallocations.
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: every call is forwarded to the system allocator unchanged.
+#[allow(unsafe_code)]
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc_zeroed(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static COUNTING: Counting = Counting;
+
+/// Allocations made while `run` ran.
+fn allocations_in(run: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    run();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+#[allow(unsafe_code)]
+fn stepping_and_reading_allocate_nothing_after_the_first_cycle() {
+    // The counter counts: a test that could not fail would pass here too.
+    assert!(allocations_in(|| drop(std::hint::black_box(vec![1u8; 64]))) >= 1);
+
+    // The library, on both threads (the kernel's helper is started by the first batches).
+    let mut model = HipModel::builtin_walking(
+        Params {
+            mesh_resolution: 90,
+            ..Params::default()
+        },
+        2.0,
+    )
+    .unwrap();
+    model.set_kernel_threads(2);
+    model.advance_to(1.1).unwrap();
+    let n = allocations_in(|| model.advance_to(2.2).unwrap());
+    assert_eq!(n, 0, "advance_to allocated {n} times");
+    let n = allocations_in(|| {
+        std::hint::black_box(model.damage());
+    });
+    assert_eq!(n, 0, "the damage figures allocated {n} times");
+
+    // The FMU at 1 ms steps, every real and Boolean output read after every step, as FMPy
+    // records them.
+    let outputs = |ty: VarType| -> Vec<u32> {
+        variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Output && v.ty == ty)
+            .map(|v| v.value_reference)
+            .collect()
+    };
+    let (reals, booleans) = (outputs(VarType::Real), outputs(VarType::Boolean));
+    let (mut real_values, mut boolean_values) = (vec![0.0; reals.len()], vec![0; booleans.len()]);
+    let fmu = Fmu::ours();
+    assert_eq!(fmu.set_integer("input_source", 2), OK);
+    assert_eq!(fmu.set_integer("mesh_resolution", 90), OK);
+    fmu.init(0.0, Some(2.2));
+    let mut step_and_read = |k: usize| unsafe {
+        assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
+        assert_eq!(
+            fmi2GetReal(fmu.c, reals.as_ptr(), reals.len(), real_values.as_mut_ptr()),
+            OK
+        );
+        assert_eq!(
+            fmi2GetBoolean(fmu.c, booleans.as_ptr(), booleans.len(), boolean_values.as_mut_ptr()),
+            OK
+        );
+    };
+    (0..1100).for_each(&mut step_and_read);
+    let n = allocations_in(|| (1100..2200).for_each(&mut step_and_read));
+    assert_eq!(n, 0, "1100 steps and reads of the FMU allocated {n} times");
+    assert!(fmu.real("annual_wear_volume") > 0.0);
+}
