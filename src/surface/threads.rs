@@ -307,6 +307,49 @@ mod tests {
     }
 
     #[test]
+    fn every_hand_over_runs_both_halves_once_and_a_panic_comes_back_after_both() {
+        let threads = KernelThreads::new(2);
+        let (mut theirs, mut mine) = (0u64, 0u64);
+        for k in 0..20_000u64 {
+            // Alternate quick jobs with ones that outlast the helper's busy wait, so that it
+            // is woken from sleep too.
+            let pause = if k % 5_000 == 0 {
+                Duration::from_millis(3)
+            } else {
+                Duration::ZERO
+            };
+            threads.join(
+                || {
+                    std::thread::sleep(pause);
+                    theirs += k
+                },
+                || mine += 2 * k,
+            );
+        }
+        assert_eq!((theirs, mine), (199_990_000, 399_980_000));
+
+        // The helper's panic is resumed on the calling thread, and the threads work on.
+        let caught = std::panic::catch_unwind(AssertUnwindSafe(|| threads.join(|| panic!("the helper's half"), || ())));
+        let message = caught.expect_err("the helper's panic comes back");
+        assert_eq!(message.downcast_ref::<&str>(), Some(&"the helper's half"));
+        // A panic of the caller's half leaves only once the helper is done with its half.
+        let helper_done = std::sync::atomic::AtomicBool::new(false);
+        let caught = std::panic::catch_unwind(AssertUnwindSafe(|| {
+            threads.join(
+                || {
+                    std::thread::sleep(Duration::from_millis(20));
+                    helper_done.store(true, Ordering::SeqCst)
+                },
+                || panic!("the caller's half"),
+            )
+        }));
+        assert!(caught.is_err() && helper_done.load(Ordering::SeqCst));
+        let mut after = 0;
+        threads.join(|| after += 1, || ());
+        assert_eq!(after, 1);
+    }
+
+    #[test]
     fn the_overlap_share_moves_towards_balance_and_stays_bounded() {
         let threads = KernelThreads::new(2);
         assert_eq!(threads.overlap_share(), 0.5);
