@@ -65,14 +65,20 @@ fn maps(c: &mut Criterion) {
     group.finish();
 }
 
-/// The damage figures over the whole mesh after one cycle (what each read of a wear or creep
-/// output of the FMU costs).
+/// The damage figures over the whole mesh after one cycle (every law, as the summary needs),
+/// and the selected law's alone (what each read of a wear or creep output of the FMU costs).
 fn damage(c: &mut Criterion) {
     let mut model = HipModel::builtin_walking(Params::default(), 1.0).unwrap();
     model.advance_to(1.1).unwrap();
     c.bench_function("damage/figures_rho360_1_thread", |b| b.iter(|| model.damage()));
+    c.bench_function("damage/selected_law_rho360_1_thread", |b| {
+        b.iter(|| model.selected_law_damage())
+    });
     model.set_kernel_threads(2);
     c.bench_function("damage/figures_rho360_2_threads", |b| b.iter(|| model.damage()));
+    c.bench_function("damage/selected_law_rho360_2_threads", |b| {
+        b.iter(|| model.selected_law_damage())
+    });
 }
 
 /// One cycle of `fmi2DoStep` at 1 ms through the C interface, builtin cycle, rho = 360.

@@ -94,7 +94,7 @@ impl Instance {
         match self.damage_cache {
             Some((t, n, d)) if (t, n) == key => d,
             _ => {
-                let d = model.damage();
+                let d = model.selected_law_damage();
                 self.damage_cache = Some((key.0, key.1, d));
                 d
             }

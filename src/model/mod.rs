@@ -19,7 +19,7 @@ use crate::gait::conventions::resolve;
 use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
 use crate::params::{InputSource, ParamError, Params};
 use crate::surface::accumulate::{flush, flush_while, Batch};
-use crate::surface::damage::damage_figures_threaded;
+use crate::surface::damage::{damage_figures_threaded, selected_law_figures_threaded};
 use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh, DamageFigures, DamageSettings, KernelThreads};
 use stepping::{contact_at, Stepping};
 
@@ -371,6 +371,18 @@ impl HipModel {
     pub fn damage(&self) -> DamageFigures {
         debug_assert!(!self.has_pending_samples(), "the damage is read with samples pending");
         damage_figures_threaded(
+            &self.accumulators,
+            &self.mesh,
+            &self.damage_settings(),
+            &self.kernel_threads,
+        )
+    }
+
+    /// [`HipModel::damage`] for the selected wear law only (what the FMU's outputs need): the
+    /// other laws' `linear_wear` and `volumetric_wear` are NaN, the rest the same numbers.
+    pub fn selected_law_damage(&self) -> DamageFigures {
+        debug_assert!(!self.has_pending_samples(), "the damage is read with samples pending");
+        selected_law_figures_threaded(
             &self.accumulators,
             &self.mesh,
             &self.damage_settings(),

@@ -135,7 +135,7 @@ impl ElementDamage {
 /// The damage of element `j` after one year of a mix of activities.
 pub fn element_damage(activities: &[Activity], j: usize) -> ElementDamage {
     let mut block = DamageBlock::<1>::new();
-    block.evaluate(activities, j, 1);
+    block.evaluate::<true>(activities, j, 1);
     block.element(0)
 }
 
@@ -145,7 +145,7 @@ pub fn for_each_element_damage(activities: &[Activity], len: usize, mut visit: i
     let mut block = DamageBlock::<BLOCK>::new();
     for start in (0..len).step_by(BLOCK) {
         let n = BLOCK.min(len - start);
-        block.evaluate(activities, start, n);
+        block.evaluate::<true>(activities, start, n);
         for i in 0..n {
             visit(start + i, block.element(i));
         }
@@ -230,15 +230,21 @@ const BLOCK: usize = 64;
 /// Most activities in a mix.
 pub const MAX_ACTIVITIES: usize = 16;
 
-/// The figures' sums and maxima over the elements `range`, with the best instruction set.
-fn partial(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
-    partial_as(InstructionSet::detect(), activities, mesh, range)
+/// The figures' sums and maxima over the elements `range`, with the best instruction set;
+/// without `EQ33`, Eq. 33's wear is 0.
+fn partial<const EQ33: bool>(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
+    partial_as::<EQ33>(InstructionSet::detect(), activities, mesh, range)
 }
 
 /// [`partial`] compiled for the instruction set `set`, which this CPU must have (AVX-512 with
 /// its DQ part, else AVX2 for it). Each gives the same figures: the loops are the plain
 /// ones, vectorised without fused or reordered arithmetic.
-fn partial_as(set: InstructionSet, activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
+fn partial_as<const EQ33: bool>(
+    set: InstructionSet,
+    activities: &[Activity],
+    mesh: &CupMesh,
+    range: std::ops::Range<usize>,
+) -> Partial {
     assert!(set.available(), "{set:?} is not available on this CPU");
     match set {
         #[cfg(target_arch = "x86_64")]
@@ -246,26 +252,26 @@ fn partial_as(set: InstructionSet, activities: &[Activity], mesh: &CupMesh, rang
         // SAFETY: the CPU has AVX-512F (asserted above) and DQ (tested here), the only
         // requirement of a function compiled with `target_feature(enable = "avx512f,avx512dq")`.
         InstructionSet::Avx512 if std::arch::is_x86_feature_detected!("avx512dq") => unsafe {
-            partial_avx512(activities, mesh, range)
+            partial_avx512::<EQ33>(activities, mesh, range)
         },
         #[cfg(target_arch = "x86_64")]
         #[allow(unsafe_code)]
         // SAFETY: the CPU has AVX2 (asserted above, or implied by AVX-512F).
-        InstructionSet::Avx512 | InstructionSet::Avx2 => unsafe { partial_avx2(activities, mesh, range) },
-        _ => partial_with(activities, mesh, range),
+        InstructionSet::Avx512 | InstructionSet::Avx2 => unsafe { partial_avx2::<EQ33>(activities, mesh, range) },
+        _ => partial_with::<EQ33>(activities, mesh, range),
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq")]
-fn partial_avx512(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
-    partial_with(activities, mesh, range)
+fn partial_avx512<const EQ33: bool>(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
+    partial_with::<EQ33>(activities, mesh, range)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn partial_avx2(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
-    partial_with(activities, mesh, range)
+fn partial_avx2<const EQ33: bool>(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
+    partial_with::<EQ33>(activities, mesh, range)
 }
 
 /// Interleaved parts of each sum and maximum of [`partial_with`], so that its additions
@@ -286,7 +292,7 @@ const _: () = assert!(CHUNK.is_multiple_of(BLOCK) && BLOCK.is_multiple_of(SUM_LA
 /// A block at a time: the elements' geometry, their damage ([`DamageBlock`]), then their sums
 /// and maxima (a block's tail past the range, and elements that bore no load, add zeros).
 #[inline(always)]
-fn partial_with(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
+fn partial_with<const EQ33: bool>(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
     let mut sums = [[0.0f64; SUM_LANES]; SUMS];
     let mut maxima = [[0.0f64; SUM_LANES]; MAXIMA];
     let mut block = DamageBlock::<BLOCK>::new();
@@ -313,7 +319,7 @@ fn partial_with(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<
             block.cos_phi[i..i + n].copy_from_slice(&mesh.col_cos[col..col + n]);
             i += n;
         }
-        block.evaluate(activities, start, len);
+        block.evaluate::<EQ33>(activities, start, len);
         block.clear_tail(len);
         for base in (0..BLOCK).step_by(SUM_LANES) {
             for l in 0..SUM_LANES {
@@ -376,6 +382,34 @@ fn path_figures(activities: &[Activity]) -> (f64, f64) {
 /// in order, the odd ones likewise, then the two, so the result is the same for any thread
 /// count; nothing is allocated. 1 to 16 activities that pass [`check_mix`], all on `mesh`.
 pub fn mix_figures_threaded(activities: &[Activity], mesh: &CupMesh, threads: &KernelThreads) -> DamageFigures {
+    mix_figures::<true>(activities, mesh, threads)
+}
+
+/// [`damage_figures_threaded`] for the selected wear law only: the figures of the other laws
+/// (`linear_wear` and `volumetric_wear` at their indices) are NaN, the rest are the same
+/// numbers. Where the selected law is not Eq. 33, its exponential is not evaluated: what the
+/// FMU's outputs need, a fifth faster.
+pub fn selected_law_figures_threaded(
+    acc: &Accumulators,
+    mesh: &CupMesh,
+    s: &DamageSettings,
+    threads: &KernelThreads,
+) -> DamageFigures {
+    let activities = [Activity::new(acc, *s)];
+    let law = law_index(s.wear_law);
+    let mut figures = match s.wear_law {
+        WearLaw::Kang2009 => mix_figures::<true>(&activities, mesh, threads),
+        _ => mix_figures::<false>(&activities, mesh, threads),
+    };
+    for k in (0..3).filter(|&k| k != law) {
+        figures.linear_wear[k] = f64::NAN;
+        figures.volumetric_wear[k] = f64::NAN;
+    }
+    figures
+}
+
+/// [`mix_figures_threaded`]; without `EQ33`, Eq. 33's wear is 0.
+fn mix_figures<const EQ33: bool>(activities: &[Activity], mesh: &CupMesh, threads: &KernelThreads) -> DamageFigures {
     debug_assert!(check_mix(activities).is_ok() && activities.iter().all(|a| a.acc.contact_time.len() == mesh.len()));
     assert!(
         (1..=MAX_ACTIVITIES).contains(&activities.len()),
@@ -388,7 +422,11 @@ pub fn mix_figures_threaded(activities: &[Activity], mesh: &CupMesh, threads: &K
         (parity * CHUNK..mesh.len())
             .step_by(2 * CHUNK)
             .fold(Partial::default(), |sum, start| {
-                sum.merge(&partial(activities, mesh, start..(start + CHUNK).min(mesh.len())))
+                sum.merge(&partial::<EQ33>(
+                    activities,
+                    mesh,
+                    start..(start + CHUNK).min(mesh.len()),
+                ))
             })
     };
     let (mut even, mut odd) = (Partial::default(), Partial::default());
@@ -532,10 +570,19 @@ mod tests {
             let mesh = model.mesh();
             // The dispatched (vectorised) evaluation against the plain one, element for element
             // and in sum: no fused or reordered arithmetic.
-            let plain = partial_as(InstructionSet::Portable, &activities, mesh, 0..mesh.len());
+            let plain = partial_as::<true>(InstructionSet::Portable, &activities, mesh, 0..mesh.len());
             for set in [InstructionSet::Avx512, InstructionSet::Avx2] {
                 if set.available() {
-                    assert_eq!(partial_as(set, &activities, mesh, 0..mesh.len()), plain, "{set:?}");
+                    assert_eq!(
+                        partial_as::<true>(set, &activities, mesh, 0..mesh.len()),
+                        plain,
+                        "{set:?}"
+                    );
+                    assert_eq!(
+                        partial_as::<false>(set, &activities, mesh, 0..mesh.len()),
+                        partial_as::<false>(InstructionSet::Portable, &activities, mesh, 0..mesh.len()),
+                        "{set:?} without Eq. 33"
+                    );
                 }
             }
             assert!(plain.volume[0] > 0.0 && plain.creep_max > 0.0 && plain.trace > 0.0);
@@ -580,6 +627,40 @@ mod tests {
         assert!(loaded > 1000);
         assert_eq!(figures.linear_wear[0], linear_max);
         assert_eq!(figures.creep_max, creep_max);
+    }
+
+    /// The selected law's figures are the full evaluation's, for each law and cross-shear
+    /// model; the other laws' wear is NaN.
+    #[test]
+    fn the_selected_laws_figures_are_the_full_evaluations() {
+        for mode in [CrossShearModel::Element, CrossShearModel::Global] {
+            let model = walked(mode);
+            let (acc, mesh) = (model.accumulators(), model.mesh());
+            for wear_law in [WearLaw::Kang2008, WearLaw::Kang2009, WearLaw::Constant] {
+                let s = DamageSettings {
+                    wear_law,
+                    ..model.damage_settings()
+                };
+                let threads = KernelThreads::new(2);
+                let (full, selected) = (
+                    damage_figures_threaded(acc, mesh, &s, &threads),
+                    selected_law_figures_threaded(acc, mesh, &s, &threads),
+                );
+                let law = law_index(wear_law);
+                let mut expected = full;
+                for k in (0..3).filter(|&k| k != law) {
+                    assert!(selected.linear_wear[k].is_nan() && selected.volumetric_wear[k].is_nan());
+                    expected.linear_wear[k] = selected.linear_wear[k];
+                    expected.volumetric_wear[k] = selected.volumetric_wear[k];
+                }
+                assert!(full.volumetric_wear[law] > 0.0 && full.total_penetration_max > full.creep_max);
+                assert_eq!(
+                    format!("{selected:?}"),
+                    format!("{expected:?}"),
+                    "{wear_law:?}, {mode:?}"
+                );
+            }
+        }
     }
 
     #[test]

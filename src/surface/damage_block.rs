@@ -8,7 +8,7 @@
 
 use super::accumulate::element_tensor;
 use super::damage::{law_index, Activity, ElementDamage};
-use super::wear::{creep_strain, kang_factors};
+use super::wear::{creep_strain, kang2008, kang_factors};
 use crate::params::CrossShearModel;
 
 /// `*sum + x` where `cond` holds, `*sum` unchanged elsewhere (a select, no branch); with
@@ -94,18 +94,19 @@ impl<const N: usize> DamageBlock<N> {
 
     /// Evaluates the elements `start..start + len` (`len <= N`) of a mix of 1 or more
     /// activities that pass [`super::damage::check_mix`], with the geometry set before.
+    /// Without `EQ33`, Eq. 33's factor (its exponential) is not evaluated and its wear is 0.
     #[inline(always)]
-    pub(super) fn evaluate(&mut self, activities: &[Activity], start: usize, len: usize) {
+    pub(super) fn evaluate<const EQ33: bool>(&mut self, activities: &[Activity], start: usize, len: usize) {
         assert!(len <= N);
         let (first, rest) = activities.split_first().expect("a mix has an activity");
         let (law, liner) = (first.settings.wear_law, first.settings.liner_thickness);
         if rest.is_empty() {
-            self.add_activity::<true, true>(first, start, len);
+            self.add_activity::<true, true, EQ33>(first, start, len);
             self.finish::<true>(law, liner, len);
         } else {
-            self.add_activity::<true, false>(first, start, len);
+            self.add_activity::<true, false, EQ33>(first, start, len);
             for activity in rest {
-                self.add_activity::<false, false>(activity, start, len);
+                self.add_activity::<false, false, EQ33>(activity, start, len);
             }
             self.finish::<false>(law, liner, len);
         }
@@ -115,8 +116,14 @@ impl<const N: usize> DamageBlock<N> {
     /// `FIRST`, starts them). With `ONLY` (the mix's only activity, so also `FIRST`) it keeps
     /// the activity's own cross-shear ratio, mean pressure and selected wear factor, which are
     /// the year's, instead of the time-weighted sums [`DamageBlock::finish`] divides for a mix.
+    /// Without `EQ33`, Eq. 33's factor is taken as 0.
     #[inline(always)]
-    fn add_activity<const FIRST: bool, const ONLY: bool>(&mut self, activity: &Activity, start: usize, len: usize) {
+    fn add_activity<const FIRST: bool, const ONLY: bool, const EQ33: bool>(
+        &mut self,
+        activity: &Activity,
+        start: usize,
+        len: usize,
+    ) {
         let (acc, s) = (activity.acc, &activity.settings);
         let range = start..start + len;
         let contact_time = &acc.contact_time[range.clone()];
@@ -150,7 +157,11 @@ impl<const N: usize> DamageBlock<N> {
                 None => t.cross_shear_from(lambda_min),
             };
             let mean_pressure = pressure_time[i] / contact_time[i];
-            let [k2008, k2009] = kang_factors(cross_shear, mean_pressure);
+            let [k2008, k2009] = if EQ33 {
+                kang_factors(cross_shear, mean_pressure)
+            } else {
+                [kang2008(cross_shear), 0.0]
+            };
             let work = pressure_distance[i] * year_factor;
             let loaded_time = contact_time[i] * year_factor;
             let factor = match law {
