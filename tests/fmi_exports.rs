@@ -85,6 +85,33 @@ fn unknown_references_wrong_types_and_non_finite_values_are_errors() {
     }
 }
 
+/// A get with one bad value reference among good ones writes nothing into the caller's
+/// array, also for calls longer than the stack scratch the values pass through. (A set stops
+/// at its first bad value: the instance is then in the error state, where FMI 2.0 lets a host
+/// only read for diagnosis, reset, restore a saved state or free it.)
+#[test]
+fn a_get_with_a_bad_reference_writes_nothing() {
+    for n in [2usize, 300] {
+        let fmu = Fmu::ours();
+        assert_eq!(fmu.set_real("hip_force_y", -800.0), OK);
+        fmu.init(0.0, None);
+        let mut refs = vec![vr("hip_force_y"); n];
+        *refs.last_mut().unwrap() = 99_999;
+        let mut values = vec![f64::NAN; n];
+        assert_eq!(
+            unsafe { fmi2GetReal(fmu.c, refs.as_ptr(), n, values.as_mut_ptr()) },
+            ERROR
+        );
+        assert!(values.iter().all(|v| v.is_nan()), "{n} values: the array was written");
+        let mut values = vec![f64::NAN; n - 1];
+        assert_eq!(
+            unsafe { fmi2GetReal(fmu.c, refs.as_ptr(), n - 1, values.as_mut_ptr()) },
+            OK
+        );
+        assert!(values.iter().all(|v| *v == -800.0), "{n} values");
+    }
+}
+
 #[test]
 fn illegal_call_sequences_are_errors() {
     let fmu = Fmu::ours();
