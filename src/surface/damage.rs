@@ -388,7 +388,7 @@ pub fn mix_figures_threaded(activities: &[Activity], mesh: &CupMesh, threads: &K
 /// [`damage_figures_threaded`] for the selected wear law only: the figures of the other laws
 /// (`linear_wear` and `volumetric_wear` at their indices) are NaN, the rest are the same
 /// numbers. Where the selected law is not Eq. 33, its exponential is not evaluated: what the
-/// FMU's outputs need, a fifth faster.
+/// FMU's outputs need, about a quarter faster (BENCHMARKS.md).
 pub fn selected_law_figures_threaded(
     acc: &Accumulators,
     mesh: &CupMesh,

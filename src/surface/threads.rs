@@ -140,7 +140,8 @@ impl KernelThreads {
     }
 
     /// Runs `theirs` on the helper (or here, without one) and `mine` on the calling thread;
-    /// returns when both have. A panic in either is resumed here. Allocates nothing.
+    /// returns when both have. A panic in either is resumed here. Allocates nothing once the
+    /// helper has started (its first call spawns it).
     pub fn join<A: FnOnce() + Send, B: FnOnce()>(&self, theirs: A, mine: B) {
         let Some(helper) = self.helper() else {
             theirs();
