@@ -371,18 +371,19 @@ pub fn accumulate(batch: &mut Batch, cup: &CupFrame, law: &ContactLaw, sliding: 
         SlidingModel::ContactPath => Some((path_speed, gx, gy)),
     };
     let offset = cup.to_cup(&s.velocity) - omega.cross(&x);
+    let patch = Patch {
+        normal: n,
+        half_angle: law.half_angle(delta),
+        chord2_limit: 2.0 * law.one_minus_cos_half_angle(delta),
+    };
     batch.terms.push(SampleTerms {
         normal: n,
         omega,
         offset,
         cup: law.cup_radius,
         contact_path: path.is_some(),
-        patch: Patch {
-            normal: n,
-            half_angle: law.half_angle(delta),
-            chord2_limit: 2.0 * law.one_minus_cos_half_angle(delta),
-        },
-        element: ElementTerms::new(law, delta, path, s.weight),
+        element: ElementTerms::new(law, delta, patch.chord2_limit, path, s.weight),
+        patch,
         path_weight: s.normal_force * path_speed * s.weight,
         path_direction: (gx, gy),
     });

@@ -122,9 +122,17 @@ impl ElementTerms {
         path_g2: 0.0,
     };
 
-    /// The constants of a sample of penetration `delta` (m) and weight `dt` (s), with the
-    /// contact centre's slip speed (m/s) and direction in (e1, e2) in contact-path mode.
-    pub(super) fn new(law: &ContactLaw, delta: f64, path: Option<(f64, f64, f64)>, dt: f64) -> ElementTerms {
+    /// The constants of a sample of penetration `delta` (m) and weight `dt` (s), whose patch
+    /// edge lies at `edge_chord2 = |u - n|^2` (its [`super::patch::Patch::chord2_limit`]),
+    /// with the contact centre's slip speed (m/s) and direction in (e1, e2) in contact-path
+    /// mode.
+    pub(super) fn new(
+        law: &ContactLaw,
+        delta: f64,
+        edge_chord2: f64,
+        path: Option<(f64, f64, f64)>,
+        dt: f64,
+    ) -> ElementTerms {
         let ecc = law.clearance + delta;
         let x = (ecc / law.head_radius) * (ecc / law.head_radius);
         let (path_speed, path_g1, path_g2) = path.unwrap_or((0.0, 0.0, 0.0));
@@ -133,7 +141,7 @@ impl ElementTerms {
             ecc: stiffness_dt * ecc,
             delta_minus_ecc: stiffness_dt * delta - stiffness_dt * ecc,
             series: std::array::from_fn(|m| stiffness_dt * -law.head_radius * SQRT_SERIES[m] * x.powi(m as i32 + 1)),
-            series_terms: series_terms(law, delta, x),
+            series_terms: series_terms(law, delta, x, edge_chord2),
             stiffness_dt,
             dt,
             path_speed,
@@ -145,7 +153,8 @@ impl ElementTerms {
 }
 
 /// The terms of Eq. 11's series, `1 - sqrt(1 - x) = sum_m c_m x^m`, that a sample of
-/// penetration `delta` (m) and `(e / R_h)^2 = ecc2_over_head2` needs: the fewest of 3, 4 and 8 whose remainder,
+/// penetration `delta` (m), `(e / R_h)^2 = ecc2_over_head2` and patch edge at
+/// `edge_chord2 = 2 (1 - cos psi_max)` needs: the fewest of 3, 4 and 8 whose remainder,
 /// `R_h sum_{m>n} c_m x^m <= R_h c_{n+1} x^{n+1} / (1 - x)`, is at most `2^-54 delta` (a
 /// quarter of the last unit of delta, against the several units of the sum's round-off)
 /// everywhere in the patch, where `x = (e/R_h)^2 sin^2 psi` is below its value at the patch's
@@ -155,8 +164,8 @@ impl ElementTerms {
 /// faster at the validated geometries (`e < 0.11 R_h`): an element outside can come out
 /// inside only within round-off of the edge. Eight terms leave at most
 /// `R_h 0.013^9 < 1e-19 m` (see [`compression`]).
-fn series_terms(law: &ContactLaw, delta: f64, ecc2_over_head2: f64) -> usize {
-    let edge_chord2 = (2.0 * law.one_minus_cos_half_angle(delta)).min(2.0);
+fn series_terms(law: &ContactLaw, delta: f64, ecc2_over_head2: f64, edge_chord2: f64) -> usize {
+    let edge_chord2 = edge_chord2.min(2.0);
     let x = ecc2_over_head2 * edge_chord2 * (1.0 - 0.25 * edge_chord2);
     let remainder = |n: usize| law.head_radius * SQRT_SERIES[n] * x.powi(n as i32 + 1) / (1.0 - x);
     [3, 4]
@@ -577,10 +586,10 @@ mod tests {
                 ..Params::default()
             });
             for delta in [1e-9, 1e-6, 2e-5, 6e-5, 3e-4] {
-                let terms = ElementTerms::new(&law, delta, None, 1e-4);
+                let limit = 2.0 * law.one_minus_cos_half_angle(delta);
+                let terms = ElementTerms::new(&law, delta, limit, None, 1e-4);
                 lengths.push(terms.series_terms);
                 let scale = law.stiffness * 1e-4;
-                let limit = 2.0 * law.one_minus_cos_half_angle(delta);
                 let ecc = law.clearance + delta;
                 for k in 0..=200 {
                     let cos_psi = 1.0 - 0.5 * limit * k as f64 / 200.0;
