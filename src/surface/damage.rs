@@ -12,6 +12,9 @@ use super::accumulate::Accumulators;
 use super::cross_shear::OrientationTensor;
 use super::damage_block::DamageBlock;
 use super::kernel::InstructionSet;
+#[cfg(target_arch = "x86_64")]
+use super::lanes::{Avx2, Avx512};
+use super::lanes::{Lanes, Portable};
 use super::mesh::CupMesh;
 use super::threads::KernelThreads;
 use super::wear::creep_strain;
@@ -237,8 +240,8 @@ fn partial<const EQ33: bool>(activities: &[Activity], mesh: &CupMesh, range: std
 }
 
 /// [`partial`] compiled for the instruction set `set`, which this CPU must have (AVX-512 with
-/// its DQ part, else AVX2 for it). Each gives the same figures: the loops are the plain
-/// ones, vectorised without fused or reordered arithmetic.
+/// its DQ part, else AVX2 and FMA for it, else the portable lanes). Each gives the same
+/// figures: the loops are the plain ones, vectorised without fused or reordered arithmetic.
 fn partial_as<const EQ33: bool>(
     set: InstructionSet,
     activities: &[Activity],
@@ -256,22 +259,25 @@ fn partial_as<const EQ33: bool>(
         },
         #[cfg(target_arch = "x86_64")]
         #[allow(unsafe_code)]
-        // SAFETY: the CPU has AVX2 (asserted above, or implied by AVX-512F).
-        InstructionSet::Avx512 | InstructionSet::Avx2 => unsafe { partial_avx2::<EQ33>(activities, mesh, range) },
-        _ => partial_with::<EQ33>(activities, mesh, range),
+        // SAFETY: the CPU has AVX2 and FMA (asserted above for `Avx2`, tested here for
+        // `Avx512`), the requirement of `target_feature(enable = "avx2,fma")`.
+        InstructionSet::Avx512 | InstructionSet::Avx2
+            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") =>
+        unsafe { partial_avx2::<EQ33>(activities, mesh, range) },
+        _ => partial_with::<Portable, EQ33>(activities, mesh, range),
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq")]
 fn partial_avx512<const EQ33: bool>(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
-    partial_with::<EQ33>(activities, mesh, range)
+    partial_with::<Avx512, EQ33>(activities, mesh, range)
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 fn partial_avx2<const EQ33: bool>(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
-    partial_with::<EQ33>(activities, mesh, range)
+    partial_with::<Avx2, EQ33>(activities, mesh, range)
 }
 
 /// Interleaved parts of each sum and maximum of [`partial_with`], so that its additions
@@ -289,12 +295,25 @@ const MAXIMA: usize = 7;
 
 const _: () = assert!(CHUNK.is_multiple_of(BLOCK) && BLOCK.is_multiple_of(SUM_LANES));
 
+/// Vectors of `L` per part-set of a sum: [`SUM_LANES`] lanes in one AVX-512 vector or two of
+/// four lanes.
+const MAX_PARTS: usize = 2;
+
 /// A block at a time: the elements' geometry, their damage ([`DamageBlock`]), then their sums
-/// and maxima (a block's tail past the range, and elements that bore no load, add zeros).
+/// and maxima (a block's tail past the range, and elements that bore no load, add zeros),
+/// held in vectors of `L`: part `l` of a sum is lane `l % L::WIDTH` of its vector
+/// `l / L::WIDTH`, so that every instruction set adds the same numbers in the same order.
 #[inline(always)]
-fn partial_with<const EQ33: bool>(activities: &[Activity], mesh: &CupMesh, range: std::ops::Range<usize>) -> Partial {
-    let mut sums = [[0.0f64; SUM_LANES]; SUMS];
-    let mut maxima = [[0.0f64; SUM_LANES]; MAXIMA];
+fn partial_with<L: Lanes, const EQ33: bool>(
+    activities: &[Activity],
+    mesh: &CupMesh,
+    range: std::ops::Range<usize>,
+) -> Partial {
+    const { assert!(SUM_LANES.is_multiple_of(L::WIDTH) && SUM_LANES / L::WIDTH <= MAX_PARTS) };
+    let parts = SUM_LANES / L::WIDTH;
+    let zero = L::splat(0.0);
+    let mut sums = [[zero; MAX_PARTS]; SUMS];
+    let mut maxima = [[zero; MAX_PARTS]; MAXIMA];
     let mut block = DamageBlock::<BLOCK>::new();
     let cols = mesh.cols();
     for start in range.clone().step_by(BLOCK) {
@@ -321,30 +340,37 @@ fn partial_with<const EQ33: bool>(activities: &[Activity], mesh: &CupMesh, range
         }
         block.evaluate::<EQ33>(activities, start, len);
         block.clear_tail(len);
-        for base in (0..BLOCK).step_by(SUM_LANES) {
-            for l in 0..SUM_LANES {
-                let i = base + l;
-                let area = block.area[i];
-                for k in 0..3 {
-                    let h = block.wear_by_law[k][i];
-                    sums[k][l] += h * area;
-                    maxima[k][l] = maxima[k][l].max(h);
-                }
-                sums[3][l] += area * block.work[i];
-                for k in 0..3 {
-                    sums[4 + k][l] += block.tensor[k][i];
-                }
-                sums[7][l] += block.minor[i];
-                sums[8][l] += block.trace[i];
-                maxima[3][l] = maxima[3][l].max(block.creep[i]);
-                maxima[4][l] = maxima[4][l].max(block.total[i]);
-                maxima[5][l] = maxima[5][l].max(block.mean_pressure[i]);
-                maxima[6][l] = maxima[6][l].max(block.distance[i]);
+        for base in (0..BLOCK).step_by(L::WIDTH) {
+            let p = (base / L::WIDTH) % parts;
+            let at = |x: &[f64; BLOCK]| L::load(&x[base..base + L::WIDTH]);
+            let area = at(&block.area);
+            for k in 0..3 {
+                let h = at(&block.wear_by_law[k]);
+                sums[k][p] = sums[k][p].add(h.mul(area));
+                maxima[k][p] = h.max(maxima[k][p]);
             }
+            sums[3][p] = sums[3][p].add(area.mul(at(&block.work)));
+            for k in 0..3 {
+                sums[4 + k][p] = sums[4 + k][p].add(at(&block.tensor[k]));
+            }
+            sums[7][p] = sums[7][p].add(at(&block.minor));
+            sums[8][p] = sums[8][p].add(at(&block.trace));
+            maxima[3][p] = at(&block.creep).max(maxima[3][p]);
+            maxima[4][p] = at(&block.total).max(maxima[4][p]);
+            maxima[5][p] = at(&block.mean_pressure).max(maxima[5][p]);
+            maxima[6][p] = at(&block.distance).max(maxima[6][p]);
         }
     }
-    let sum = |k: usize| sums[k].iter().fold(0.0, |a, x| a + x);
-    let max = |k: usize| maxima[k].iter().fold(0.0f64, |a, x| a.max(*x));
+    // The parts in lane order.
+    let lanes = |vectors: &[L; MAX_PARTS]| {
+        let mut out = [0.0; SUM_LANES];
+        for (p, v) in vectors[..parts].iter().enumerate() {
+            v.store(&mut out[p * L::WIDTH..(p + 1) * L::WIDTH]);
+        }
+        out
+    };
+    let sum = |k: usize| lanes(&sums[k]).iter().fold(0.0, |a, x| a + x);
+    let max = |k: usize| lanes(&maxima[k]).iter().fold(0.0f64, |a, x| a.max(*x));
     Partial {
         linear_max: [max(0), max(1), max(2)],
         volume: [sum(0), sum(1), sum(2)],

@@ -34,6 +34,8 @@ pub(super) trait Lanes: Copy {
     fn mul_add(self, b: Self, c: Self) -> Self;
     /// `c - self * b`, fused where the instruction set fuses it.
     fn neg_mul_add(self, b: Self, c: Self) -> Self;
+    /// Lane-wise `if self > other { self } else { other }` (so `other` where either is NaN).
+    fn max(self, other: Self) -> Self;
     /// Lanes greater than zero.
     fn positive(self) -> Self::Mask;
     /// `self` where `mask` holds, else 0.
@@ -110,6 +112,11 @@ impl Lanes for Portable {
     #[inline(always)]
     fn neg_mul_add(self, b: Portable, c: Portable) -> Portable {
         c.map2(self.mul(b), |c, ab| c - ab)
+    }
+
+    #[inline(always)]
+    fn max(self, other: Portable) -> Portable {
+        self.map2(other, |a, b| if a > b { a } else { b })
     }
 
     #[inline(always)]
@@ -201,6 +208,12 @@ mod x86 {
         #[inline(always)]
         fn neg_mul_add(self, b: Avx512, c: Avx512) -> Avx512 {
             unsafe { Avx512(_mm512_fnmadd_pd(self.0, b.0, c.0)) }
+        }
+
+        /// `vmaxpd`: its first operand where it is the greater, else the second.
+        #[inline(always)]
+        fn max(self, other: Avx512) -> Avx512 {
+            unsafe { Avx512(_mm512_max_pd(self.0, other.0)) }
         }
 
         #[inline(always)]
@@ -303,6 +316,12 @@ mod x86 {
         #[inline(always)]
         fn neg_mul_add(self, b: Avx2, c: Avx2) -> Avx2 {
             unsafe { Avx2(_mm256_fnmadd_pd(self.0, b.0, c.0)) }
+        }
+
+        /// `vmaxpd`: its first operand where it is the greater, else the second.
+        #[inline(always)]
+        fn max(self, other: Avx2) -> Avx2 {
+            unsafe { Avx2(_mm256_max_pd(self.0, other.0)) }
         }
 
         #[inline(always)]
