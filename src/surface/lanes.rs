@@ -342,3 +342,59 @@ mod x86 {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Pairs with NaN on either side, signed zeros and equal values.
+    const A: [f64; 8] = [1.0, -2.0, f64::NAN, 3.0, 0.0, -0.0, f64::INFINITY, 5.0];
+    const B: [f64; 8] = [2.0, -3.0, 1.0, f64::NAN, -0.0, 0.0, 7.0, 5.0];
+
+    /// `A.max(B)` in vectors of `L`.
+    fn max_in<L: Lanes>() -> [f64; 8] {
+        let mut out = [0.0; 8];
+        for k in (0..8).step_by(L::WIDTH) {
+            let r = k..k + L::WIDTH;
+            L::load(&A[r.clone()]).max(L::load(&B[r.clone()])).store(&mut out[r]);
+        }
+        out
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn max_avx512() -> [f64; 8] {
+        max_in::<Avx512>()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn max_avx2() -> [f64; 8] {
+        max_in::<Avx2>()
+    }
+
+    /// `max` is `if a > b { a } else { b }` lane by lane, to the bit, on every instruction set
+    /// of this CPU: the damage figures' maxima depend on it.
+    #[test]
+    fn max_is_the_same_select_on_every_instruction_set() {
+        let expected: Vec<u64> = A
+            .iter()
+            .zip(B)
+            .map(|(a, b)| if *a > b { *a } else { b }.to_bits())
+            .collect();
+        let bits = |x: [f64; 8]| x.map(f64::to_bits).to_vec();
+        assert_eq!(bits(max_in::<Portable>()), expected);
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU has AVX-512F (tested here).
+                assert_eq!(bits(unsafe { max_avx512() }), expected, "AVX-512");
+            }
+            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                // SAFETY: the CPU has AVX2 and FMA (tested here).
+                assert_eq!(bits(unsafe { max_avx2() }), expected, "AVX2");
+            }
+        }
+    }
+}
