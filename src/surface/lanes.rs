@@ -1,15 +1,17 @@
-//! Vectors of `f64` lanes for the surface kernel, one type per instruction set: AVX-512
-//! (8 lanes), AVX2 with FMA (4 lanes), and a portable array (4 lanes) that the compiler
-//! vectorises for whatever the target has (SSE2, NEON). The kernel is written once, generic
-//! over [`Lanes`]; each type computes the same formulas, to round-off: the portable type does
-//! not fuse multiply-adds (a fused one is a library call where the target lacks FMA), and the
-//! AVX-512 type refines the hardware's 14-bit reciprocal square root by one step of the third
-//! order instead of a square root and a division.
+//! Vectors of `f64` lanes for the surface kernel and the damage figures' sums, one type per
+//! instruction set: AVX-512 (8 lanes), AVX2 with FMA (4 lanes), and a portable array (4 lanes)
+//! that the compiler vectorises for whatever the target has (SSE2, NEON). The kernel is
+//! written once, generic over [`Lanes`]; each type computes the same formulas, to round-off:
+//! the portable type does not fuse multiply-adds (a fused one is a library call where the
+//! target lacks FMA), and the AVX-512 type refines the hardware's 14-bit reciprocal square
+//! root by one step of the third order instead of a square root and a division. Additions,
+//! products and `max`, all that the damage figures' sums and maxima use, agree to the bit.
 //!
-//! The AVX types call `std::arch` intrinsics. They are created only inside the kernel entry
-//! points of [`super::kernel`] compiled with the matching `target_feature` and called after
-//! the run-time check of that feature: that is the safety invariant of every `unsafe` block
-//! below, and why the types are private to the surface module.
+//! The AVX types call `std::arch` intrinsics. They are created only inside the entry points
+//! of [`super::kernel`] and [`super::damage`] compiled with the matching `target_feature` and
+//! called after the run-time check of that feature (and in this module's tests): that is the
+//! safety invariant of every `unsafe` block below, and why the types are private to the
+//! surface module.
 
 /// A vector of `WIDTH` `f64` lanes and the operations of the surface kernel.
 pub(super) trait Lanes: Copy {
