@@ -28,19 +28,20 @@ const MANTISSA_BITS: u64 = 0x000f_ffff_ffff_ffff;
 const EXPONENT_BITS: u64 = 0x7ff;
 const ONE_BITS: u64 = 0x3ff0_0000_0000_0000;
 
-/// `2 atanh(s) = 2 s + s R(s^2)`: `R(z) = sum_k 2/(2k+1) z^k`, `k = 1..10` (for
-/// `|s| < 0.1716`, the next term is below 1e-18 of the result).
-const ATANH_SERIES: [f64; 10] = [
-    2.0 / 3.0,
-    2.0 / 5.0,
-    2.0 / 7.0,
-    2.0 / 9.0,
-    2.0 / 11.0,
-    2.0 / 13.0,
-    2.0 / 15.0,
-    2.0 / 17.0,
-    2.0 / 19.0,
-    2.0 / 21.0,
+/// `2 atanh(s) = 2 s + s R(s^2)` with `R(z) = sum_k 2/(2k+1) z^k` approximated by
+/// `z (c_1 + c_2 z + ... + c_7 z^6)`: these `c_k`, the polynomial of least largest error over
+/// `0 <= z <= ((sqrt 2 - 1) / (sqrt 2 + 1))^2` (`|s| <= 0.1716`, the reduced mantissa's range),
+/// fitted by Remez's exchange in 50-digit arithmetic (`scripts/fit_log_series.py`), whose
+/// error is below 3.6e-18 with the coefficients rounded to `f64` (a fiftieth of an ulp of the
+/// logarithm). Ten terms of `R`'s own series would be needed for the same accuracy.
+const LN_SERIES: [f64; 7] = [
+    0.6666666666666734,
+    0.3999999999941468,
+    0.28571428742387506,
+    0.22222198573194624,
+    0.18183564325667612,
+    0.15314050562235684,
+    0.14795949610789685,
 ];
 
 /// `exp(r) = sum_k r^k / k!`, `k = 0..13` (for `|r| < 0.347`, the next term is below 5e-18).
@@ -78,7 +79,7 @@ fn pow2(k: i64) -> f64 {
 ///
 /// `x = 2^e m` with `m` in `[sqrt(1/2), sqrt(2))`; `ln m = ln(1 + f) = 2 atanh(s)` with
 /// `s = f / (2 + f)`, written as `f - f^2/2 + s (f^2/2 + R)` so that the leading terms are
-/// exact; `e ln 2` is added in two parts.
+/// exact (`R` from [`LN_SERIES`]); `e ln 2` is added in two parts.
 #[inline(always)]
 pub fn ln(x: f64) -> f64 {
     let tiny = x < f64::MIN_POSITIVE;
@@ -92,8 +93,8 @@ pub fn ln(x: f64) -> f64 {
     let f = m - 1.0;
     let s = f / (2.0 + f);
     let z = s * s;
-    let mut series = ATANH_SERIES[9];
-    for c in ATANH_SERIES[..9].iter().rev() {
+    let mut series = LN_SERIES[6];
+    for c in LN_SERIES[..6].iter().rev() {
         series = series * z + c;
     }
     let r = z * series;
