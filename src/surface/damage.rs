@@ -295,8 +295,8 @@ const MAXIMA: usize = 7;
 
 const _: () = assert!(CHUNK.is_multiple_of(BLOCK) && BLOCK.is_multiple_of(SUM_LANES));
 
-/// Vectors of `L` per part-set of a sum: [`SUM_LANES`] lanes in one AVX-512 vector or two of
-/// four lanes.
+/// Most vectors holding a sum's [`SUM_LANES`] parts: one of eight lanes (AVX-512) or two of
+/// four.
 const MAX_PARTS: usize = 2;
 
 /// A block at a time: the elements' geometry, their damage ([`DamageBlock`]), then their sums

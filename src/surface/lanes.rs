@@ -13,7 +13,8 @@
 //! safety invariant of every `unsafe` block below, and why the types are private to the
 //! surface module.
 
-/// A vector of `WIDTH` `f64` lanes and the operations of the surface kernel.
+/// A vector of `WIDTH` `f64` lanes and the operations of the surface kernel and the damage
+/// figures' sums.
 pub(super) trait Lanes: Copy {
     /// Number of lanes.
     const WIDTH: usize;

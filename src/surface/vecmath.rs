@@ -32,8 +32,9 @@ const ONE_BITS: u64 = 0x3ff0_0000_0000_0000;
 /// `z (c_1 + c_2 z + ... + c_7 z^6)`: these `c_k`, the polynomial of least largest error over
 /// `0 <= z <= ((sqrt 2 - 1) / (sqrt 2 + 1))^2` (`|s| <= 0.1716`, the reduced mantissa's range),
 /// fitted by Remez's exchange in 50-digit arithmetic (`scripts/fit_log_series.py`), whose
-/// error is below 3.6e-18 with the coefficients rounded to `f64` (a fiftieth of an ulp of the
-/// logarithm). Ten terms of `R`'s own series would be needed for the same accuracy.
+/// error is below 3.6e-18 with the coefficients rounded to `f64` (the logarithm's relative
+/// error from it, about half that, is under a sixtieth of an ulp). Ten terms of `R`'s own
+/// series would be needed for the same accuracy.
 const LN_SERIES: [f64; 7] = [
     0.6666666666666734,
     0.3999999999941468,
