@@ -80,7 +80,7 @@ fn pow2(k: i64) -> f64 {
 ///
 /// `x = 2^e m` with `m` in `[sqrt(1/2), sqrt(2))`; `ln m = ln(1 + f) = 2 atanh(s)` with
 /// `s = f / (2 + f)`, written as `f - f^2/2 + s (f^2/2 + R)` so that the leading terms are
-/// exact (`R` from [`LN_SERIES`]); `e ln 2` is added in two parts.
+/// exact (`R` from the fitted polynomial `LN_SERIES`); `e ln 2` is added in two parts.
 #[inline(always)]
 pub fn ln(x: f64) -> f64 {
     let tiny = x < f64::MIN_POSITIVE;
