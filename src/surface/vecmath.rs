@@ -94,10 +94,13 @@ pub fn ln(x: f64) -> f64 {
     let f = m - 1.0;
     let s = f / (2.0 + f);
     let z = s * s;
-    let mut series = LN_SERIES[6];
-    for c in LN_SERIES[..6].iter().rev() {
-        series = series * z + c;
-    }
+    // Estrin's scheme (pairs, then pairs of pairs in z^2, z^4): a dependency chain half as
+    // long as Horner's, at two products more, for the damage evaluation's loop, which its
+    // latency bounds more than its operations (BENCHMARKS.md).
+    let c = &LN_SERIES;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let series = ((c[0] + c[1] * z) + (c[2] + c[3] * z) * z2) + ((c[4] + c[5] * z) + c[6] * z2) * z4;
     let r = z * series;
     let half_f2 = 0.5 * f * f;
     let value = exponent * LN2_HI - ((half_f2 - (s * (half_f2 + r) + exponent * LN2_LO)) - f);
