@@ -134,10 +134,15 @@ pub fn exp(x: f64) -> f64 {
     let k = rounded - ROUNDER;
     let k_int = rounded.to_bits() as i64 - ROUNDER.to_bits() as i64;
     let r = (x - k * LN2_HI) - k * LN2_LO;
-    let mut series = EXP_SERIES[13];
-    for c in EXP_SERIES[..13].iter().rev() {
-        series = series * r + c;
-    }
+    // The terms from r^2 on by Estrin's scheme, as in `ln`; the first two by Horner's, so that
+    // the leading terms keep their accuracy.
+    let c = &EXP_SERIES;
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let pair = |k: usize| c[k] + c[k + 1] * r;
+    let tail = ((pair(2) + pair(4) * r2) + (pair(6) + pair(8) * r2) * r4) + (pair(10) + pair(12) * r2) * r8;
+    let series = c[0] + r * (c[1] + r * tail);
     let half = k_int >> 1;
     series * pow2(half) * pow2(k_int - half)
 }
