@@ -63,6 +63,10 @@ pub(super) struct DamageBlock<const N: usize> {
     cross_shear_time: [f64; N],
     /// Selected wear factor times loaded time, m^3 s/(N m) (scratch).
     factor_time: [f64; N],
+    /// The activity's cross-shear ratio, 1 (scratch).
+    ratio: [f64; N],
+    /// The activity's in-contact mean pressure, Pa (scratch).
+    pressure: [f64; N],
 }
 
 impl<const N: usize> DamageBlock<N> {
@@ -89,6 +93,8 @@ impl<const N: usize> DamageBlock<N> {
             pressure_time: zero,
             cross_shear_time: zero,
             factor_time: zero,
+            ratio: zero,
+            pressure: zero,
         }
     }
 
@@ -152,11 +158,17 @@ impl<const N: usize> DamageBlock<N> {
             add_where::<FIRST>(weighed, &mut self.tensor[2][i], weight * turned.yy);
             add_where::<FIRST>(weighed, &mut self.minor[i], weight * lambda_min);
             add_where::<FIRST>(weighed, &mut self.trace[i], weight * trace);
-            let cross_shear = match global {
+            self.ratio[i] = match global {
                 Some(ratio) => ratio,
                 None => t.cross_shear_from(lambda_min),
             };
-            let mean_pressure = pressure_time[i] / contact_time[i];
+            self.pressure[i] = pressure_time[i] / contact_time[i];
+        }
+        // The wear factors in a loop of their own: the logarithm's chain after the square root
+        // and the division is long, and a shorter loop keeps more elements in flight.
+        for i in 0..len {
+            let loaded = contact_time[i] > 0.0;
+            let (cross_shear, mean_pressure) = (self.ratio[i], self.pressure[i]);
             let [k2008, k2009] = if EQ33 {
                 kang_factors(cross_shear, mean_pressure)
             } else {
