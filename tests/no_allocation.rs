@@ -1,9 +1,10 @@
-//! The hot loop never allocates: once a model has run a walking cycle (its buffers grow to
-//! the largest batch they have held, and keep that capacity), stepping it through a second
-//! cycle (the library's `advance_to`, the FMU's `fmi2DoStep`) and reading every output of the
-//! FMU after each step allocate nothing, on the calling thread or the kernel's helper. A
-//! counting allocator counts every allocation of the process; this binary holds one test, so
-//! that no other test allocates beside it.
+//! The hot loop never allocates: once a model has applied its first batches (which start the
+//! kernel's helper thread), stepping it through the rest of two walking cycles (the library's
+//! `advance_to`, the FMU's `fmi2DoStep`) and reading every output of the FMU after each step
+//! allocate nothing, on the calling thread or the kernel's helper: a model's buffers are
+//! reserved for the largest batch its mesh can give when it is made. A counting allocator
+//! counts every allocation of the process; this binary holds one test, so that no other test
+//! allocates beside it.
 
 mod support;
 
@@ -54,7 +55,7 @@ fn allocations_in(run: impl FnOnce()) -> usize {
 
 #[test]
 #[allow(unsafe_code)]
-fn stepping_and_reading_allocate_nothing_after_the_first_cycle() {
+fn stepping_and_reading_allocate_nothing_after_the_first_batches() {
     // The counter counts: a test that could not fail would pass here too.
     assert!(allocations_in(|| drop(std::hint::black_box(vec![1u8; 64]))) >= 1);
 
@@ -68,7 +69,7 @@ fn stepping_and_reading_allocate_nothing_after_the_first_cycle() {
     )
     .unwrap();
     model.set_kernel_threads(2);
-    model.advance_to(1.1).unwrap();
+    model.advance_to(0.01).unwrap();
     let n = allocations_in(|| model.advance_to(2.2).unwrap());
     assert_eq!(n, 0, "advance_to allocated {n} times");
     let n = allocations_in(|| {
@@ -102,8 +103,8 @@ fn stepping_and_reading_allocate_nothing_after_the_first_cycle() {
             OK
         );
     };
-    (0..1100).for_each(&mut step_and_read);
-    let n = allocations_in(|| (1100..2200).for_each(&mut step_and_read));
-    assert_eq!(n, 0, "1100 steps and reads of the FMU allocated {n} times");
+    (0..10).for_each(&mut step_and_read);
+    let n = allocations_in(|| (10..2200).for_each(&mut step_and_read));
+    assert_eq!(n, 0, "2190 steps and reads of the FMU allocated {n} times");
     assert!(fmu.real("annual_wear_volume") > 0.0);
 }

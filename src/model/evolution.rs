@@ -135,7 +135,7 @@ pub fn cycle_on_surface(s: &Setting, depth: &[f64]) -> Result<SurfaceCycle, Plac
     let body = HeadBody::from_params(p);
     let cup = CupFrame::from_params(p);
     let mut acc = Accumulators::new(s.mesh.len());
-    let mut batch = Batch::default();
+    let mut batch = Batch::for_mesh(s.mesh);
     let mut clock = SampleClock::new(s.start, p.wear_sample_interval, Some(s.start + p.cycle_period));
     // The last two placements (cup frame), for a linearly extrapolated start.
     let (mut x_cup, mut x_before): (Vector3<f64>, Option<Vector3<f64>>) = (Vector3::zeros(), None);

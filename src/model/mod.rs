@@ -141,6 +141,7 @@ impl HipModel {
         let body = HeadBody::from_params(&params);
         let dynamics = HeadDynamics::start(&params, &body, signal.as_ref(), spec, window.start);
         let mesh = CupMesh::new(params.mesh_resolution, params.cup_radius(), params.cup_opening_angle);
+        let (batch, applying) = (Batch::for_mesh(&mesh), Batch::for_mesh(&mesh));
         Ok(HipModel {
             accumulators: Accumulators::new(mesh.len()),
             mesh,
@@ -149,8 +150,8 @@ impl HipModel {
             stats: RunStats::default(),
             time: window.start,
             surface_enabled: true,
-            batch: Batch::default(),
-            applying: Batch::default(),
+            batch,
+            applying,
             kernel_threads: KernelThreads::single(),
             limits: LimitMonitor::new(&params),
             warnings: Vec::new(),
@@ -429,7 +430,7 @@ impl Clone for HipModel {
             time: self.time,
             surface_enabled: self.surface_enabled,
             batch: self.batch.clone(),
-            applying: Batch::default(),
+            applying: self.applying.clone(),
             kernel_threads: self.kernel_threads.clone(),
             limits: self.limits,
             warnings: self.warnings.clone(),
@@ -540,6 +541,7 @@ impl HipModel {
                 "its surface does not match its mesh resolution".into(),
             ));
         }
+        let (batch, applying) = (Batch::for_mesh(&mesh), Batch::for_mesh(&mesh));
         Ok(HipModel {
             spec: signal.load_spec(),
             body: HeadBody::from_params(&s.params),
@@ -553,8 +555,8 @@ impl HipModel {
             stats: s.stats,
             time: s.time,
             surface_enabled: s.surface_enabled,
-            batch: Batch::default(),
-            applying: Batch::default(),
+            batch,
+            applying,
             kernel_threads: KernelThreads::single(),
             limits: s.limits,
             warnings: Vec::new(),

@@ -8,7 +8,8 @@
 //! each thread finding every sample's patch spans on its own rows and then applying them: one
 //! hand-over per batch. Each element still receives its samples in time order, so the sums are
 //! bit-identical whatever the batch size, the thread count or the split. The batch's buffers
-//! keep their capacity: nothing is allocated per sample once the first batch has run.
+//! are reserved for the largest batch of their mesh ([`Batch::for_mesh`]): taking and applying
+//! samples allocates nothing.
 
 use super::cross_shear::OrientationTensor;
 use super::kernel::{apply_rows, ElementTerms};
@@ -148,8 +149,10 @@ pub(super) struct Span {
 }
 
 /// Samples taken but not yet applied to the sums: their constants, and the buffers their patch
-/// spans are found into when the batch is applied.
-#[derive(Debug, Clone, Default)]
+/// spans are found into when the batch is applied. [`Batch::for_mesh`] reserves every buffer
+/// for the largest batch its mesh can give, so that taking and applying samples never
+/// allocates; a clone keeps the capacities.
+#[derive(Debug, Default)]
 pub struct Batch {
     /// Each sample's constants.
     pub(super) terms: Vec<SampleTerms>,
@@ -164,7 +167,7 @@ pub struct Batch {
 
 /// Every sample's patch spans on a range of rows, sample after sample, each sample's in
 /// increasing row order.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Default)]
 pub(super) struct BatchSpans {
     spans: Vec<Span>,
     /// `spans[bounds[k]..bounds[k + 1]]` are sample k's.
@@ -172,6 +175,14 @@ pub(super) struct BatchSpans {
 }
 
 impl BatchSpans {
+    /// Empty buffers for `samples` samples of at most `spans_per_sample` spans each.
+    fn with_capacity(samples: usize, spans_per_sample: usize) -> BatchSpans {
+        BatchSpans {
+            spans: Vec::with_capacity(samples * spans_per_sample),
+            bounds: Vec::with_capacity(samples + 1),
+        }
+    }
+
     /// Finds the spans of `terms`' samples on the rows `rows` (replacing any held).
     pub(super) fn find(&mut self, terms: &[SampleTerms], mesh: &CupMesh, rows: Range<usize>) {
         self.spans.clear();
@@ -219,10 +230,44 @@ impl BatchPart<'_> {
     }
 }
 
+impl Clone for Batch {
+    /// The same samples, in buffers of the same capacities (the spans are found again when the
+    /// batch is applied).
+    fn clone(&self) -> Batch {
+        let mut terms = Vec::with_capacity(self.terms.capacity());
+        terms.extend_from_slice(&self.terms);
+        let spans = |b: &BatchSpans| BatchSpans {
+            spans: Vec::with_capacity(b.spans.capacity()),
+            bounds: Vec::with_capacity(b.bounds.capacity()),
+        };
+        Batch {
+            terms,
+            mine: spans(&self.mine),
+            theirs: spans(&self.theirs),
+            row_load: Vec::with_capacity(self.row_load.capacity()),
+        }
+    }
+}
+
 /// Samples per batch: a row's sums are read and written once per batch.
 pub const BATCH_SAMPLES: usize = 64;
 
 impl Batch {
+    /// An empty batch for samples on `mesh`, its buffers reserved for [`BATCH_SAMPLES`]
+    /// samples whose patches cover the whole mesh: a patch gives at most two spans per row
+    /// (one row's columns wrap around at most once). The span buffers take
+    /// `2 BATCH_SAMPLES rows` spans of 12 bytes each, 276 kB at rho = 360; pages never written
+    /// to are never resident.
+    pub fn for_mesh(mesh: &CupMesh) -> Batch {
+        let spans_per_sample = 2 * mesh.rows();
+        Batch {
+            terms: Vec::with_capacity(BATCH_SAMPLES),
+            mine: BatchSpans::with_capacity(BATCH_SAMPLES, spans_per_sample),
+            theirs: BatchSpans::with_capacity(BATCH_SAMPLES, spans_per_sample),
+            row_load: Vec::with_capacity(mesh.rows()),
+        }
+    }
+
     /// Whether the batch holds no sample.
     pub fn is_empty(&self) -> bool {
         self.terms.is_empty()
