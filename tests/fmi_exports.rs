@@ -86,9 +86,7 @@ fn unknown_references_wrong_types_and_non_finite_values_are_errors() {
 }
 
 /// A get with one bad value reference among good ones writes nothing into the caller's
-/// array, also for calls longer than the stack scratch the values pass through. (A set stops
-/// at its first bad value: the instance is then in the error state, where FMI 2.0 lets a host
-/// only read for diagnosis, reset, restore a saved state or free it.)
+/// array, also for calls longer than the stack scratch the values pass through.
 #[test]
 fn a_get_with_a_bad_reference_writes_nothing() {
     for n in [2usize, 300] {
@@ -109,6 +107,55 @@ fn a_get_with_a_bad_reference_writes_nothing() {
             OK
         );
         assert!(values.iter().all(|v| *v == -800.0), "{n} values");
+    }
+}
+
+/// A set with one bad value among good ones writes none of them: the instance is then in the
+/// error state, where FMI 2.0 lets a host read for diagnosis, and it reads the values held
+/// before the call, in initialization mode (inputs and parameters) and while stepping (inputs
+/// and the tunable parameters, which reach the running model).
+#[test]
+fn a_set_with_a_bad_value_writes_nothing() {
+    let names = ["hip_force_y", "cycles_per_year", "cycle_period", "hip_flexion"];
+    for stepping in [false, true] {
+        for bad in ["contact_force", "head_diameter", "no such"] {
+            let fmu = Fmu::ours();
+            assert_eq!(fmu.set_real("hip_force_y", 800.0), OK);
+            // While stepping, the annual wear (scaled by the model's cycles per year and
+            // cycle period) shows whether the model got the tunable parameters back.
+            let read = if stepping { &["annual_wear_volume"][..] } else { &[] };
+            if stepping {
+                fmu.init(0.0, None);
+                // A circle of the head: crossing paths, so that the cross-shear dependent
+                // wear factor is not zero.
+                for k in 0..40 {
+                    let angle = 0.2 * k as f64;
+                    assert_eq!(fmu.set_real("hip_flexion", 0.1 * angle.sin()), OK);
+                    assert_eq!(fmu.set_real("hip_adduction", 0.1 * angle.cos()), OK);
+                    assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
+                }
+                assert!(fmu.real("annual_wear_volume") > 0.0);
+            } else {
+                unsafe {
+                    assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0), OK);
+                    assert_eq!(fmi2EnterInitializationMode(fmu.c), OK);
+                }
+            }
+            let before: Vec<f64> = names.iter().chain(read).map(|n| fmu.real(n)).collect();
+            let mut refs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+            let mut values = vec![500.0, 2e6, 1.2, 0.3];
+            // An output, a non-finite diameter, or an unknown reference, last.
+            refs.push(if bad == "no such" { 99_999 } else { vr(bad) });
+            values.push(if bad == "head_diameter" { f64::NAN } else { 0.028 });
+            let status = unsafe { fmi2SetReal(fmu.c, refs.as_ptr(), refs.len(), values.as_ptr()) };
+            assert_eq!(status, ERROR, "{bad}, stepping {stepping}");
+            assert_eq!(fmu.errors().len(), 1, "{bad}: {:?}", fmu.errors());
+            let after: Vec<f64> = names.iter().chain(read).map(|n| fmu.real(n)).collect();
+            assert_eq!(
+                after, before,
+                "{bad}, stepping {stepping}: the good values were written"
+            );
+        }
     }
 }
 

@@ -287,17 +287,45 @@ impl Instance {
         }
     }
 
+    /// Writes `value(k)` to `vrs[k]`, all of them or none: where one is refused, the inputs
+    /// and parameters the call had written get back the values they held before it (the
+    /// parameters are copied once, when the call first reaches one, so that setting inputs
+    /// copies nothing).
     fn set_each(&mut self, function: &str, access: &str, vrs: &[u32], value: impl Fn(usize) -> ParamValue) -> Status {
         if let Err(s) = self.check_state(function, allowed::SET) {
             return s;
         }
         self.maybe_panic();
+        let inputs_before = self.current.inputs;
+        let mut params_before = None;
         for (k, vr) in vrs.iter().enumerate() {
+            let is_parameter = by_reference(*vr).is_some_and(|v| matches!(v.role, Role::Parameter(_)));
+            if is_parameter && params_before.is_none() {
+                params_before = Some(self.current.params.clone());
+            }
             if let Err(s) = self.write(function, access, *vr, value(k)) {
+                self.undo_writes(inputs_before, params_before);
                 return s;
             }
         }
         Status::Ok
+    }
+
+    /// Puts back the inputs and, where a set call had reached a parameter, the parameters
+    /// held before the call, also in a stepping model (whose tunable parameters the call may
+    /// have changed).
+    fn undo_writes(&mut self, inputs: [f64; 6], params: Option<crate::params::Params>) {
+        self.current.inputs = inputs;
+        let Some(params) = params else { return };
+        if let Some(model) = self.current.model.as_mut() {
+            // The values held before the call passed the same validation then.
+            let restored = model
+                .set_cycles_per_year(params.cycles_per_year)
+                .and_then(|()| model.set_cycle_period(params.cycle_period));
+            debug_assert!(restored.is_ok(), "a parameter held before a set call is refused");
+        }
+        self.current.params = params;
+        self.damage_cache = None;
     }
 
     /// `fmi2SetReal`.
@@ -328,6 +356,8 @@ impl Instance {
         if let Err(s) = self.check_state(NAME, allowed::SET) {
             return s;
         }
+        // All or none: the slopes are written once every value passed.
+        let mut slopes = self.current.input_slopes;
         for (k, vr) in vrs.iter().enumerate() {
             let var = match self.lookup(NAME, "Real", *vr) {
                 Ok(v) => v,
@@ -349,8 +379,9 @@ impl Instance {
                     &format!("{NAME}: the derivative of `{}` = {} is not finite", var.name, values[k]),
                 );
             }
-            self.current.input_slopes[index] = Some(values[k]);
+            slopes[index] = Some(values[k]);
         }
+        self.current.input_slopes = slopes;
         Status::Ok
     }
 
