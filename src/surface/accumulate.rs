@@ -184,20 +184,30 @@ impl BatchSpans {
     }
 
     /// Finds the spans of `terms`' samples on the rows `rows` (replacing any held).
+    ///
+    /// The buffers are moved into locals while they fill: the two threads' `BatchSpans` sit
+    /// side by side in a [`Batch`], so that pushing through `self` wrote both threads' vector
+    /// lengths into one cache line, push after push, where both searched at once (the search's
+    /// share of a two-thread run, `perf record`, three runs each: 2.7-5.0% before, 2.6-2.7%
+    /// after); a local's length also stays in a register.
     pub(super) fn find(&mut self, terms: &[SampleTerms], mesh: &CupMesh, rows: Range<usize>) {
-        self.spans.clear();
-        self.bounds.clear();
-        self.bounds.push(0);
+        let mut spans = std::mem::take(&mut self.spans);
+        let mut bounds = std::mem::take(&mut self.bounds);
+        spans.clear();
+        bounds.clear();
+        bounds.push(0);
         for t in terms {
             mesh.patch_spans_in(&t.patch, rows.clone(), |row, cols| {
-                self.spans.push(Span {
+                spans.push(Span {
                     row: row as u32,
                     start: cols.start as u32,
                     end: cols.end as u32,
                 })
             });
-            self.bounds.push(self.spans.len());
+            bounds.push(spans.len());
         }
+        self.spans = spans;
+        self.bounds = bounds;
     }
 
     /// The samples `terms` with these spans, for the kernel.
