@@ -40,6 +40,18 @@ fn check(name: &'static str, value: f64, unit: &str, ok: bool, allowed: String) 
     }
 }
 
+/// A bound computed from other parameters, to six significant digits in the `e` notation of
+/// the values (`0.1 * 14e-3` prints as `1.4e-3`, not `1.4000000000000002e-3`).
+fn bound(x: f64) -> String {
+    let text = format!("{x:.5e}");
+    match text.split_once('e') {
+        Some((mantissa, exponent)) if mantissa.contains('.') => {
+            format!("{}e{exponent}", mantissa.trim_end_matches('0').trim_end_matches('.'))
+        }
+        _ => text,
+    }
+}
+
 fn positive(name: &'static str, value: f64, unit: &str) -> Result<(), ParamError> {
     check(
         name,
@@ -101,14 +113,14 @@ impl Params {
             self.radial_clearance,
             "m",
             self.radial_clearance > 0.0 && self.radial_clearance < 0.1 * r_h,
-            format!("> 0 m and below a tenth of the head radius ({:e} m)", 0.1 * r_h),
+            format!("> 0 m and below a tenth of the head radius ({} m)", bound(0.1 * r_h)),
         )?;
         check(
             "liner_thickness",
             self.liner_thickness,
             "m",
             self.liner_thickness > 0.0 && self.liner_thickness < r_h,
-            format!("> 0 m and thinner than the head radius ({r_h:e} m)"),
+            format!("> 0 m and thinner than the head radius ({} m)", bound(r_h)),
         )?;
         positive("liner_youngs_modulus", self.liner_youngs_modulus, "Pa")?;
         check(
@@ -223,7 +235,14 @@ mod tests {
         let msg = rejects(|p| p.liner_poisson_ratio = 0.5, "liner_poisson_ratio");
         assert!(msg.contains("below 0.5"), "{msg}");
         let msg = rejects(|p| p.liner_thickness = 0.015, "liner_thickness");
-        assert!(msg.contains("head radius"), "{msg}");
+        assert!(msg.contains("head radius (1.4e-2 m)"), "{msg}");
+        // A bound computed from another parameter prints without its round-off.
+        let msg = rejects(|p| p.radial_clearance = 5e-3, "radial_clearance");
+        assert!(msg.contains("tenth of the head radius (1.4e-3 m)"), "{msg}");
+        assert_eq!(
+            (bound(1.0), bound(-2.5e-7), bound(123456.7)),
+            ("1e0".into(), "-2.5e-7".into(), "1.23457e5".into())
+        );
         let msg = rejects(|p| p.mesh_resolution = 7, "mesh_resolution");
         assert!(msg.contains("from 8"), "{msg}");
         rejects(|p| p.relative_tolerance = 0.0, "relative_tolerance");
