@@ -2,7 +2,7 @@
 //! one cycle with full maps at several mesh resolutions and sample intervals.
 //! Run: `cargo bench --bench core` (criterion; see BENCHMARKS.md for the figures).
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use hipwear::contact::ContactLaw;
 use hipwear::model::HipModel;
 use hipwear::params::Params;
@@ -152,6 +152,8 @@ fn sweep(c: &mut Criterion) {
         })
         .collect();
     let mut group = c.benchmark_group("sweep_4_designs_rho90");
+    // Criterion prints the designs per second beside the time ("thrpt").
+    group.throughput(Throughput::Elements(designs.len() as u64));
     group.sample_size(10).measurement_time(Duration::from_secs(10));
     group.bench_function("1_thread", |b| {
         b.iter(|| designs.iter().map(|p| one_cycle(p.clone(), true)).sum::<f64>())
