@@ -131,7 +131,7 @@ fn kernel(c: &Case, threads: usize) -> Accumulators {
         depth,
     } = *c;
     let mut acc = Accumulators::new(mesh.len());
-    let mut batch = Batch::default();
+    let mut batch = Batch::for_mesh(mesh);
     let threads = KernelThreads::new(threads);
     for s in samples {
         accumulate(&mut batch, cup, law, sliding, s);

@@ -152,7 +152,7 @@ pub(super) struct Span {
 /// spans are found into when the batch is applied. [`Batch::for_mesh`] reserves every buffer
 /// for the largest batch its mesh can give, so that taking and applying samples never
 /// allocates; a clone keeps the capacities.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct Batch {
     /// Each sample's constants.
     pub(super) terms: Vec<SampleTerms>,

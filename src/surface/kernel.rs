@@ -500,7 +500,7 @@ mod tests {
         let law = ContactLaw::from_params(&p);
         let cup = CupFrame::from_params(&p);
         let mesh = CupMesh::new(p.mesh_resolution, p.cup_radius(), p.cup_opening_angle);
-        let mut batch = Batch::default();
+        let mut batch = Batch::for_mesh(&mesh);
         let acc = Accumulators::new(mesh.len());
         let mut rand = crate::testing::uniform(3);
         for k in 0..BATCH_SAMPLES {
