@@ -149,7 +149,10 @@ fn a_set_with_a_bad_value_writes_nothing() {
             values.push(if bad == "head_diameter" { f64::NAN } else { 0.028 });
             let status = unsafe { fmi2SetReal(fmu.c, refs.as_ptr(), refs.len(), values.as_ptr()) };
             assert_eq!(status, ERROR, "{bad}, stepping {stepping}");
-            assert_eq!(fmu.errors().len(), 1, "{bad}: {:?}", fmu.errors());
+            // Refused for the last value, so that the good ones before it had been written.
+            let errors = fmu.errors();
+            let named = if bad == "no such" { "99999" } else { bad };
+            assert!(errors.len() == 1 && errors[0].contains(named), "{bad}: {errors:?}");
             let after: Vec<f64> = names.iter().chain(read).map(|n| fmu.real(n)).collect();
             assert_eq!(
                 after, before,
