@@ -253,11 +253,7 @@ impl Instance {
                 spec.set(&mut params, value)
                     .map_err(|e| self.fail(Status::Error, &format!("{function}: {e}")))?;
                 let model = self.current.model.as_mut().expect("stepping has a model");
-                let applied = match spec.name {
-                    "cycles_per_year" => model.set_cycles_per_year(params.cycles_per_year),
-                    _ => model.set_cycle_period(params.cycle_period),
-                };
-                applied.map_err(|e| self.fail(Status::Error, &format!("{function}: {e}")))?;
+                set_tunables(model, &params).map_err(|e| self.fail(Status::Error, &format!("{function}: {e}")))?;
                 self.current.params = params;
                 self.damage_cache = None;
                 Ok(())
@@ -319,9 +315,7 @@ impl Instance {
         let Some(params) = params else { return };
         if let Some(model) = self.current.model.as_mut() {
             // The values held before the call passed the same validation then.
-            let restored = model
-                .set_cycles_per_year(params.cycles_per_year)
-                .and_then(|()| model.set_cycle_period(params.cycle_period));
+            let restored = set_tunables(model, &params);
             debug_assert!(restored.is_ok(), "a parameter held before a set call is refused");
         }
         self.current.params = params;
@@ -439,6 +433,13 @@ impl Instance {
     pub fn wear_law(&self) -> WearLaw {
         self.current.params.wear_law
     }
+}
+
+/// Hands a stepping model the tunable parameters of `params` (the only ones a set call may
+/// change after initialization): cycles per year and the cycle period.
+fn set_tunables(model: &mut HipModel, params: &crate::params::Params) -> Result<(), crate::model::ModelError> {
+    model.set_cycles_per_year(params.cycles_per_year)?;
+    model.set_cycle_period(params.cycle_period)
 }
 
 /// The serialisable form of a [`Snapshot`].
