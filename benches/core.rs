@@ -2,6 +2,8 @@
 //! one cycle with full maps at several mesh resolutions and sample intervals.
 //! Run: `cargo bench --bench core` (criterion; see BENCHMARKS.md for the figures).
 
+mod common;
+
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use hipwear::contact::ContactLaw;
 use hipwear::model::HipModel;
@@ -83,52 +85,9 @@ fn damage(c: &mut Criterion) {
 
 /// One cycle of `fmi2DoStep` at 1 ms through the C interface, builtin cycle, rho = 360.
 fn fmu_steps(c: &mut Criterion) {
-    use hipwear::fmi2::exports::*;
-    use hipwear::fmi2::variables::{Causality, VarType};
-    use std::ffi::CString;
-    let vr = |name: &str| {
-        hipwear::fmi2::variables::variables()
-            .iter()
-            .find(|v| v.name == name)
-            .unwrap()
-            .value_reference
-    };
-    let name = CString::new("bench").unwrap();
-    let guid = CString::new(hipwear::fmi2::xml::guid()).unwrap();
     let mut group = c.benchmark_group("fmu");
     group.sample_size(10).measurement_time(Duration::from_secs(15));
-    // Every real output, as FMPy records them by default.
-    let outputs: Vec<u32> = hipwear::fmi2::variables::variables()
-        .iter()
-        .filter(|v| matches!((v.causality, v.ty), (Causality::Output, VarType::Real)))
-        .map(|v| v.value_reference)
-        .collect();
-    let cycle = |read_every: Option<usize>| unsafe {
-        let inst = fmi2Instantiate(
-            name.as_ptr(),
-            1,
-            guid.as_ptr(),
-            std::ptr::null(),
-            std::ptr::null(),
-            0,
-            0,
-        );
-        fmi2SetInteger(inst, &vr("input_source"), 1, &2);
-        fmi2SetupExperiment(inst, 0, 0.0, 0.0, 1, 1.1);
-        fmi2EnterInitializationMode(inst);
-        fmi2ExitInitializationMode(inst);
-        let mut values = vec![0.0; outputs.len()];
-        for k in 0..1100 {
-            fmi2DoStep(inst, k as f64 * 1e-3, 1e-3, 1);
-            if read_every.is_some_and(|n| (k + 1) % n == 0) {
-                fmi2GetReal(inst, outputs.as_ptr(), outputs.len(), values.as_mut_ptr());
-            }
-        }
-        let mut v = 0.0;
-        fmi2GetReal(inst, &vr("annual_wear_volume"), 1, &mut v);
-        fmi2FreeInstance(inst);
-        v + values.iter().sum::<f64>()
-    };
+    let cycle = |read_every: Option<usize>| common::FmuInstance::new().cycle(read_every);
     group.bench_function("cycle_of_1100_do_steps", |b| b.iter(|| cycle(None)));
     // FMPy at 1 ms communication steps (its steps are its output interval) reads every step.
     group.bench_function("cycle_reading_every_real_output_each_step", |b| {

@@ -1,0 +1,97 @@
+//! What the benches share: an FMU instance driven through the C interface as a co-simulation
+//! host drives it.
+#![allow(unsafe_code)]
+
+use hipwear::fmi2::exports::*;
+use hipwear::fmi2::variables::{variables, Causality, VarType};
+use std::ffi::{c_void, CString};
+
+/// Communication steps of a walking cycle at 1 ms (the builtin cycle is 1.1 s long).
+pub const CYCLE_STEPS: usize = 1100;
+
+/// An FMU instance of the builtin walking cycle at the default settings (rho = 360), made
+/// through `fmi2Instantiate` and initialized at t = 0; freed when dropped.
+pub struct FmuInstance {
+    component: *mut c_void,
+    /// Every real output, as FMPy records them by default.
+    outputs: Vec<u32>,
+    values: Vec<f64>,
+}
+
+/// The value reference of the variable `name`.
+fn reference(name: &str) -> u32 {
+    variables()
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .value_reference
+}
+
+impl FmuInstance {
+    /// A new instance, initialized.
+    pub fn new() -> FmuInstance {
+        let name = CString::new("bench").unwrap();
+        let guid = CString::new(hipwear::fmi2::xml::guid()).unwrap();
+        // SAFETY: valid strings for the call; no callbacks (the FMU accepts none).
+        let component = unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                1,
+                guid.as_ptr(),
+                std::ptr::null(),
+                std::ptr::null(),
+                0,
+                0,
+            )
+        };
+        assert!(!component.is_null(), "fmi2Instantiate failed");
+        // SAFETY: a live instance, and arguments of the lengths given.
+        unsafe {
+            assert_eq!(fmi2SetInteger(component, &reference("input_source"), 1, &2), 0);
+            assert_eq!(fmi2SetupExperiment(component, 0, 0.0, 0.0, 1, 1.1), 0);
+            assert_eq!(fmi2EnterInitializationMode(component), 0);
+            assert_eq!(fmi2ExitInitializationMode(component), 0);
+        }
+        let outputs: Vec<u32> = variables()
+            .iter()
+            .filter(|v| matches!((v.causality, v.ty), (Causality::Output, VarType::Real)))
+            .map(|v| v.value_reference)
+            .collect();
+        let values = vec![0.0; outputs.len()];
+        FmuInstance {
+            component,
+            outputs,
+            values,
+        }
+    }
+
+    /// Steps one walking cycle at 1 ms, reading every real output after every `read_every`
+    /// steps (never for `None`), and returns the annual wear volume (m^3/yr) plus the outputs
+    /// read last, so that nothing is optimised away.
+    pub fn cycle(&mut self, read_every: Option<usize>) -> f64 {
+        // SAFETY: a live instance, and buffers of the lengths given.
+        unsafe {
+            for k in 0..CYCLE_STEPS {
+                assert_eq!(fmi2DoStep(self.component, k as f64 * 1e-3, 1e-3, 1), 0);
+                if read_every.is_some_and(|n| (k + 1) % n == 0) {
+                    fmi2GetReal(
+                        self.component,
+                        self.outputs.as_ptr(),
+                        self.outputs.len(),
+                        self.values.as_mut_ptr(),
+                    );
+                }
+            }
+            let mut volume = 0.0;
+            fmi2GetReal(self.component, &reference("annual_wear_volume"), 1, &mut volume);
+            volume + self.values.iter().sum::<f64>()
+        }
+    }
+}
+
+impl Drop for FmuInstance {
+    fn drop(&mut self) {
+        // SAFETY: the instance is live and freed once.
+        unsafe { fmi2FreeInstance(self.component) }
+    }
+}
