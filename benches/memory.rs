@@ -1,0 +1,80 @@
+//! The memory of model instances at the default resolution (rho = 360), the performance
+//! issue's 12 MB per instance: four library models and then four FMU instances, each stepped
+//! through the builtin walking cycle (the FMU at 1 ms, every real output read after every
+//! step) and kept alive together; per instance, the bytes they hold on the heap (a counting
+//! allocator) and the growth of the process's resident memory (`VmRSS` of
+//! `/proc/self/status`, Linux only). Run: `cargo bench --bench memory` (see BENCHMARKS.md).
+
+mod common;
+#[path = "../tests/support/counting.rs"]
+mod counting;
+
+use counting::{live_bytes, Counting};
+use hipwear::model::HipModel;
+use hipwear::params::Params;
+
+#[global_allocator]
+static COUNTING: Counting = Counting;
+
+/// Instances kept alive together.
+const INSTANCES: usize = 4;
+/// The performance issue's bound per model instance at rho = 360, bytes.
+const BUDGET: f64 = 12e6;
+
+/// The process's resident memory, bytes (`None` where `/proc/self/status` has no `VmRSS`).
+fn resident() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    let kb: f64 = line
+        .trim_start_matches("VmRSS:")
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    Some(kb * 1024.0)
+}
+
+/// Makes `INSTANCES` instances with `make`, all alive at the end, and prints the heap and
+/// resident memory each adds.
+fn measure<T>(name: &str, make: impl Fn() -> T) {
+    let (heap_before, resident_before) = (live_bytes(), resident());
+    let instances: Vec<T> = (0..INSTANCES).map(|_| make()).collect();
+    let heap = (live_bytes() - heap_before) as f64 / INSTANCES as f64;
+    let resident = resident_before
+        .zip(resident())
+        .map(|(before, after)| (after - before) / INSTANCES as f64);
+    let verdict = if heap.max(resident.unwrap_or(0.0)) <= BUDGET {
+        "within"
+    } else {
+        "above"
+    };
+    let resident = resident.map_or_else(|| "not available".into(), |r| format!("{:.2} MB", r / 1e6));
+    println!(
+        "memory/{name}: per instance ({INSTANCES} alive) heap {:.2} MB, resident {resident}; {verdict} the 12 MB target",
+        heap / 1e6
+    );
+    drop(std::hint::black_box(instances));
+}
+
+fn main() {
+    // `cargo bench -- FILTER` passes its filters to every bench binary: a case runs when no
+    // filter is given or one is part of its name, as in criterion.
+    let filters: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    let wanted = |name: &str| filters.is_empty() || filters.iter().any(|f| name.contains(f.as_str()));
+    if wanted("memory/library_model_rho360") {
+        measure("library_model_rho360", || {
+            let mut model = HipModel::builtin_walking(Params::default(), 1.0).unwrap();
+            model.advance_to(1.1).unwrap();
+            std::hint::black_box(model.damage());
+            model
+        });
+    }
+    if wanted("memory/fmu_instance_rho360") {
+        measure("fmu_instance_rho360", || {
+            let mut fmu = common::FmuInstance::new();
+            std::hint::black_box(fmu.cycle(Some(1)));
+            fmu
+        });
+    }
+}
