@@ -259,16 +259,18 @@ impl Instance {
         if let Err(s) = self.check_state("fmi2EnterInitializationMode", allowed::INSTANTIATED) {
             return s;
         }
+        // Parameters and inputs may still change in initialization mode: the model is built
+        // at `fmi2ExitInitializationMode`, or before, by the first read that needs it.
         self.current.state = FmiState::InitializationMode;
-        match self.build_model() {
-            Ok(()) => Status::Ok,
-            // Parameters may still change in initialization mode: the model is built again.
-            Err(_) => Status::Ok,
-        }
+        Status::Ok
     }
 
-    /// Builds the model from the parameters, the experiment and the inputs set so far.
+    /// Builds the model from the parameters, the experiment and the inputs set so far. The
+    /// model built before is dropped first, so that an instance never holds two (each is
+    /// 7.4 MB at rho = 360: `cargo bench --bench memory`); it stays dropped if the build fails.
     pub(super) fn build_model(&mut self) -> Result<(), String> {
+        self.current.model = None;
+        self.damage_cache = None;
         let c = &self.current;
         let mut params = c.params.clone();
         if let Some(tol) = c.experiment.tolerance {
@@ -306,7 +308,6 @@ impl Instance {
         model.set_kernel_threads(std::thread::available_parallelism().map_or(1, |n| n.get()));
         self.current.last_successful_time = model.time();
         self.current.model = Some(model);
-        self.damage_cache = None;
         Ok(())
     }
 

@@ -1,0 +1,92 @@
+//! The memory of one model instance at the default resolution (rho = 360) stays within the
+//! performance issue's 12 MB: the bytes a library model and an FMU instance hold on the heap
+//! once stepped through a walking cycle, and the most they held at once on the way (so that
+//! an FMU instance never holds two models), counted by a counting allocator (exact, whatever
+//! the machine; `cargo bench --bench memory` adds the resident memory). This binary holds one
+//! test, so that no other test allocates beside it.
+
+mod support;
+
+use hipwear::model::HipModel;
+use hipwear::params::Params;
+use support::counting::{live_bytes, peak_bytes, restart_peak, Counting};
+use support::fmu::{Fmu, OK};
+
+#[global_allocator]
+static COUNTING: Counting = Counting;
+
+/// The performance issue's bound per model instance at rho = 360, bytes.
+const BUDGET: usize = 12_000_000;
+
+/// What `make` made: the bytes it still holds, the most it held at once, and itself.
+struct Made<T> {
+    held: usize,
+    peak: usize,
+    value: T,
+}
+
+/// Runs `make`, counting the bytes what it returns holds and the most it held at once.
+fn held_by<T>(make: impl FnOnce() -> T) -> Made<T> {
+    let before = live_bytes();
+    restart_peak();
+    let value = make();
+    Made {
+        held: live_bytes().saturating_sub(before),
+        peak: peak_bytes().saturating_sub(before),
+        value,
+    }
+}
+
+#[test]
+fn a_model_instance_at_rho_360_holds_less_than_12_mb() {
+    // The counter counts what stays allocated, forgets what is freed, and keeps the peak.
+    let block = held_by(|| vec![1u8; 1 << 20]);
+    assert!(block.held >= 1 << 20, "a live megabyte counted as {} bytes", block.held);
+    drop(block.value);
+    let freed = held_by(|| drop(std::hint::black_box(vec![1u8; 1 << 20])));
+    assert!(
+        freed.held < 1 << 20,
+        "a freed megabyte still counted: {} bytes",
+        freed.held
+    );
+    assert!(
+        freed.peak >= 1 << 20,
+        "a freed megabyte missing from the peak: {} bytes",
+        freed.peak
+    );
+
+    let library = held_by(|| {
+        let mut model = HipModel::builtin_walking(Params::default(), 1.0).unwrap();
+        assert_eq!(model.params().mesh_resolution, 360);
+        model.advance_to(1.1).unwrap();
+        assert!(model.damage().volumetric_wear[0] > 0.0);
+        model
+    });
+    drop(library.value);
+    // The FMU as a host drives it: initialized, then 1 ms steps through the cycle.
+    let fmu = held_by(|| {
+        let fmu = Fmu::ours();
+        assert_eq!(fmu.set_integer("input_source", 2), OK);
+        fmu.init(0.0, Some(1.1));
+        for k in 0..1100 {
+            assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
+        }
+        assert!(fmu.real("annual_wear_volume") > 0.0);
+        fmu
+    });
+    drop(fmu.value);
+    for (what, held, peak) in [
+        ("a library model", library.held, library.peak),
+        ("an FMU instance", fmu.held, fmu.peak),
+    ] {
+        eprintln!("{what} at rho 360, after a walking cycle: holds {held} B, held at most {peak} B at once");
+        assert!(
+            held <= BUDGET,
+            "{what} at rho 360 holds {held} bytes after a cycle, above {BUDGET}"
+        );
+        assert!(
+            peak <= BUDGET,
+            "{what} at rho 360 held {peak} bytes at once, above {BUDGET}"
+        );
+    }
+}
