@@ -27,7 +27,7 @@ bash fmu/build.sh
 echo "== cargo test --release"
 cargo test --release
 echo "== benchmarks compile"
-cargo bench --no-run --bench core >/dev/null
+cargo bench --no-run >/dev/null
 echo "== acceptance in real FMI hosts (FMPy, libcosim, fmutool), venv from a pinned list"
 if [ ! -x .venv/bin/python ] || ! cmp -s tests/acceptance/requirements.txt .venv/requirements.txt; then
   rm -rf .venv
