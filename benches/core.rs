@@ -99,6 +99,46 @@ fn fmu_steps(c: &mut Criterion) {
     group.finish();
 }
 
+/// FMU states at rho = 360: `fmi2GetFMUstate` into the same state half way through the
+/// builtin cycle (overwritten in place), and a host that may roll back: a cycle of 1 ms steps,
+/// a state taken into the same `fmi2FMUstate` before each, every second step taken back
+/// (`fmi2SetFMUstate`) and done again (against `fmu/cycle_of_1100_do_steps`).
+fn fmu_states(c: &mut Criterion) {
+    use hipwear::fmi2::exports::{fmi2DoStep, fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SetFMUstate, Fmi2FmuState};
+    let mut group = c.benchmark_group("fmu_state_rho360");
+    group.sample_size(10).measurement_time(Duration::from_secs(15));
+    let mut fmu = common::FmuInstance::new();
+    fmu.step_through(0..550, None);
+    let mut state: Fmi2FmuState = std::ptr::null_mut();
+    // SAFETY: live instances and states of their own, freed at the end.
+    #[allow(unsafe_code)]
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(fmu.component(), &mut state), 0);
+        group.bench_function("get_in_place", |b| {
+            b.iter(|| assert_eq!(fmi2GetFMUstate(fmu.component(), &mut state), 0))
+        });
+        assert_eq!(fmi2FreeFMUstate(fmu.component(), &mut state), 0);
+        group.bench_function("cycle_rolling_back_every_second_step", |b| {
+            b.iter(|| {
+                let fmu = common::FmuInstance::new();
+                let c_fmu = fmu.component();
+                let mut state: Fmi2FmuState = std::ptr::null_mut();
+                for k in 0..common::CYCLE_STEPS {
+                    let t = k as f64 * 1e-3;
+                    assert_eq!(fmi2GetFMUstate(c_fmu, &mut state), 0);
+                    assert_eq!(fmi2DoStep(c_fmu, t, 1e-3, 1), 0);
+                    if k % 2 == 0 {
+                        assert_eq!(fmi2SetFMUstate(c_fmu, state), 0);
+                        assert_eq!(fmi2DoStep(c_fmu, t, 1e-3, 1), 0);
+                    }
+                }
+                assert_eq!(fmi2FreeFMUstate(c_fmu, &mut state), 0);
+            })
+        });
+    }
+    group.finish();
+}
+
 /// A sweep's throughput: four designs at rho = 90, one after the other or on two threads (one
 /// design per thread, as `hipwear sweep` runs them).
 fn sweep(c: &mut Criterion) {
@@ -211,6 +251,7 @@ criterion_group!(
     maps,
     damage,
     fmu_steps,
+    fmu_states,
     sweep,
     thread_split
 );

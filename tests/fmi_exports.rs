@@ -396,6 +396,57 @@ fn a_state_round_trip_is_bit_identical() {
     unsafe { assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), OK) };
 }
 
+/// A host that rolls back (a state taken before each step into the same `fmi2FMUstate`, which
+/// the FMU overwrites in place, and every third step done again from it) gets the bits of a
+/// straight run; so does a state overwritten by one of another mesh after `fmi2Reset`, whose
+/// buffers are of other sizes.
+#[test]
+fn states_overwritten_in_place_and_restored_are_bit_identical() {
+    let outputs = [
+        "annual_wear_volume",
+        "annual_creep_depth",
+        "eccentricity_x",
+        "contact_force",
+    ];
+    let straight = |resolution: i32| {
+        let fmu = Fmu::ours();
+        assert_eq!(fmu.set_integer("input_source", 2), OK);
+        assert_eq!(fmu.set_integer("mesh_resolution", resolution), OK);
+        fmu.init(0.0, None);
+        for k in 0..400 {
+            assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
+        }
+        outputs.map(|n| fmu.real(n).to_bits())
+    };
+    let fmu = Fmu::ours();
+    let mut state: Fmi2FmuState = null_mut();
+    let rolled_back = |resolution: i32, state: &mut Fmi2FmuState| {
+        assert_eq!(fmu.set_integer("input_source", 2), OK);
+        assert_eq!(fmu.set_integer("mesh_resolution", resolution), OK);
+        fmu.init(0.0, None);
+        for k in 0..400 {
+            let t = k as f64 * 1e-3;
+            let before = *state;
+            unsafe { assert_eq!(fmi2GetFMUstate(fmu.c, state), OK) };
+            if !before.is_null() {
+                assert_eq!(*state, before, "a state of ours is overwritten, not replaced");
+            }
+            assert_eq!(fmu.step(t, 1e-3), OK);
+            if k % 3 == 0 {
+                unsafe { assert_eq!(fmi2SetFMUstate(fmu.c, *state), OK) };
+                assert_eq!(fmu.step(t, 1e-3), OK);
+            }
+        }
+        outputs.map(|n| fmu.real(n).to_bits())
+    };
+    assert_eq!(rolled_back(45, &mut state), straight(45));
+    unsafe { assert_eq!(fmi2Reset(fmu.c), OK) };
+    assert_eq!(rolled_back(30, &mut state), straight(30));
+    unsafe { assert_eq!(fmi2Reset(fmu.c), OK) };
+    assert_eq!(rolled_back(60, &mut state), straight(60));
+    unsafe { assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), OK) };
+}
+
 #[test]
 fn reset_returns_to_the_instantiated_state() {
     let fmu = builtin_cycle(45);

@@ -1,16 +1,17 @@
 //! The memory of one model instance at the default resolution (rho = 360) stays within the
 //! performance issue's 12 MB: the bytes a library model and an FMU instance hold on the heap
 //! once stepped through a walking cycle, and the most they held at once on the way (so that
-//! an FMU instance never holds two models), counted by a counting allocator (exact, whatever
-//! the machine; `cargo bench --bench memory` adds the resident memory). This binary holds one
-//! test, so that no other test allocates beside it.
+//! an FMU instance never holds two models, and a host rolling back through FMU states copies
+//! them in place), counted by a counting allocator (exact, whatever the machine;
+//! `cargo bench --bench memory` adds the resident memory). This binary holds one test, so
+//! that no other test allocates beside it.
 
 mod support;
 
 use hipwear::model::HipModel;
 use hipwear::params::Params;
 use support::counting::{live_bytes, peak_bytes, restart_peak, Counting};
-use support::fmu::{Fmu, OK};
+use support::fmu::{fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SetFMUstate, Fmi2FmuState, Fmu, OK};
 
 #[global_allocator]
 static COUNTING: Counting = Counting;
@@ -89,4 +90,46 @@ fn a_model_instance_at_rho_360_holds_less_than_12_mb() {
             "{what} at rho 360 held {peak} bytes at once, above {BUDGET}"
         );
     }
+    a_rolling_back_host_copies_states_in_place(fmu.held);
+}
+
+/// A host that takes a state before each step into the same `fmi2FMUstate` and restores it
+/// every other step: the first state holds a copy of the model, and from then on the states
+/// are copied in place, with nothing of the model's size allocated and nothing left behind.
+fn a_rolling_back_host_copies_states_in_place(model_bytes: usize) {
+    let fmu = Fmu::ours();
+    assert_eq!(fmu.set_integer("input_source", 2), OK);
+    fmu.init(0.0, None);
+    for k in 0..100 {
+        assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
+    }
+    let mut state: Fmi2FmuState = std::ptr::null_mut();
+    let first = held_by(|| unsafe { assert_eq!(fmi2GetFMUstate(fmu.c, &mut state), OK) });
+    assert!(
+        first.held >= model_bytes / 2,
+        "a new state holds {} bytes, no copy of the model's {model_bytes}",
+        first.held
+    );
+    let rounds = held_by(|| {
+        for k in 100..200 {
+            let t = k as f64 * 1e-3;
+            unsafe { assert_eq!(fmi2GetFMUstate(fmu.c, &mut state), OK) };
+            assert_eq!(fmu.step(t, 1e-3), OK);
+            if k % 2 == 0 {
+                unsafe { assert_eq!(fmi2SetFMUstate(fmu.c, state), OK) };
+                assert_eq!(fmu.step(t, 1e-3), OK);
+            }
+        }
+    });
+    eprintln!(
+        "100 states overwritten in place, 50 restored: {} B left, at most {} B more at once",
+        rounds.held, rounds.peak
+    );
+    assert!(rounds.held < 1 << 16, "the rounds left {} bytes allocated", rounds.held);
+    assert!(
+        rounds.peak < model_bytes / 10,
+        "the rounds held {} bytes more at once: a copy of the model was allocated",
+        rounds.peak
+    );
+    unsafe { assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), OK) };
 }

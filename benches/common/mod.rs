@@ -1,6 +1,7 @@
 //! What the benches share: an FMU instance driven through the C interface as a co-simulation
 //! host drives it.
-#![allow(unsafe_code)]
+// Each bench uses a part of it.
+#![allow(dead_code, unsafe_code)]
 
 use hipwear::fmi2::exports::*;
 use hipwear::fmi2::variables::{variables, Causality, VarType};
@@ -65,13 +66,17 @@ impl FmuInstance {
         }
     }
 
-    /// Steps one walking cycle at 1 ms, reading every real output after every `read_every`
-    /// steps (never for `None`), and returns the annual wear volume (m^3/yr) plus the outputs
-    /// read last, so that nothing is optimised away.
-    pub fn cycle(&mut self, read_every: Option<usize>) -> f64 {
+    /// The instance, for the calls the benches make themselves.
+    pub fn component(&self) -> *mut c_void {
+        self.component
+    }
+
+    /// Steps `steps` of 1 ms (step k from k ms), reading every real output after every
+    /// `read_every` steps (never for `None`).
+    pub fn step_through(&mut self, steps: std::ops::Range<usize>, read_every: Option<usize>) {
         // SAFETY: a live instance, and buffers of the lengths given.
         unsafe {
-            for k in 0..CYCLE_STEPS {
+            for k in steps {
                 assert_eq!(fmi2DoStep(self.component, k as f64 * 1e-3, 1e-3, 1), 0);
                 if read_every.is_some_and(|n| (k + 1) % n == 0) {
                     fmi2GetReal(
@@ -82,10 +87,18 @@ impl FmuInstance {
                     );
                 }
             }
-            let mut volume = 0.0;
-            fmi2GetReal(self.component, &reference("annual_wear_volume"), 1, &mut volume);
-            volume + self.values.iter().sum::<f64>()
         }
+    }
+
+    /// Steps one walking cycle at 1 ms (see [`FmuInstance::step_through`]) and returns the
+    /// annual wear volume (m^3/yr) plus the outputs read last, so that nothing is optimised
+    /// away.
+    pub fn cycle(&mut self, read_every: Option<usize>) -> f64 {
+        self.step_through(0..CYCLE_STEPS, read_every);
+        let mut volume = 0.0;
+        // SAFETY: a live instance, and a buffer of one value.
+        unsafe { fmi2GetReal(self.component, &reference("annual_wear_volume"), 1, &mut volume) };
+        volume + self.values.iter().sum::<f64>()
     }
 }
 

@@ -511,15 +511,14 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuSt
             if state.is_null() {
                 return i.fail(Status::Error, "fmi2GetFMUstate: the FMUstate pointer is NULL");
             }
-            let snapshot = i.snapshot();
             let existing = *state as *mut StateBox;
             if !existing.is_null() && (*existing).magic == STATE_MAGIC {
-                (*existing).snapshot = snapshot;
+                i.snapshot_into(&mut (*existing).snapshot);
                 (*existing).bytes = None;
             } else {
                 *state = Box::into_raw(Box::new(StateBox {
                     magic: STATE_MAGIC,
-                    snapshot,
+                    snapshot: i.snapshot(),
                     bytes: None,
                 })) as Fmi2FmuState;
             }

@@ -75,7 +75,6 @@ pub mod allowed {
 }
 
 /// Everything of an instance that an FMU state snapshot saves.
-#[derive(Clone)]
 pub struct Snapshot {
     pub(super) state: FmiState,
     pub(super) params: Params,
@@ -85,6 +84,44 @@ pub struct Snapshot {
     pub(super) model: Option<HipModel>,
     pub(super) last_successful_time: f64,
     pub(super) run_time: f64,
+}
+
+impl Clone for Snapshot {
+    fn clone(&self) -> Snapshot {
+        Snapshot {
+            state: self.state,
+            params: self.params.clone(),
+            inputs: self.inputs,
+            input_slopes: self.input_slopes,
+            experiment: self.experiment,
+            model: self.model.clone(),
+            last_successful_time: self.last_successful_time,
+            run_time: self.run_time,
+        }
+    }
+
+    /// The state of `source` in this one's model (see `HipModel::clone_from`): a state
+    /// overwritten in place, or restored into a running instance, reuses the sums' buffers.
+    fn clone_from(&mut self, source: &Snapshot) {
+        let Snapshot {
+            state,
+            params,
+            inputs,
+            input_slopes,
+            experiment,
+            model,
+            last_successful_time,
+            run_time,
+        } = source;
+        self.state = *state;
+        self.params.clone_from(params);
+        self.inputs = *inputs;
+        self.input_slopes = *input_slopes;
+        self.experiment = *experiment;
+        self.model.clone_from(model);
+        self.last_successful_time = *last_successful_time;
+        self.run_time = *run_time;
+    }
 }
 
 /// What `fmi2SetupExperiment` said.
@@ -450,9 +487,15 @@ impl Instance {
         self.current.clone()
     }
 
+    /// The current state written over `snapshot` in place, reusing its buffers
+    /// (`fmi2GetFMUstate` with a state of ours: the standard's "typically reuses the memory").
+    pub fn snapshot_into(&self, snapshot: &mut Snapshot) {
+        snapshot.clone_from(&self.current);
+    }
+
     /// Restores a state (`fmi2SetFMUstate`).
     pub fn restore(&mut self, snapshot: &Snapshot) {
-        self.current = snapshot.clone();
+        self.current.clone_from(snapshot);
         self.damage_cache = None;
     }
 

@@ -436,6 +436,49 @@ impl Clone for HipModel {
             warnings: self.warnings.clone(),
         }
     }
+
+    /// The whole state of `source` in this model's buffers, which are reused where they are
+    /// large enough, and its kernel threads kept where the count is the same: an FMU state
+    /// overwritten in place (`fmi2GetFMUstate`) or restored (`fmi2SetFMUstate`) copies the
+    /// sums without allocating them again or starting a thread.
+    fn clone_from(&mut self, source: &HipModel) {
+        let HipModel {
+            params,
+            signal,
+            spec,
+            body,
+            cup,
+            dynamics,
+            mesh,
+            accumulators,
+            clock,
+            stats,
+            time,
+            surface_enabled,
+            batch,
+            applying,
+            kernel_threads,
+            limits,
+            warnings,
+        } = source;
+        self.params.clone_from(params);
+        self.signal = signal.clone_box();
+        self.spec = *spec;
+        self.body = *body;
+        self.cup = *cup;
+        self.dynamics = *dynamics;
+        self.mesh.clone_from(mesh);
+        self.accumulators.clone_from(accumulators);
+        self.clock = *clock;
+        self.stats = *stats;
+        self.time = *time;
+        self.surface_enabled = *surface_enabled;
+        self.batch.clone_from(batch);
+        self.applying.clone_from(applying);
+        self.kernel_threads.clone_from(kernel_threads);
+        self.limits = *limits;
+        self.warnings.clone_from(warnings);
+    }
 }
 
 /// The serialisable part of a model: everything but what is rebuilt from the parameters.

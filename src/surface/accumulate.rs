@@ -26,7 +26,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 /// The accumulated sums of every element, row-major like the mesh.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Default, Serialize, Deserialize)]
 pub struct Accumulators {
     /// `sum P ds` per element, Pa m = N/m (Archard's load times distance per area).
     pub pressure_distance: Vec<f64>,
@@ -65,6 +65,35 @@ impl Accumulators {
     /// [`element_tensor`] of its sums.
     pub fn tensor(&self, j: usize) -> OrientationTensor {
         element_tensor(self.pressure_distance[j], self.tensor_xx[j], self.tensor_xy[j])
+    }
+}
+
+impl Clone for Accumulators {
+    fn clone(&self) -> Accumulators {
+        let mut copy = Accumulators::default();
+        copy.clone_from(self);
+        copy
+    }
+
+    /// Copies the sums into this one's buffers, which grow only where they are shorter: an
+    /// FMU state overwritten in place allocates nothing (`fmi2GetFMUstate`).
+    fn clone_from(&mut self, source: &Accumulators) {
+        let Accumulators {
+            pressure_distance,
+            pressure_time,
+            contact_time,
+            distance,
+            tensor_xx,
+            tensor_xy,
+            path_tensor,
+        } = source;
+        self.pressure_distance.clone_from(pressure_distance);
+        self.pressure_time.clone_from(pressure_time);
+        self.contact_time.clone_from(contact_time);
+        self.distance.clone_from(distance);
+        self.tensor_xx.clone_from(tensor_xx);
+        self.tensor_xy.clone_from(tensor_xy);
+        self.path_tensor = *path_tensor;
     }
 }
 
@@ -244,18 +273,40 @@ impl Clone for Batch {
     /// The same samples, in buffers of the same capacities (the spans are found again when the
     /// batch is applied).
     fn clone(&self) -> Batch {
-        let mut terms = Vec::with_capacity(self.terms.capacity());
-        terms.extend_from_slice(&self.terms);
-        let spans = |b: &BatchSpans| BatchSpans {
-            spans: Vec::with_capacity(b.spans.capacity()),
-            bounds: Vec::with_capacity(b.bounds.capacity()),
+        let mut copy = Batch {
+            terms: Vec::new(),
+            mine: BatchSpans::default(),
+            theirs: BatchSpans::default(),
+            row_load: Vec::new(),
         };
-        Batch {
-            terms,
-            mine: spans(&self.mine),
-            theirs: spans(&self.theirs),
-            row_load: Vec::with_capacity(self.row_load.capacity()),
+        copy.clone_from(self);
+        copy
+    }
+
+    /// The same samples in this batch's buffers, each reserved to at least the source's
+    /// capacity (so that applying them allocates nothing); buffers as large already are
+    /// reused, as when an FMU state is overwritten in place.
+    fn clone_from(&mut self, source: &Batch) {
+        /// Empties `v` and makes room for `capacity` elements, growing it to exactly that
+        /// where it is smaller (an amortised `reserve` could double the capacities of a state
+        /// and an instance each time one is copied into the other).
+        fn emptied_with_room<T>(v: &mut Vec<T>, capacity: usize) {
+            v.clear();
+            v.reserve_exact(capacity);
         }
+        let Batch {
+            terms,
+            mine,
+            theirs,
+            row_load,
+        } = source;
+        emptied_with_room(&mut self.terms, terms.capacity());
+        self.terms.extend_from_slice(terms);
+        for (to, from) in [(&mut self.mine, mine), (&mut self.theirs, theirs)] {
+            emptied_with_room(&mut to.spans, from.spans.capacity());
+            emptied_with_room(&mut to.bounds, from.bounds.capacity());
+        }
+        emptied_with_room(&mut self.row_load, row_load.capacity());
     }
 }
 

@@ -281,6 +281,14 @@ impl Clone for KernelThreads {
     fn clone(&self) -> KernelThreads {
         KernelThreads::new(self.count)
     }
+
+    /// The same number of threads, keeping this one's helper where the count is the same (an
+    /// FMU state restored into a running instance: no thread started or joined).
+    fn clone_from(&mut self, source: &KernelThreads) {
+        if self.count != source.count {
+            *self = source.clone();
+        }
+    }
 }
 
 #[cfg(test)]
