@@ -74,3 +74,21 @@ fn deferred_samples_copies_and_serialized_states_give_the_same_bits() {
     assert!(bits(&copy) == reference, "a copy taken with samples pending");
     assert!(bits(&restored) == reference, "a state serialized with samples pending");
 }
+
+/// Serializing a copy whose kernel threads never started (an FMU state) starts none, and
+/// gives the bytes of the running model it was copied from.
+#[test]
+fn serializing_a_copy_starts_no_thread_and_gives_the_models_bytes() {
+    let mut model = walking();
+    model.set_kernel_threads(2);
+    for k in 1..=550 {
+        model.advance_to_deferred(k as f64 * 1e-3).unwrap();
+    }
+    assert!(model.has_pending_samples());
+    assert!(model.threads().started(), "the running model split its batches");
+    let copy = model.clone();
+    assert!(!copy.threads().started());
+    let bytes = copy.to_bytes();
+    assert!(!copy.threads().started(), "serializing the copy started a thread");
+    assert!(bytes == model.to_bytes(), "the copy's bytes differ from the model's");
+}

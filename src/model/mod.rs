@@ -536,14 +536,16 @@ impl HipModel {
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut accumulators = self.accumulators.clone();
         if self.has_pending_samples() {
-            // The pending samples go into the copy: the same bits as applying them here.
-            flush(
-                &mut self.batch.clone(),
-                &mut accumulators,
-                &self.mesh,
-                &self.kernel_threads,
-                None,
-            );
+            // The pending samples go into the copy: the same bits as applying them here, on
+            // any number of threads. A model whose helper thread never started (an FMU state
+            // being serialized) applies them on this thread rather than start one for itself.
+            let single = KernelThreads::single();
+            let threads = if self.kernel_threads.started() {
+                &self.kernel_threads
+            } else {
+                &single
+            };
+            flush(&mut self.batch.clone(), &mut accumulators, &self.mesh, threads, None);
         }
         let snapshot = Snapshot {
             params: self.params.clone(),

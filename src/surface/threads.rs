@@ -133,6 +133,11 @@ impl KernelThreads {
         self.count > 1
     }
 
+    /// Whether the helper thread runs (it starts at the first split of work).
+    pub fn started(&self) -> bool {
+        self.helper.get().is_some_and(Option::is_some)
+    }
+
     fn helper(&self) -> Option<&Helper> {
         self.helper
             .get_or_init(|| self.parallel().then(Helper::start).flatten())
@@ -271,7 +276,7 @@ impl std::fmt::Debug for KernelThreads {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("KernelThreads")
             .field("count", &self.count)
-            .field("helper_started", &self.helper.get().is_some_and(Option::is_some))
+            .field("helper_started", &self.started())
             .finish()
     }
 }
