@@ -447,6 +447,30 @@ fn states_overwritten_in_place_and_restored_are_bit_identical() {
     unsafe { assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), OK) };
 }
 
+/// A state deserialized and set into an instance leaves it stepping on every core, as an
+/// instance's own model does (a model read from bytes alone has one kernel thread).
+#[test]
+fn a_state_from_bytes_keeps_the_instance_on_every_core() {
+    use hipwear::fmi2::instance::{Instance, Snapshot, Status};
+    use hipwear::fmi2::variables::variables;
+    let vr = |name: &str| variables().iter().find(|v| v.name == name).unwrap().value_reference;
+    let mut instance = Instance::new("states".into(), None, false);
+    let settings = [vr("input_source"), vr("mesh_resolution")];
+    assert_eq!(instance.set_integer(&settings, &[2, 45]), Status::Ok);
+    assert_eq!(instance.setup_experiment(None, 0.0, None), Status::Ok);
+    assert_eq!(instance.enter_initialization_mode(), Status::Ok);
+    assert_eq!(instance.exit_initialization_mode(), Status::Ok);
+    for k in 0..100 {
+        assert_eq!(instance.do_step(k as f64 * 1e-3, 1e-3), Status::Ok);
+    }
+    let threads = |i: &Instance| i.model().expect("a model").threads().count();
+    let every_core = threads(&instance);
+    assert_eq!(every_core, std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let restored = Snapshot::from_bytes(&instance.snapshot().to_bytes()).unwrap();
+    instance.restore(&restored);
+    assert_eq!(threads(&instance), every_core, "the restored instance's kernel threads");
+}
+
 #[test]
 fn reset_returns_to_the_instantiated_state() {
     let fmu = builtin_cycle(45);

@@ -483,7 +483,12 @@ impl Snapshot {
         let s: SerialSnapshot =
             bincode::deserialize(body).map_err(|e| format!("the serialized state is damaged: {e}"))?;
         let model = match s.model {
-            Some(bytes) => Some(HipModel::from_bytes(&bytes).map_err(|e| e.to_string())?),
+            Some(bytes) => {
+                let mut model = HipModel::from_bytes(&bytes).map_err(|e| e.to_string())?;
+                // As an instance's own model: set into one, it keeps that instance's threads.
+                model.set_kernel_threads(super::instance::kernel_threads());
+                Some(model)
+            }
             None => None,
         };
         if matches!(s.state, FmiState::Error | FmiState::Fatal) {

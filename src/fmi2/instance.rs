@@ -74,6 +74,12 @@ pub mod allowed {
     ];
 }
 
+/// The threads an instance's surface kernel uses: every core of the machine (the sums are
+/// bit-identical for any thread count).
+pub(super) fn kernel_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
 /// Everything of an instance that an FMU state snapshot saves.
 pub struct Snapshot {
     pub(super) state: FmiState,
@@ -340,9 +346,7 @@ impl Instance {
             }
         };
         let mut model = HipModel::new(params, signal, window).map_err(|e| e.to_string())?;
-        // The surface kernel uses every core of the machine: the sums are bit-identical for
-        // any thread count.
-        model.set_kernel_threads(std::thread::available_parallelism().map_or(1, |n| n.get()));
+        model.set_kernel_threads(kernel_threads());
         self.current.last_successful_time = model.time();
         self.current.model = Some(model);
         Ok(())
