@@ -1,10 +1,11 @@
 //! The hot loop never allocates: once a model has applied its first batches (which start the
 //! kernel's helper thread), stepping it through the rest of two walking cycles (the library's
-//! `advance_to`, the FMU's `fmi2DoStep`) and reading every output of the FMU after each step
-//! allocate nothing, on the calling thread or the kernel's helper: a model's buffers are
-//! reserved for the largest batch its mesh can give when it is made. A counting allocator
-//! counts every allocation of the process; this binary holds one test, so that no other test
-//! allocates beside it.
+//! `advance_to`, the FMU's `fmi2DoStep` on the builtin cycle and driven by host inputs set
+//! before each step) and reading every output of the FMU after each step allocate nothing,
+//! on the calling thread or the kernel's helper: a model's buffers are reserved for the
+//! largest batch its mesh can give when it is made. A counting allocator counts every
+//! allocation of the process; this binary holds one test, so that no other test allocates
+//! beside it.
 
 mod support;
 
@@ -12,7 +13,7 @@ use hipwear::fmi2::variables::{variables, Causality, VarType};
 use hipwear::model::HipModel;
 use hipwear::params::Params;
 use support::counting::{allocations_in, Counting};
-use support::fmu::{fmi2GetBoolean, fmi2GetReal, Fmu, OK};
+use support::fmu::{fmi2GetBoolean, fmi2GetReal, fmi2SetReal, Fmu, OK};
 
 #[global_allocator]
 static COUNTING: Counting = Counting;
@@ -71,4 +72,34 @@ fn stepping_and_reading_allocate_nothing_after_the_first_batches() {
     let n = allocations_in(|| (10..2200).for_each(&mut step_and_read));
     assert_eq!(n, 0, "2190 steps and reads of the FMU allocated {n} times");
     assert!(fmu.real("annual_wear_volume") > 0.0);
+
+    // The FMU driven by its host: the six inputs set before every step (a gait-like load and
+    // swinging angles), every real output read after it.
+    let inputs = [
+        "hip_force_x",
+        "hip_force_y",
+        "hip_force_z",
+        "hip_flexion",
+        "hip_adduction",
+        "hip_rotation",
+    ]
+    .map(|name| variables().iter().find(|v| v.name == name).unwrap().value_reference);
+    let host = Fmu::ours();
+    assert_eq!(host.set_integer("mesh_resolution", 90), OK);
+    host.init(0.0, None);
+    let mut set_step_and_read = |k: usize| unsafe {
+        let t = k as f64 * 1e-3;
+        let (s, c) = (t * 5.7).sin_cos();
+        let values = [100.0 * s, 800.0 + 1000.0 * s.abs(), 50.0, 0.3 * s, 0.05, 0.1 * c];
+        assert_eq!(fmi2SetReal(host.c, inputs.as_ptr(), inputs.len(), values.as_ptr()), OK);
+        assert_eq!(host.step(t, 1e-3), OK);
+        assert_eq!(
+            fmi2GetReal(host.c, reals.as_ptr(), reals.len(), real_values.as_mut_ptr()),
+            OK
+        );
+    };
+    (0..10).for_each(&mut set_step_and_read);
+    let n = allocations_in(|| (10..2200).for_each(&mut set_step_and_read));
+    assert_eq!(n, 0, "2190 host-driven steps of the FMU allocated {n} times");
+    assert!(host.real("annual_wear_volume") > 0.0);
 }
