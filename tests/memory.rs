@@ -11,7 +11,10 @@ mod support;
 use hipwear::model::HipModel;
 use hipwear::params::Params;
 use support::counting::{live_bytes, peak_bytes, restart_peak, Counting};
-use support::fmu::{fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SetFMUstate, Fmi2FmuState, Fmu, OK};
+use support::fmu::{
+    fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SerializeFMUstate, fmi2SerializedFMUstateSize, fmi2SetFMUstate,
+    Fmi2FmuState, Fmu, OK,
+};
 
 #[global_allocator]
 static COUNTING: Counting = Counting;
@@ -95,7 +98,8 @@ fn a_model_instance_at_rho_360_holds_less_than_12_mb() {
 
 /// A host that takes a state before each step into the same `fmi2FMUstate` and restores it
 /// every other step: the first state holds a copy of the model, and from then on the states
-/// are copied in place, with nothing of the model's size allocated and nothing left behind.
+/// are copied in place, with nothing of the model's size allocated and nothing left behind;
+/// once the host has saved the state's bytes, the state keeps none of them.
 fn a_rolling_back_host_copies_states_in_place(model_bytes: usize) {
     let fmu = Fmu::ours();
     assert_eq!(fmu.set_integer("input_source", 2), OK);
@@ -130,6 +134,18 @@ fn a_rolling_back_host_copies_states_in_place(model_bytes: usize) {
         rounds.peak < model_bytes / 10,
         "the rounds held {} bytes more at once: a copy of the model was allocated",
         rounds.peak
+    );
+    // Saved by the host, the state keeps no copy of its bytes.
+    let mut size = 0usize;
+    unsafe { assert_eq!(fmi2SerializedFMUstateSize(fmu.c, state, &mut size), OK) };
+    let mut bytes = vec![0 as std::ffi::c_char; size];
+    let before = live_bytes();
+    unsafe { assert_eq!(fmi2SerializeFMUstate(fmu.c, state, bytes.as_mut_ptr(), size), OK) };
+    let kept = (live_bytes() + size).saturating_sub(before);
+    eprintln!("a state of {size} serialized bytes keeps {kept} B of them once saved");
+    assert!(
+        kept < size / 10,
+        "the saved state still holds {kept} bytes of its {size}"
     );
     unsafe { assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), OK) };
 }

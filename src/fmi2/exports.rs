@@ -617,7 +617,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     }
 }
 
-/// `fmi2SerializeFMUstate`: `size` must be at least `fmi2SerializedFMUstateSize`.
+/// `fmi2SerializeFMUstate`: `size` must be at least `fmi2SerializedFMUstateSize` (whose bytes
+/// the state keeps until they are copied out here).
 ///
 /// # Safety
 /// `state` must be a state from this FMU; `out` NULL or `size` writable bytes.
@@ -648,6 +649,9 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 return i.fail(Status::Error, "fmi2SerializeFMUstate: the buffer is NULL");
             };
             dest.copy_from_slice(bytes);
+            // The host holds them now: a state kept after it was saved holds no second copy
+            // (6.2 MB at rho = 360); a second `fmi2SerializeFMUstate` serializes it again.
+            b.bytes = None;
             Status::Ok
         })
     }
