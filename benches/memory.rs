@@ -3,7 +3,9 @@
 //! through the builtin walking cycle (the FMU at 1 ms, every real output read after every
 //! step) and kept alive together; per instance, the bytes they hold on the heap (a counting
 //! allocator) and the growth of the process's resident memory (`VmRSS` of
-//! `/proc/self/status`, Linux only). Run: `cargo bench --bench memory` (see BENCHMARKS.md).
+//! `/proc/self/status`, Linux only). Also four FMU states of an instance half way through
+//! the cycle, and one's serialized size. Run: `cargo bench --bench memory` (see
+//! BENCHMARKS.md).
 
 mod common;
 #[path = "../tests/support/counting.rs"]
@@ -35,9 +37,21 @@ fn resident() -> Option<f64> {
     Some(kb * 1024.0)
 }
 
+/// Gives the memory freed so far back to the system (glibc keeps it for later allocations,
+/// which would then add no resident pages), so that a case's resident growth is its own.
+fn release_freed_memory() {
+    // SAFETY: `malloc_trim` only returns free memory of the allocator to the system.
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    #[allow(unsafe_code)]
+    unsafe {
+        libc::malloc_trim(0);
+    }
+}
+
 /// Makes `INSTANCES` instances with `make`, all alive at the end, and prints the heap and
 /// resident memory each adds.
 fn measure<T>(name: &str, make: impl Fn() -> T) {
+    release_freed_memory();
     let (heap_before, resident_before) = (live_bytes(), resident());
     let instances: Vec<T> = (0..INSTANCES).map(|_| make()).collect();
     let heap = (live_bytes() - heap_before) as f64 / INSTANCES as f64;
@@ -55,6 +69,42 @@ fn measure<T>(name: &str, make: impl Fn() -> T) {
         heap / 1e6
     );
     drop(std::hint::black_box(instances));
+}
+
+/// The memory of FMU states (`fmi2GetFMUstate`) of an instance half way through the builtin
+/// cycle: `INSTANCES` states alive, and the size of one serialized.
+fn measure_states() {
+    use hipwear::fmi2::exports::{fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SerializedFMUstateSize, Fmi2FmuState};
+    let mut fmu = common::FmuInstance::new();
+    fmu.step_through(0..550, None);
+    release_freed_memory();
+    let (heap_before, resident_before) = (live_bytes(), resident());
+    let mut states: Vec<Fmi2FmuState> = vec![std::ptr::null_mut(); INSTANCES];
+    let mut serialized = 0usize;
+    // SAFETY: a live instance and states of its own, freed below.
+    #[allow(unsafe_code)]
+    unsafe {
+        for state in states.iter_mut() {
+            assert_eq!(fmi2GetFMUstate(fmu.component(), state), 0);
+        }
+        let heap = (live_bytes() - heap_before) as f64 / INSTANCES as f64;
+        let resident = resident_before.zip(resident()).map_or_else(
+            || "not available".into(),
+            |(b, a)| format!("{:.2} MB", (a - b) / INSTANCES as f64 / 1e6),
+        );
+        assert_eq!(
+            fmi2SerializedFMUstateSize(fmu.component(), states[0], &mut serialized),
+            0
+        );
+        println!(
+            "memory/fmu_state_rho360: per state ({INSTANCES} alive) heap {:.2} MB, resident {resident}; serialized {:.2} MB",
+            heap / 1e6,
+            serialized as f64 / 1e6
+        );
+        for state in states.iter_mut() {
+            assert_eq!(fmi2FreeFMUstate(fmu.component(), state), 0);
+        }
+    }
 }
 
 fn main() {
@@ -76,5 +126,8 @@ fn main() {
             std::hint::black_box(fmu.cycle(Some(1)));
             fmu
         });
+    }
+    if wanted("memory/fmu_state_rho360") {
+        measure_states();
     }
 }
