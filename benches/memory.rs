@@ -11,7 +11,7 @@ mod common;
 #[path = "../tests/support/counting.rs"]
 mod counting;
 
-use counting::{live_bytes, Counting};
+use counting::{live_bytes, resident_bytes, Counting};
 use hipwear::model::HipModel;
 use hipwear::params::Params;
 
@@ -22,20 +22,6 @@ static COUNTING: Counting = Counting;
 const INSTANCES: usize = 4;
 /// The performance issue's bound per model instance at rho = 360, bytes.
 const BUDGET: f64 = 12e6;
-
-/// The process's resident memory, bytes (`None` where `/proc/self/status` has no `VmRSS`).
-fn resident() -> Option<f64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
-    let kb: f64 = line
-        .trim_start_matches("VmRSS:")
-        .trim()
-        .trim_end_matches("kB")
-        .trim()
-        .parse()
-        .ok()?;
-    Some(kb * 1024.0)
-}
 
 /// Gives the memory freed so far back to the system (glibc keeps it for later allocations,
 /// which would then add no resident pages), so that a case's resident growth is its own.
@@ -48,25 +34,39 @@ fn release_freed_memory() {
     }
 }
 
+/// What `make` adds per item, over `INSTANCES` items made and kept alive: heap (bytes, the
+/// counting allocator's exact count) and resident memory (bytes, where the system says), with
+/// the items.
+fn added_per_item<T>(mut make: impl FnMut() -> T) -> (f64, Option<f64>, Vec<T>) {
+    release_freed_memory();
+    let (heap_before, resident_before) = (live_bytes(), resident_bytes());
+    let items: Vec<T> = (0..INSTANCES).map(|_| make()).collect();
+    let n = INSTANCES as f64;
+    let heap = (live_bytes() - heap_before) as f64 / n;
+    let resident = resident_before
+        .zip(resident_bytes())
+        .map(|(before, after)| (after as f64 - before as f64) / n);
+    (heap, resident, items)
+}
+
+/// Resident memory in MB, or that the system does not say.
+fn megabytes(resident: Option<f64>) -> String {
+    resident.map_or_else(|| "not available".into(), |r| format!("{:.2} MB", r / 1e6))
+}
+
 /// Makes `INSTANCES` instances with `make`, all alive at the end, and prints the heap and
 /// resident memory each adds.
-fn measure<T>(name: &str, make: impl Fn() -> T) {
-    release_freed_memory();
-    let (heap_before, resident_before) = (live_bytes(), resident());
-    let instances: Vec<T> = (0..INSTANCES).map(|_| make()).collect();
-    let heap = (live_bytes() - heap_before) as f64 / INSTANCES as f64;
-    let resident = resident_before
-        .zip(resident())
-        .map(|(before, after)| (after - before) / INSTANCES as f64);
+fn measure<T>(name: &str, make: impl FnMut() -> T) {
+    let (heap, resident, instances) = added_per_item(make);
     let verdict = if heap.max(resident.unwrap_or(0.0)) <= BUDGET {
         "within"
     } else {
         "above"
     };
-    let resident = resident.map_or_else(|| "not available".into(), |r| format!("{:.2} MB", r / 1e6));
     println!(
-        "memory/{name}: per instance ({INSTANCES} alive) heap {:.2} MB, resident {resident}; {verdict} the 12 MB target",
-        heap / 1e6
+        "memory/{name}: per instance ({INSTANCES} alive) heap {:.2} MB, resident {}; {verdict} the 12 MB target",
+        heap / 1e6,
+        megabytes(resident)
     );
     drop(std::hint::black_box(instances));
 }
@@ -77,28 +77,23 @@ fn measure_states() {
     use hipwear::fmi2::exports::{fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SerializedFMUstateSize, Fmi2FmuState};
     let mut fmu = common::FmuInstance::new();
     fmu.step_through(0..550, None);
-    release_freed_memory();
-    let (heap_before, resident_before) = (live_bytes(), resident());
-    let mut states: Vec<Fmi2FmuState> = vec![std::ptr::null_mut(); INSTANCES];
-    let mut serialized = 0usize;
     // SAFETY: a live instance and states of its own, freed below.
     #[allow(unsafe_code)]
     unsafe {
-        for state in states.iter_mut() {
-            assert_eq!(fmi2GetFMUstate(fmu.component(), state), 0);
-        }
-        let heap = (live_bytes() - heap_before) as f64 / INSTANCES as f64;
-        let resident = resident_before.zip(resident()).map_or_else(
-            || "not available".into(),
-            |(b, a)| format!("{:.2} MB", (a - b) / INSTANCES as f64 / 1e6),
-        );
+        let (heap, resident, mut states) = added_per_item(|| {
+            let mut state: Fmi2FmuState = std::ptr::null_mut();
+            assert_eq!(fmi2GetFMUstate(fmu.component(), &mut state), 0);
+            state
+        });
+        let mut serialized = 0usize;
         assert_eq!(
             fmi2SerializedFMUstateSize(fmu.component(), states[0], &mut serialized),
             0
         );
         println!(
-            "memory/fmu_state_rho360: per state ({INSTANCES} alive) heap {:.2} MB, resident {resident}; serialized {:.2} MB",
+            "memory/fmu_state_rho360: per state ({INSTANCES} alive) heap {:.2} MB, resident {}; serialized {:.2} MB",
             heap / 1e6,
+            megabytes(resident),
             serialized as f64 / 1e6
         );
         for state in states.iter_mut() {

@@ -140,14 +140,7 @@ fn step_sizes_from_1e_9_to_100_s_work() {
 }
 
 fn resident_kb() -> u64 {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap();
-    status
-        .lines()
-        .find(|l| l.starts_with("VmRSS:"))
-        .and_then(|l| l.split_whitespace().nth(1))
-        .unwrap()
-        .parse()
-        .unwrap()
+    support::counting::resident_bytes().expect("this test reads VmRSS of /proc/self/status") / 1024
 }
 
 #[test]

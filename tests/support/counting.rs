@@ -1,6 +1,7 @@
 //! The system allocator, counting: the allocations made (with reallocations), the bytes live
-//! and their peak, for the tests and benches that measure what the model allocates. A binary installs it
-//! with `#[global_allocator] static COUNTING: Counting = Counting;`.
+//! and their peak, for the tests and benches that measure what the model allocates (a binary
+//! installs it with `#[global_allocator] static COUNTING: Counting = Counting;`); and the
+//! process's resident memory.
 #![allow(dead_code, unsafe_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -74,4 +75,13 @@ pub fn allocations_in(run: impl FnOnce()) -> usize {
     let before = allocations();
     run();
     allocations() - before
+}
+
+/// The process's resident memory (`VmRSS` of `/proc/self/status`), bytes; `None` where the
+/// system has no such file (not Linux).
+pub fn resident_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
 }
