@@ -452,8 +452,6 @@ fn states_overwritten_in_place_and_restored_are_bit_identical() {
 #[test]
 fn a_state_from_bytes_keeps_the_instance_on_every_core() {
     use hipwear::fmi2::instance::{Instance, Snapshot, Status};
-    use hipwear::fmi2::variables::variables;
-    let vr = |name: &str| variables().iter().find(|v| v.name == name).unwrap().value_reference;
     let mut instance = Instance::new("states".into(), None, false);
     let settings = [vr("input_source"), vr("mesh_resolution")];
     assert_eq!(instance.set_integer(&settings, &[2, 45]), Status::Ok);

@@ -44,14 +44,17 @@ fn stepping_and_reading_allocate_nothing_after_the_first_batches() {
 
     // The FMU at 1 ms steps, every real and Boolean output read after every step, as FMPy
     // records them.
-    let outputs = |ty: VarType| -> Vec<u32> {
+    let references = |causality: Causality, ty: VarType| -> Vec<u32> {
         variables()
             .iter()
-            .filter(|v| v.causality == Causality::Output && v.ty == ty)
+            .filter(|v| v.causality == causality && v.ty == ty)
             .map(|v| v.value_reference)
             .collect()
     };
-    let (reals, booleans) = (outputs(VarType::Real), outputs(VarType::Boolean));
+    let (reals, booleans) = (
+        references(Causality::Output, VarType::Real),
+        references(Causality::Output, VarType::Boolean),
+    );
     let (mut real_values, mut boolean_values) = (vec![0.0; reals.len()], vec![0; booleans.len()]);
     let fmu = Fmu::ours();
     assert_eq!(fmu.set_integer("input_source", 2), OK);
@@ -75,15 +78,9 @@ fn stepping_and_reading_allocate_nothing_after_the_first_batches() {
 
     // The FMU driven by its host: the six inputs set before every step (a gait-like load and
     // swinging angles), every real output read after it.
-    let inputs = [
-        "hip_force_x",
-        "hip_force_y",
-        "hip_force_z",
-        "hip_flexion",
-        "hip_adduction",
-        "hip_rotation",
-    ]
-    .map(|name| variables().iter().find(|v| v.name == name).unwrap().value_reference);
+    // The six inputs in the table's order: forces x, y, z, then flexion, adduction, rotation.
+    let inputs = references(Causality::Input, VarType::Real);
+    assert_eq!(inputs.len(), 6);
     let host = Fmu::ours();
     assert_eq!(host.set_integer("mesh_resolution", 90), OK);
     host.init(0.0, None);
