@@ -398,8 +398,8 @@ fn a_state_round_trip_is_bit_identical() {
 
 /// A host that rolls back (a state taken before each step into the same `fmi2FMUstate`, which
 /// the FMU overwrites in place, and every third step done again from it) gets the bits of a
-/// straight run; so does a state overwritten by one of another mesh after `fmi2Reset`, whose
-/// buffers are of other sizes.
+/// straight run through the builtin cycle ([`builtin_cycle`]); so does a state overwritten by
+/// one of another mesh after `fmi2Reset`, whose buffers are of other sizes.
 #[test]
 fn states_overwritten_in_place_and_restored_are_bit_identical() {
     let outputs = [
@@ -408,23 +408,14 @@ fn states_overwritten_in_place_and_restored_are_bit_identical() {
         "eccentricity_x",
         "contact_force",
     ];
-    let straight = |resolution: i32| {
-        let fmu = Fmu::ours();
-        assert_eq!(fmu.set_integer("input_source", 2), OK);
-        assert_eq!(fmu.set_integer("mesh_resolution", resolution), OK);
-        fmu.init(0.0, None);
-        for k in 0..400 {
-            assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
-        }
-        outputs.map(|n| fmu.real(n).to_bits())
-    };
+    let straight = |resolution: i32| outputs.map(|n| builtin_cycle(resolution).real(n).to_bits());
     let fmu = Fmu::ours();
     let mut state: Fmi2FmuState = null_mut();
     let rolled_back = |resolution: i32, state: &mut Fmi2FmuState| {
         assert_eq!(fmu.set_integer("input_source", 2), OK);
         assert_eq!(fmu.set_integer("mesh_resolution", resolution), OK);
-        fmu.init(0.0, None);
-        for k in 0..400 {
+        fmu.init(0.0, Some(1.1));
+        for k in 0..1100 {
             let t = k as f64 * 1e-3;
             let before = *state;
             unsafe { assert_eq!(fmi2GetFMUstate(fmu.c, state), OK) };

@@ -12,8 +12,8 @@ use hipwear::model::HipModel;
 use hipwear::params::Params;
 use support::counting::{live_bytes, peak_bytes, restart_peak, Counting};
 use support::fmu::{
-    fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SerializeFMUstate, fmi2SerializedFMUstateSize, fmi2SetFMUstate,
-    Fmi2FmuState, Fmu, OK,
+    builtin_cycle, fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SerializeFMUstate, fmi2SerializedFMUstateSize,
+    fmi2SetFMUstate, Fmi2FmuState, Fmu, OK,
 };
 
 #[global_allocator]
@@ -69,12 +69,7 @@ fn a_model_instance_at_rho_360_holds_less_than_12_mb() {
     drop(library.value);
     // The FMU as a host drives it: initialized, then 1 ms steps through the cycle.
     let fmu = held_by(|| {
-        let fmu = Fmu::ours();
-        assert_eq!(fmu.set_integer("input_source", 2), OK);
-        fmu.init(0.0, Some(1.1));
-        for k in 0..1100 {
-            assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
-        }
+        let fmu = builtin_cycle(360);
         assert!(fmu.real("annual_wear_volume") > 0.0);
         fmu
     });
