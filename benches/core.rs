@@ -99,6 +99,33 @@ fn fmu_steps(c: &mut Criterion) {
     group.finish();
 }
 
+/// Three FMU instances on one host thread, every real output read after every 1 ms step:
+/// stepped in turn (a host coupling three models, each step of each in lockstep) and, against
+/// it, one after the other. Each instance keeps a helper thread of its own, so that in turn the
+/// helpers wait beside each other's work (BENCHMARKS.md, the eleventh session).
+fn fmu_instances(c: &mut Criterion) {
+    let mut group = c.benchmark_group("fmu_three_instances");
+    group.sample_size(10).measurement_time(Duration::from_secs(30));
+    group.bench_function("one_after_another", |b| {
+        b.iter(|| {
+            for _ in 0..3 {
+                black_box(common::FmuInstance::new().cycle(Some(1)));
+            }
+        })
+    });
+    group.bench_function("in_turn", |b| {
+        b.iter(|| {
+            let mut instances: Vec<_> = (0..3).map(|_| common::FmuInstance::new()).collect();
+            for k in 0..common::CYCLE_STEPS {
+                for instance in &mut instances {
+                    instance.step_through(k..k + 1, Some(1));
+                }
+            }
+        })
+    });
+    group.finish();
+}
+
 /// FMU states at rho = 360: `fmi2GetFMUstate` into the same state half way through the
 /// builtin cycle (overwritten in place), and a host that may roll back: a cycle of 1 ms steps,
 /// a state taken into the same `fmi2FMUstate` before each, every second step taken back
@@ -251,6 +278,7 @@ criterion_group!(
     maps,
     damage,
     fmu_steps,
+    fmu_instances,
     fmu_states,
     sweep,
     thread_split

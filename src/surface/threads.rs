@@ -6,10 +6,14 @@
 //! The helper is a thread of our own that takes one job at a time from a slot: the job is the
 //! caller's closure, borrowed (a pointer to it and the function that calls it), so that handing
 //! work over allocates nothing, and [`KernelThreads::join`] returns only once the helper is done
-//! with it, also when the caller's own half panics. Dropping the [`KernelThreads`] joins the
-//! helper: nothing of ours still runs when a host unloads the FMU after `fmi2FreeInstance`. It
-//! starts at the first split, so that copies never stepped (FMU state snapshots) hold no
-//! thread.
+//! with it, also when the caller's own half panics. Each side waits for the other awake for a
+//! while before it sleeps (the helper for its next job, the caller for the helper's end of a
+//! job), since waking a sleeping thread of this virtual machine costs tens of microseconds,
+//! and yields its CPU at every look, so that waiting takes no time from threads with work:
+//! the other side, the helpers of other FMU instances, other processes. Dropping the
+//! [`KernelThreads`] joins the helper: nothing of ours still runs when a host unloads the FMU
+//! after `fmi2FreeInstance`. It starts at the first split, so that copies never stepped (FMU
+//! state snapshots) hold no thread.
 
 use std::any::Any;
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
@@ -46,6 +50,9 @@ struct Shared {
     finished: Condvar,
     /// Jobs posted so far: the helper's busy wait watches it without the lock.
     jobs_posted: AtomicU64,
+    /// Jobs the helper is done with so far: the calling thread's busy wait watches it
+    /// without the lock.
+    jobs_done: AtomicU64,
 }
 
 /// The job slot.
@@ -183,6 +190,7 @@ impl Helper {
             posted: Condvar::new(),
             finished: Condvar::new(),
             jobs_posted: AtomicU64::new(0),
+            jobs_done: AtomicU64::new(0),
         });
         let theirs = Arc::clone(&shared);
         let thread = std::thread::Builder::new()
@@ -207,7 +215,12 @@ impl Helper {
     }
 
     /// Waits until the helper is done with the job posted last; its panic, if it panicked.
+    /// Awake for up to [`BUSY_WAIT`] first ([`wait_awake`]): a caller asleep on the condition
+    /// variable took 20-36 us a hand-over to wake on this machine, about a tenth of an FMU
+    /// read's share of the samples (BENCHMARKS.md, the eleventh session).
     fn wait(&self) -> Option<Box<dyn Any + Send>> {
+        let posted = self.shared.jobs_posted.load(Ordering::Relaxed);
+        wait_awake(|| self.shared.jobs_done.load(Ordering::Acquire) == posted);
         let mut slot = self.shared.lock();
         while !slot.done {
             slot = self.shared.finished.wait(slot).unwrap_or_else(|e| e.into_inner());
@@ -223,17 +236,14 @@ impl Shared {
         self.slot.lock().unwrap_or_else(|e| e.into_inner())
     }
 
-    /// The helper's loop: take a job, run it, say it is done; between jobs wait busily for
-    /// up to [`BUSY_WAIT`] before sleeping, since a thread that sleeps lets its CPU idle, and
-    /// waking an idle CPU of a virtual machine took about as long as spawning a thread
-    /// (BENCHMARKS.md).
+    /// The helper's loop: take a job, run it, say it is done; between jobs wait awake for up
+    /// to [`BUSY_WAIT`] before sleeping ([`wait_awake`]), since a thread that sleeps lets its
+    /// CPU idle, and waking an idle CPU of a virtual machine took about as long as spawning a
+    /// thread (BENCHMARKS.md).
     fn serve(&self) {
         let mut taken = 0;
         loop {
-            let start = Instant::now();
-            while self.jobs_posted.load(Ordering::Acquire) == taken && start.elapsed() < BUSY_WAIT {
-                std::hint::spin_loop();
-            }
+            wait_awake(|| self.jobs_posted.load(Ordering::Acquire) != taken);
             let mut slot = self.lock();
             let job = loop {
                 if slot.quit {
@@ -253,14 +263,28 @@ impl Shared {
             let mut slot = self.lock();
             slot.panic = outcome.err();
             slot.done = true;
+            self.jobs_done.fetch_add(1, Ordering::Release);
             drop(slot);
             self.finished.notify_one();
         }
     }
 }
 
-/// How long the helper waits busily for the next job before it sleeps.
+/// How long the helper waits awake for the next job, and the calling thread for the helper
+/// to finish one, before sleeping.
 const BUSY_WAIT: Duration = Duration::from_millis(1);
+
+/// Returns once `ready` holds or [`BUSY_WAIT`] has passed, yielding the CPU between looks: a
+/// thread with work on the same CPU runs meanwhile (with none, the yield returns at once).
+/// Spinning instead took the CPU from it: three FMU instances stepped in turn by one host
+/// thread took twice as long as one after the other, and three CLI runs at once on two cores
+/// a quarter longer (BENCHMARKS.md, the eleventh session).
+fn wait_awake(ready: impl Fn() -> bool) {
+    let start = Instant::now();
+    while !ready() && start.elapsed() < BUSY_WAIT {
+        std::thread::yield_now();
+    }
+}
 
 impl Drop for Helper {
     fn drop(&mut self) {
