@@ -15,7 +15,7 @@ use super::cross_shear::OrientationTensor;
 use super::kernel::{apply_rows, ElementTerms};
 use super::mesh::CupMesh;
 use super::patch::Patch;
-use super::threads::KernelThreads;
+use super::threads::{KernelThreads, SplitKind};
 use super::{ContactSample, CupFrame};
 use crate::contact::ContactLaw;
 use crate::params::SlidingModel;
@@ -509,7 +509,7 @@ pub fn flush(
 
 /// [`flush`] (without an evolved surface) while `run` runs on the calling thread before its
 /// share of the rows: the helper takes the larger share that keeps the two threads busy
-/// alike ([`KernelThreads::overlap_share`]). Returns what `run` returns. With one thread the
+/// alike ([`KernelThreads::helper_share`]). Returns what `run` returns. With one thread the
 /// batch is applied first.
 pub fn flush_while<R>(
     batch: &mut Batch,
@@ -544,9 +544,13 @@ fn apply_batch(
         acc.path_tensor.add(t.path_weight, gx, gy);
     }
     let mut sums = RowSums::all(acc, mesh.cols(), depth);
-    let helper_share = if run.is_some() { threads.overlap_share() } else { 0.5 };
+    let kind = if run.is_some() {
+        SplitKind::Overlapped
+    } else {
+        SplitKind::Plain
+    };
     let split = if threads.parallel() {
-        batch.split_row(mesh, 1.0 - helper_share)
+        batch.split_row(mesh, 1.0 - threads.helper_share(kind))
     } else {
         None
     };
@@ -559,8 +563,8 @@ fn apply_batch(
             let (mut low, mut high) = sums.split_at_row(mid);
             let start = Instant::now();
             let helper_done = AtomicU64::new(0);
-            // When the calling thread was done, where it ran `run` first.
-            let mut caller_done = None;
+            // When the calling thread was done (stepping first, where it ran `run`).
+            let mut caller_done = Duration::ZERO;
             threads.join(
                 || {
                     theirs.find(terms, mesh, mid..mesh.rows());
@@ -568,21 +572,15 @@ fn apply_batch(
                     helper_done.store(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
                 },
                 || {
-                    let overlapped = match run {
-                        Some(run) => {
-                            run();
-                            true
-                        }
-                        None => false,
-                    };
+                    if let Some(run) = run {
+                        run();
+                    }
                     mine.find(terms, mesh, 0..mid);
                     apply_rows(mine.part(terms), mesh, &mut low);
-                    caller_done = overlapped.then(|| start.elapsed());
+                    caller_done = start.elapsed();
                 },
             );
-            if let Some(caller) = caller_done {
-                threads.record_overlap(caller, Duration::from_nanos(helper_done.into_inner()));
-            }
+            threads.record_split(kind, caller_done, Duration::from_nanos(helper_done.into_inner()));
         }
         None => {
             mine.find(terms, mesh, 0..mesh.rows());

@@ -29,9 +29,21 @@ pub struct KernelThreads {
     /// The helper, started at the first split (`None` inside: one thread, or it could not
     /// be started).
     helper: OnceLock<Option<Helper>>,
-    /// The helper's share of a batch applied while the calling thread steps on
-    /// ([`KernelThreads::overlap_share`]): the bits of an `f64`.
-    overlap_share: AtomicU64,
+    /// The helper's share of a batch of each [`SplitKind`], in its order
+    /// ([`KernelThreads::helper_share`]): the bits of an `f64`.
+    shares: [AtomicU64; 2],
+}
+
+/// How a batch is split between the threads: each kind learns the helper's share from its own
+/// batches ([`KernelThreads::helper_share`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SplitKind {
+    /// The calling thread steps the dynamics on before it takes its rows (a batch applied
+    /// within an `advance_to`).
+    Overlapped,
+    /// Both threads take their rows at once (an FMU read's pending samples, a run's last
+    /// batch).
+    Plain,
 }
 
 /// The helper thread and the slot it takes its jobs from.
@@ -98,31 +110,35 @@ impl KernelThreads {
         KernelThreads {
             count: count.max(1),
             helper: OnceLock::new(),
-            overlap_share: AtomicU64::new(0.5f64.to_bits()),
+            shares: [const { AtomicU64::new(0.5f64.to_bits()) }; 2],
         }
     }
 
-    /// The helper's share of the candidate elements of a batch applied while the calling
-    /// thread steps the dynamics on before taking its own share: learnt from the batches
-    /// before ([`KernelThreads::record_overlap`]), between 0.2 and 0.9, 0.5 at first. The
-    /// share changes the balance only, never the sums.
-    pub fn overlap_share(&self) -> f64 {
-        f64::from_bits(self.overlap_share.load(Ordering::Relaxed))
+    /// The helper's share of the candidate elements of a batch split as `kind`: learnt from
+    /// the batches of that kind before ([`KernelThreads::record_split`]), between 0.2 and
+    /// 0.9, 0.5 at first. Overlapped, the helper takes the larger share while the calling
+    /// thread steps the dynamics; plain, the share evens out what else differs between the
+    /// threads (the rows' costs, the caches, the two CPUs of a virtual machine: the helper's
+    /// upper rows took 16% longer than the caller's lower ones at an even split of FMU
+    /// reads, BENCHMARKS.md, the eleventh session). The share changes the balance only,
+    /// never the sums.
+    pub fn helper_share(&self, kind: SplitKind) -> f64 {
+        f64::from_bits(self.shares[kind as usize].load(Ordering::Relaxed))
     }
 
-    /// Learns from one overlapped batch: with the share `f`, the calling thread was done
-    /// after `caller` (stepping and its rows) and the helper after `helper`. The share that
-    /// would have made them equal, the helper's rows taking time in proportion, is
-    /// `f (caller + helper) / (2 helper)`; the share moves half way to it.
-    pub fn record_overlap(&self, caller: Duration, helper: Duration) {
+    /// Learns from one batch split as `kind`: with the share `f`, the calling thread was
+    /// done after `caller` (stepping, if it did, and its rows) and the helper after `helper`.
+    /// The share that would have made them equal, the helper's rows taking time in
+    /// proportion, is `f (caller + helper) / (2 helper)`; the share moves half way to it.
+    pub fn record_split(&self, kind: SplitKind, caller: Duration, helper: Duration) {
         let (caller, helper) = (caller.as_secs_f64(), helper.as_secs_f64());
         if helper <= 0.0 {
             return;
         }
-        let share = self.overlap_share();
+        let share = self.helper_share(kind);
         let balanced = share * (caller + helper) / (2.0 * helper);
         let next = (0.5 * (share + balanced)).clamp(0.2, 0.9);
-        self.overlap_share.store(next.to_bits(), Ordering::Relaxed);
+        self.shares[kind as usize].store(next.to_bits(), Ordering::Relaxed);
     }
 
     /// The calling thread alone.
@@ -388,22 +404,39 @@ mod tests {
     }
 
     #[test]
-    fn the_overlap_share_moves_towards_balance_and_stays_bounded() {
+    fn each_share_moves_towards_balance_and_stays_bounded() {
         let threads = KernelThreads::new(2);
-        assert_eq!(threads.overlap_share(), 0.5);
+        let (overlapped, plain) = (SplitKind::Overlapped, SplitKind::Plain);
+        assert_eq!(
+            [threads.helper_share(overlapped), threads.helper_share(plain)],
+            [0.5; 2]
+        );
         // The caller stepped for as long as its rows took: at 0.5 the helper was done in
         // half the caller's time, and the balanced share is 0.75; half way is 0.625.
-        threads.record_overlap(Duration::from_millis(2), Duration::from_millis(1));
-        assert!((threads.overlap_share() - 0.625).abs() < 1e-12);
+        threads.record_split(overlapped, Duration::from_millis(2), Duration::from_millis(1));
+        assert!((threads.helper_share(overlapped) - 0.625).abs() < 1e-12);
+        assert_eq!(
+            threads.helper_share(plain),
+            0.5,
+            "each kind learns from its own batches"
+        );
         for _ in 0..50 {
-            threads.record_overlap(Duration::from_millis(10), Duration::from_millis(1));
+            threads.record_split(overlapped, Duration::from_millis(10), Duration::from_millis(1));
         }
-        assert_eq!(threads.overlap_share(), 0.9);
+        assert_eq!(threads.helper_share(overlapped), 0.9);
         for _ in 0..50 {
-            threads.record_overlap(Duration::from_millis(1), Duration::from_millis(10));
+            threads.record_split(overlapped, Duration::from_millis(1), Duration::from_millis(10));
         }
-        assert_eq!(threads.overlap_share(), 0.2);
-        threads.record_overlap(Duration::from_millis(1), Duration::ZERO);
-        assert_eq!(threads.overlap_share(), 0.2, "a helper with no time teaches nothing");
+        assert_eq!(threads.helper_share(overlapped), 0.2);
+        threads.record_split(overlapped, Duration::from_millis(1), Duration::ZERO);
+        assert_eq!(
+            threads.helper_share(overlapped),
+            0.2,
+            "a helper with no time teaches nothing"
+        );
+        // A helper 16% slower than the caller at an even split: half way to 0.5 * 2.16 / 2.32.
+        threads.record_split(plain, Duration::from_millis(100), Duration::from_millis(116));
+        assert!((threads.helper_share(plain) - 0.25 * (1.0 + 2.16 / 2.32)).abs() < 1e-12);
+        assert_eq!(threads.helper_share(overlapped), 0.2);
     }
 }
