@@ -60,9 +60,9 @@ struct Shared {
     posted: Condvar,
     /// Signalled when the helper is done with its job.
     finished: Condvar,
-    /// Jobs posted so far: the helper's busy wait watches it without the lock.
+    /// Jobs posted so far: the helper, waiting awake, watches it without the lock.
     jobs_posted: AtomicU64,
-    /// Jobs the helper is done with so far: the calling thread's busy wait watches it
+    /// Jobs the helper is done with so far: the calling thread, waiting awake, watches it
     /// without the lock.
     jobs_done: AtomicU64,
 }
@@ -365,7 +365,7 @@ mod tests {
         let threads = KernelThreads::new(2);
         let (mut theirs, mut mine) = (0u64, 0u64);
         for k in 0..20_000u64 {
-            // Alternate quick jobs with ones that outlast the helper's busy wait, so that it
+            // Alternate quick jobs with ones that outlast the helper's wait awake, so that it
             // is woken from sleep too.
             let pause = if k % 5_000 == 0 {
                 Duration::from_millis(3)
