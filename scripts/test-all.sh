@@ -5,27 +5,43 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# What the tests need beyond the Rust toolchain: rustfmt and clippy, and Debian's libclang-dev
-# for bindgen in fmi-sys (the test-side FMI importer). Python packages come from a pinned list
-# into .venv below.
+# What the tests need beyond the Rust toolchain: rustfmt and clippy, and libclang for bindgen
+# in fmi-sys, which the importer tests of tests/importer build (plain `cargo test` never needs
+# it). Python packages come from a pinned list into .venv below.
 rustup component add rustfmt clippy >/dev/null 2>&1 || true
-if ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1; then
-  echo "== installing libclang-dev (Debian) for fmi-sys"
+
+# True when bindgen (clang-sys) can load a libclang: the names it looks for are libclang.so,
+# libclang.so.N and libclang-N.so*, in LIBCLANG_PATH or the system's library folders.
+# libclang-cpp.so.N (the C++ interface, on many images) is not one of them.
+have_libclang() {
+  local dir file
+  for dir in ${LIBCLANG_PATH:-} /usr/lib/llvm-*/lib /usr/lib/x86_64-linux-gnu /usr/lib64 /usr/local/lib; do
+    for file in "$dir"/libclang.so "$dir"/libclang.so.[0-9]* "$dir"/libclang-[0-9]*.so*; do
+      [ -e "$file" ] && return 0
+    done
+  done
+  return 1
+}
+if ! have_libclang; then
+  echo "== installing libclang-dev (Debian) for fmi-sys's bindgen"
   sudo=""
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
   export DEBIAN_FRONTEND=noninteractive
   $sudo apt-get update -qq
   $sudo apt-get install -y -qq --no-install-recommends libclang-dev >/dev/null
+  have_libclang || { echo "libclang-dev is installed but no libclang.so was found" >&2; exit 1; }
 fi
 
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy -D warnings"
-cargo clippy --release --all-targets -- -D warnings
-echo "== build target/fmu/hipwear.fmu (the fmi-crate import test loads it)"
+cargo clippy --release --workspace --all-targets -- -D warnings
+echo "== build target/fmu/hipwear.fmu (the importer tests and the acceptance tests load it)"
 bash fmu/build.sh
-echo "== cargo test --release"
+echo "== cargo test --release (the library, the CLI, the FMU's exports)"
 cargo test --release
+echo "== cargo test --release -p hipwear-importer-tests (the fmi and fmi-sys crates)"
+cargo test --release -p hipwear-importer-tests
 echo "== benchmarks compile"
 cargo bench --no-run >/dev/null
 echo "== acceptance in real FMI hosts (FMPy, libcosim, fmutool), venv from a pinned list"

@@ -9,7 +9,7 @@ use hipwear::model::HipModel;
 use hipwear::params::Params;
 use hipwear::summary::Summary;
 
-const FMU: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/target/fmu/hipwear.fmu");
+const FMU: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../target/fmu/hipwear.fmu");
 
 fn import() -> Fmi2Import {
     assert!(
