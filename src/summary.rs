@@ -66,6 +66,85 @@ pub struct Summary {
     /// Each activity's own summary, when the year is a mix of activities.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub activities: Option<Vec<ActivitySummary>>,
+    /// Start and end of the span run (of a trial: its whole strides), s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub window_s: Option<[f64; 2]>,
+    /// Strides (cycles) the annual figures divide the run's damage by, 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stride_count: Option<f64>,
+    /// Each stride's own figures, each stride simulated on its own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strides: Option<Vec<StrideFigures>>,
+    /// The smallest and largest of each figure of `strides`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stride_spread: Option<StrideSpread>,
+    /// The warning sentences the run printed (empty when none).
+    #[serde(default)]
+    pub warnings: Vec<String>,
+}
+
+/// One stride of a trial, simulated on its own as one cycle (docs/studies.md, "Strides of a
+/// trial"); wear and creep under the selected law, for a year of such strides.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StrideFigures {
+    /// Heel strike that starts the stride, s.
+    pub start_s: f64,
+    /// Duration of the stride, s.
+    pub duration_s: f64,
+    /// Largest |F_f| in the stride, N.
+    #[serde(rename = "peak_load_N")]
+    pub peak_load_n: f64,
+    /// Largest linear wear per year (Eq. 32 under the selected law), mm/yr.
+    pub linear_wear_mm_per_year: f64,
+    /// Volumetric wear per year (Eq. 32 under the selected law), mm^3/yr.
+    pub volumetric_wear_mm3_per_year: f64,
+    /// Largest creep after one year (Eq. 31), mm.
+    pub creep_mm: f64,
+}
+
+impl StrideFigures {
+    /// The figures of a one-stride summary that started at `start_s`, s.
+    pub fn of(summary: &Summary, start_s: f64) -> StrideFigures {
+        let selected = |map: &BTreeMap<String, f64>| map.get(&summary.wear_law).copied().unwrap_or(0.0);
+        StrideFigures {
+            start_s,
+            duration_s: summary.cycle_period_s,
+            peak_load_n: summary.peak_load_n,
+            linear_wear_mm_per_year: selected(&summary.linear_wear_mm_per_year),
+            volumetric_wear_mm3_per_year: selected(&summary.volumetric_wear_mm3_per_year),
+            creep_mm: summary.creep_mm,
+        }
+    }
+}
+
+/// The smallest and the largest of each stride figure.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StrideSpread {
+    /// Each figure's smallest value over the strides (`start_s`: the first stride's).
+    pub min: StrideFigures,
+    /// Each figure's largest value over the strides (`start_s`: the last stride's).
+    pub max: StrideFigures,
+}
+
+impl StrideSpread {
+    /// The spread of `strides`; `None` when there are none.
+    pub fn of(strides: &[StrideFigures]) -> Option<StrideSpread> {
+        let first = *strides.first()?;
+        let fold = |pick: fn(f64, f64) -> f64| {
+            strides.iter().skip(1).fold(first, |a, s| StrideFigures {
+                start_s: pick(a.start_s, s.start_s),
+                duration_s: pick(a.duration_s, s.duration_s),
+                peak_load_n: pick(a.peak_load_n, s.peak_load_n),
+                linear_wear_mm_per_year: pick(a.linear_wear_mm_per_year, s.linear_wear_mm_per_year),
+                volumetric_wear_mm3_per_year: pick(a.volumetric_wear_mm3_per_year, s.volumetric_wear_mm3_per_year),
+                creep_mm: pick(a.creep_mm, s.creep_mm),
+            })
+        };
+        Some(StrideSpread {
+            min: fold(f64::min),
+            max: fold(f64::max),
+        })
+    }
 }
 
 impl YearSummary {
@@ -257,6 +336,11 @@ impl Summary {
             }),
             parameters: p,
             activities: None,
+            window_s: None,
+            stride_count: None,
+            strides: None,
+            stride_spread: None,
+            warnings: Vec::new(),
         }
     }
 }

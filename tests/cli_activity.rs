@@ -46,9 +46,18 @@ fn one_activity_is_the_single_run() {
     let activities = mix["activities"].as_array().expect("an activities array").clone();
     assert_eq!(activities.len(), 1);
     assert_eq!(activities[0]["activity"], "builtin_walking");
-    let single = without(single, &["run_time_s"]);
+    // The span keys describe one run: an activity's own summary has them, the year's total not.
+    assert_eq!(activities[0]["window_s"], single["window_s"]);
+    assert_eq!(activities[0]["stride_count"], single["stride_count"]);
+    let single = without(single, &["run_time_s", "window_s", "stride_count", "strides"]);
     assert_eq!(without(mix, &["run_time_s", "activities"]), single);
-    assert_eq!(without(activities[0].clone(), &["run_time_s", "activity"]), single);
+    assert_eq!(
+        without(
+            activities[0].clone(),
+            &["run_time_s", "activity", "window_s", "stride_count"]
+        ),
+        single
+    );
 }
 
 #[test]

@@ -137,10 +137,11 @@ fn the_opensim_pair_reader_never_panics_on_mutated_files() {
     let sto = "jr\nendheader\ntime\thip_r_on_femur_r_in_femur_r_fx\thip_r_on_femur_r_in_femur_r_fy\thip_r_on_femur_r_in_femur_r_fz\n0\t-10\t-2000\t500\n0.5\t-12\t-1800\t480\n1\t-10\t-2000\t500\n";
     let mut rng = Rng(5);
     let options = opensim::OpenSimOptions {
-        side: hipwear::params::Side::Right,
+        side: Some(hipwear::params::Side::Right),
         force_columns: None,
-        frame: opensim::ForceFrame::Ground,
-        on: opensim::ForceBody::Femur,
+        frame: None,
+        on: None,
+        window: (Some(0.1), None),
     };
     for _ in 0..500 {
         let (m, s) = (dir.join("ik.mot"), dir.join("jr.sto"));

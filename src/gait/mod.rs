@@ -10,8 +10,10 @@ pub mod host;
 pub mod kinematics;
 pub mod readers;
 pub mod spline;
+pub mod strides;
 pub mod table;
 pub mod tabulated;
+pub mod trial;
 
 pub use builtin::BuiltinWalking;
 pub use constant::ConstantLoad;

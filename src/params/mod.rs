@@ -8,6 +8,7 @@ mod validate;
 pub use choices::{
     Choice, CrossShearModel, InitialState, InputSource, LoadConvention, LoadFrame, Side, SlidingModel, WearLaw,
 };
+pub(crate) use table::edit_distance;
 pub use table::{ParamKind, ParamSpec, ParamValue, PARAMETERS};
 pub use validate::{ParamError, MAX_MESH_RESOLUTION};
 

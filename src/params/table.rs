@@ -452,7 +452,7 @@ fn finite(name: &str, text: &str, x: f64) -> Result<f64, String> {
 }
 
 /// Levenshtein distance between two names (for "did you mean").
-fn edit_distance(a: &str, b: &str) -> usize {
+pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
     let mut row: Vec<usize> = (0..=b.len()).collect();
     for (i, ca) in a.chars().enumerate() {

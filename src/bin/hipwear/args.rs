@@ -1,6 +1,7 @@
 //! Command-line arguments.
 
 use hipwear::gait::readers::opensim::{ForceBody, ForceFrame, OpenSimOptions};
+use hipwear::gait::trial::{StrideChoice, TimeWindow};
 use hipwear::params::Params;
 use std::path::PathBuf;
 
@@ -27,19 +28,30 @@ simulate   runs a gait (default: the builtin walking cycle, MODEL.md section 9) 
   --motion FILE.mot --forces FILE.sto
                    an OpenSim inverse-kinematics motion (hip_flexion_r ... or _l by `side`;
                    inDegrees honoured) and a JointReaction storage
-  --force-columns X,Y,Z   force columns (default hip_r_on_femur_r_in_femur_r_fx,_fy,_fz)
-  --force-frame ground|pelvis|femur   their frame (default femur; ground uses the pelvis
-                   orientation pelvis_tilt, pelvis_list, pelvis_rotation of the motion)
-  --force-on femur|pelvis   the body they act on (default femur: the pelvis on the femur)
-  --activity GAIT:CYCLES_PER_YEAR
+  --force-columns X,Y,Z   force columns (default: the file's one hip joint reaction, or
+                   hip_r_on_femur_r_in_femur_r_fx,_fy,_fz where it has several)
+  --force-frame ground|pelvis|femur   their frame (default: from the column names
+                   JOINT_on_BODY_in_FRAME_fx, else femur; ground uses the pelvis orientation
+                   pelvis_tilt, pelvis_list, pelvis_rotation of the motion)
+  --force-on femur|pelvis   the body they act on (default: from the column names, else
+                   femur: the pelvis on the femur); an option the names contradict is an error
+  --from T0 --to T1  the part of the trial to run, s of the files' own time (default: all
+                   the data both files cover)
+  --strides auto|N how many strides the span holds: auto (default) finds the heel strikes in
+                   the hip load and runs the whole strides inside the span, annualised per
+                   stride, with each stride's figures; N takes the span as N equal strides
+                   (1: the span is one cycle)
+  --activity GAIT[@T0:T1]:CYCLES_PER_YEAR
                    one activity of a year of service (repeatable, up to 16): GAIT is
                    builtin_walking, FILE.csv or MOTION.mot+FORCES.sto (with the force options
-                   above), e.g. --activity builtin_walking:1.2e6 --activity stairs.csv:5e4;
+                   above), optionally with a window, e.g. --activity builtin_walking:1.2e6
+                   --activity stairs.csv:5e4 --activity ik.mot+jr.sto@2.1:6.3:1e6;
                    wear adds up over the activities, creep follows the year's total loaded
                    time and time-weighted mean pressure (docs/coupling.md); the summary has
                    the total and `activities`, one summary per activity
-  --cycles N       cycles to simulate (default 1); a file with N > 1 repeats as a cycle
-  --period T       the file's cycle period in s (default: its time span)
+  --cycles N       cycles to simulate (default 1); a file with N > 1 repeats its span as a
+                   cycle (it must hold one stride)
+  --period T       repeat the file's span with this period, s (at most the span)
   --json           print the summary as one JSON object on stdout, nothing else
   --out DIR        write summary.json, timeseries.csv, maps.csv, maps.vtk and PNG maps
                    (wear, creep, total penetration, mean pressure) into DIR
@@ -64,7 +76,8 @@ describe   lists every FMU variable and parameter with causality, unit, default,
   --html           print the FMU's documentation page (documentation/index.html)
 cycle      prints a builtin cycle as CSV at 1 ms (time, loads in N, angles in deg)
 
-Exit status: 0 success, 2 bad input (arguments, parameters, files), 3 a run stopped at a
+Exit status: 0 success (warnings possible), 2 bad input (arguments, parameters, files, and
+contradictions between options and file contents), 3 a run stopped at a
 validity limit (contact_pressure_limit, max_penetration_fraction, a dislocation), 1 another
 failed run. Warnings (pressure above contact_pressure_warning) go to standard error.
 ";
@@ -95,11 +108,13 @@ pub enum GaitChoice {
     },
 }
 
-/// One activity of an activity mix (`--activity GAIT:CYCLES_PER_YEAR`).
+/// One activity of an activity mix (`--activity GAIT[@T0:T1]:CYCLES_PER_YEAR`).
 #[derive(Clone)]
 pub struct ActivityChoice {
     /// Its gait.
     pub gait: GaitChoice,
+    /// The part of its trial to run (`@T0:T1`), s.
+    pub window: TimeWindow,
     /// Its name in the summary: `builtin_walking` or the gait file(s).
     pub name: String,
     /// Its cycles per year, 1/yr.
@@ -117,6 +132,10 @@ pub struct RunOptions {
     pub cycles: f64,
     /// The file's cycle period, if given, s.
     pub period: Option<f64>,
+    /// The part of a gait file to run (`--from`, `--to`), s.
+    pub window: TimeWindow,
+    /// How many strides the span holds (`--strides`; `None`: not given, auto).
+    pub strides: Option<StrideChoice>,
     /// The parameters (validated).
     pub params: Params,
     /// Whether `cycle_period` was set by the user (else the gait sets it).
@@ -223,7 +242,8 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
     let (mut json, mut quiet, mut cycles, mut period) = (false, false, 1.0, None);
     let (mut out, mut params_file, mut jobs) = (None, None, 0usize);
     let (mut csv, mut motion, mut forces, mut columns) = (None, None, None, None);
-    let (mut frame, mut on) = (ForceFrame::Femur, ForceBody::Femur);
+    let (mut frame, mut on) = (None, None);
+    let (mut from, mut to, mut strides) = (None, None, None);
     let mut sets: Vec<(String, String)> = Vec::new();
     let mut activities: Vec<(String, String, f64)> = Vec::new();
     let mut axes: Vec<(String, Vec<String>)> = Vec::new();
@@ -250,6 +270,34 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
                         .ok_or_else(|| format!("`--period` needs a time > 0 in s, not `{text}`"))?,
                 );
             }
+            "--from" | "--to" => {
+                let flag = arg.as_str();
+                let text = value(flag)?;
+                let t = text
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|t| t.is_finite())
+                    .ok_or_else(|| format!("`{flag}` needs a time in s, not `{text}`"))?;
+                if flag == "--from" {
+                    from = Some(t);
+                } else {
+                    to = Some(t);
+                }
+            }
+            "--strides" => {
+                let text = value("--strides")?;
+                strides = Some(match text.as_str() {
+                    "auto" => StrideChoice::Auto,
+                    n => StrideChoice::Count(
+                        n.parse::<usize>()
+                            .ok()
+                            .filter(|n| (1..=100_000).contains(n))
+                            .ok_or_else(|| {
+                                format!("`--strides` takes auto or a number of strides from 1 to 100000, not `{text}`")
+                            })?,
+                    ),
+                });
+            }
             "--out" => out = Some(PathBuf::from(value("--out")?)),
             "--params" => params_file = Some(value("--params")?),
             "--gait" => csv = Some(value("--gait")?),
@@ -264,7 +312,7 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
                 columns = Some([x, y, z]);
             }
             "--force-frame" => {
-                frame = choice(
+                frame = Some(choice(
                     "--force-frame",
                     &value("--force-frame")?,
                     &[
@@ -272,14 +320,14 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
                         ("pelvis", ForceFrame::Pelvis),
                         ("femur", ForceFrame::Femur),
                     ],
-                )?
+                )?)
             }
             "--force-on" => {
-                on = choice(
+                on = Some(choice(
                     "--force-on",
                     &value("--force-on")?,
                     &[("femur", ForceBody::Femur), ("pelvis", ForceBody::Pelvis)],
-                )?
+                )?)
             }
             "--activity" if !sweep => {
                 let text = value("--activity")?;
@@ -327,18 +375,29 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
             .map_err(|e| format!("--set {name}={v}: {e}"))?;
     }
     params.validate().map_err(|e| e.to_string())?;
-    let opensim_options = |side| OpenSimOptions {
+    // The side is the user's when given (`--set side`, or a parameter file's other than the
+    // default); else the force columns tell it.
+    let side = (sets.iter().any(|(n, _)| n == "side") || params.side != Params::default().side).then_some(params.side);
+    let opensim_options = |window| OpenSimOptions {
         side,
         force_columns: columns.clone(),
         frame,
         on,
+        window,
     };
     let activities = activities
         .into_iter()
         .map(|(text, gait, cycles_per_year)| {
-            let (name, gait) = activity_gait(&text, &gait, opensim_options(params.side))?;
+            let (gait, window) = split_activity_window(&text, &gait)?;
+            let (name, gait) = activity_gait(&text, &gait, opensim_options(window))?;
+            if matches!(gait, GaitChoice::Builtin) && window != (None, None) {
+                return Err(format!(
+                    "`--activity {text}`: a window `@T0:T1` selects part of a gait file; the builtin cycle has none"
+                ));
+            }
             Ok(ActivityChoice {
                 gait,
+                window,
                 name,
                 cycles_per_year,
             })
@@ -355,6 +414,9 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
         }
         if period.is_some() {
             return Err("with `--activity` each gait file is one cycle over its time span; drop `--period`".into());
+        }
+        if from.is_some() || to.is_some() {
+            return Err("with `--activity` each activity takes its own window, `GAIT@T0:T1:CYCLES_PER_YEAR`; drop `--from`/`--to`".into());
         }
         if params.geometry_update_cycles != 0 {
             return Err("updating the cup surface (geometry_update_cycles > 0) runs one gait, not an activity mix; drop one of them".into());
@@ -373,12 +435,33 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
         (None, Some(motion), Some(forces)) => GaitChoice::OpenSim {
             motion,
             forces,
-            options: opensim_options(params.side),
+            options: opensim_options((from, to)),
         },
         (None, Some(_), None) => return Err("`--motion` needs `--forces FILE.sto` with the hip loads".into()),
         (None, None, Some(_)) => return Err("`--forces` needs `--motion FILE.mot` with the hip angles".into()),
         _ => return Err("give either `--gait FILE.csv` or `--motion` with `--forces`, not both".into()),
     };
+    if matches!(gait, GaitChoice::Builtin) && activities.is_empty() {
+        if from.is_some() || to.is_some() {
+            return Err("`--from`/`--to` select part of a gait file (`--gait`, or `--motion` with `--forces`); the builtin cycle has none".into());
+        }
+        if strides.is_some() {
+            return Err(
+                "`--strides` tells how many strides a gait file holds; the builtin cycle is one (use `--cycles`)"
+                    .into(),
+            );
+        }
+    }
+    if period.is_some() && strides.is_some_and(|s| s != StrideChoice::Count(1)) {
+        return Err(
+            "`--period` repeats the span as one cycle; it cannot be combined with `--strides` other than 1".into(),
+        );
+    }
+    if cycles != 1.0 && strides.is_some_and(|s| s != StrideChoice::Count(1)) {
+        return Err(format!(
+            "`--cycles {cycles}` repeats the span as one cycle; it cannot be combined with `--strides` other than 1"
+        ));
+    }
     for (name, values) in &axes {
         let spec = hipwear::params::ParamSpec::find(name)
             .ok_or_else(|| hipwear::params::ParamSpec::unknown_name_message(name))?;
@@ -397,6 +480,8 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
             activities,
             cycles,
             period,
+            window: (from, to),
+            strides,
             params,
             cycle_period_given,
             json,
@@ -409,7 +494,8 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
     ))
 }
 
-/// Splits `--activity GAIT:CYCLES_PER_YEAR` at its last colon; the number must be positive.
+/// Splits `--activity GAIT[@T0:T1]:CYCLES_PER_YEAR` at its last colon; the number must be
+/// positive.
 fn parse_activity(text: &str) -> Result<(String, f64), String> {
     let (gait, n) = text.rsplit_once(':').ok_or_else(|| {
         format!("`--activity {text}` must have the form GAIT:CYCLES_PER_YEAR, e.g. builtin_walking:1.2e6")
@@ -421,6 +507,18 @@ fn parse_activity(text: &str) -> Result<(String, f64), String> {
         .filter(|c| c.is_finite() && *c > 0.0)
         .ok_or_else(|| format!("`--activity {text}`: the cycles per year must be a number > 0, not `{n}`"))?;
     Ok((gait.trim().to_string(), cycles))
+}
+
+/// Splits `GAIT@T0:T1` into the gait and its window (`GAIT` alone: no window).
+fn split_activity_window(text: &str, gait: &str) -> Result<(String, TimeWindow), String> {
+    let Some((gait, window)) = gait.split_once('@') else {
+        return Ok((gait.to_string(), (None, None)));
+    };
+    let bad =
+        || format!("`--activity {text}`: the window after `@` must be T0:T1 in s, e.g. ik.mot+jr.sto@2.1:6.3:1e6");
+    let (a, b) = window.split_once(':').ok_or_else(bad)?;
+    let time = |s: &str| s.trim().parse::<f64>().ok().filter(|t| t.is_finite()).ok_or_else(bad);
+    Ok((gait.to_string(), (Some(time(a)?), Some(time(b)?))))
 }
 
 /// The gait of an activity: `builtin_walking`, `FILE.csv` or `MOTION.mot+FORCES.sto`.

@@ -58,7 +58,12 @@ struct Finished {
     prepared: run::Prepared,
     series: Vec<hipwear::report::timeseries::Row>,
     run_time_s: f64,
+    /// The warnings printed (the gait's and the run's).
+    warnings: Vec<String>,
 }
+
+/// Where a validity limit stopped a run on a gait file, the usual causes.
+const LIKELY_CAUSES: &str = "with a recorded trial this usually means the force's sign (`--force-on femur|pelvis`, or the parameter load_convention), the angles' units (inDegrees in the .mot header, [deg] or [rad] in a CSV) or the force's frame (`--force-frame`) is wrong";
 
 /// Runs a prepared model (set up in `setup` s, counted in its run time); an error is the
 /// exit status to return.
@@ -72,20 +77,27 @@ fn run_one(
     if let Some(w) = run::slow_update_warning(prepared.model.params()) {
         eprintln!("hipwear: warning: {w}");
     }
-    if let Some(w) = &prepared.warning {
-        eprintln!(
-            "hipwear: warning: {}{w}",
-            progress_label.map(|l| format!("{l}: ")).unwrap_or_default()
-        );
+    let prefix = progress_label.map(|l| format!("{l}: ")).unwrap_or_default();
+    let mut warnings: Vec<String> = prepared.warnings.iter().map(|w| format!("{prefix}{w}")).collect();
+    for w in &warnings {
+        eprintln!("hipwear: warning: {w}");
     }
-    let mut progress = run::Progress::new(!o.quiet && o.cycles > 2.0);
+    for n in &prepared.notes {
+        eprintln!("hipwear: note: {prefix}{n}");
+    }
+    let mut progress = run::Progress::new(!o.quiet && prepared.stride_count > 2.0);
     let result = run::run(&mut prepared, o.out.is_some(), &mut progress);
     for w in prepared.model.take_warnings() {
         eprintln!("hipwear: warning: {w}");
+        warnings.push(w);
     }
     let series = result.map_err(|e| {
         let place = progress_label.map(|l| format!(" in {l}")).unwrap_or_default();
         match e {
+            ModelError::Limit(v) if prepared.from_file => {
+                eprintln!("hipwear: {v}{place}; {LIKELY_CAUSES}");
+                ExitCode::from(EXIT_LIMIT)
+            }
             ModelError::Limit(v) => {
                 eprintln!("hipwear: {v}{place}");
                 ExitCode::from(EXIT_LIMIT)
@@ -103,6 +115,7 @@ fn run_one(
         prepared,
         series,
         run_time_s: (setup + started.elapsed()).as_secs_f64(),
+        warnings,
     })
 }
 
@@ -117,7 +130,7 @@ fn simulate_mix(o: &RunOptions) -> ExitCode {
         one.activities.clear();
         one.params.cycles_per_year = a.cycles_per_year;
         let setup = std::time::Instant::now();
-        match run::prepare(&one) {
+        match run::prepare_window(&one, a.window) {
             Ok(p) => prepared.push((p, setup.elapsed())),
             Err(e) => return usage_error(&e),
         }
@@ -138,10 +151,15 @@ fn simulate_mix(o: &RunOptions) -> ExitCode {
             run_time_s: f.run_time_s,
         })
         .collect();
-    let summary = match Summary::of_mix(&runs, started.elapsed().as_secs_f64()) {
+    let mut summary = match Summary::of_mix(&runs, started.elapsed().as_secs_f64()) {
         Ok(s) => s,
         Err(e) => return usage_error(&e),
     };
+    summary.warnings = finished.iter().flat_map(|f| f.warnings.iter().cloned()).collect();
+    for (a, f) in summary.activities.iter_mut().flatten().zip(&finished) {
+        a.summary.window_s = Some([f.prepared.window.0, f.prepared.window.1]);
+        a.summary.stride_count = Some(f.prepared.stride_count);
+    }
     let study: Vec<hipwear::report::StudyRun> = finished
         .iter()
         .map(|f| hipwear::report::StudyRun {
@@ -172,11 +190,70 @@ fn simulate(o: &RunOptions) -> ExitCode {
             return ExitCode::from(EXIT_RUN);
         }
     };
+    let p = &finished.prepared;
+    let mut summary = run::with_span(summary, p);
+    let mut warnings = finished.warnings.clone();
+    if p.strides.len() > 1 {
+        let figures = each_stride(p, o.quiet);
+        let mut strides = Vec::with_capacity(figures.len());
+        for (k, f) in figures.into_iter().enumerate() {
+            match f {
+                Ok(f) => strides.push(f),
+                Err(e) => {
+                    let w = format!(
+                        "stride {} ({:.3} to {:.3} s) run on its own stopped: {e}; it is left out of `strides`",
+                        k + 1,
+                        p.strides[k].0,
+                        p.strides[k].1
+                    );
+                    eprintln!("hipwear: warning: {w}");
+                    warnings.push(w);
+                }
+            }
+        }
+        summary.stride_spread = hipwear::summary::StrideSpread::of(&strides);
+        summary.strides = Some(strides);
+    }
+    summary.warnings = warnings;
+    summary.run_time_s = started.elapsed().as_secs_f64();
     let study = [hipwear::report::StudyRun {
         model: &finished.prepared.model,
         series: &finished.series,
     }];
     report_summary(o, &summary, &study, &finished.prepared.label)
+}
+
+/// Each stride of a prepared trial simulated on its own, on all cores (one stride a core).
+fn each_stride(p: &run::Prepared, quiet: bool) -> Vec<Result<hipwear::summary::StrideFigures, ModelError>> {
+    let jobs = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(p.strides.len());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::Mutex::new(run::Progress::new(!quiet));
+    let results: Vec<std::sync::Mutex<Option<Result<hipwear::summary::StrideFigures, ModelError>>>> =
+        p.strides.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(stride) = p.strides.get(k) else { break };
+                let figures = run::stride_figures(p, *stride);
+                *results[k].lock().expect("a stride's slot") = Some(figures);
+                let n = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                done.lock().expect("the progress bar").show(
+                    n as f64,
+                    p.strides.len() as f64,
+                    "strides, each on its own",
+                );
+            });
+        }
+    });
+    done.into_inner().expect("the progress bar").finish();
+    results
+        .into_iter()
+        .map(|r| r.into_inner().expect("a stride's slot").expect("every stride ran"))
+        .collect()
 }
 
 /// Writes the output folder (if asked) and prints the summary as JSON or as the table.

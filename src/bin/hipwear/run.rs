@@ -4,6 +4,7 @@
 use crate::args::{GaitChoice, RunOptions};
 use hipwear::gait::readers::{csv, opensim};
 use hipwear::gait::tabulated::TabulatedGait;
+use hipwear::gait::trial::{self, Plan, StrideChoice, TimeWindow};
 use hipwear::gait::{GaitSignal, LoadSpec};
 use hipwear::model::{HipModel, ModelError, RunWindow};
 use hipwear::params::{InputSource, LoadConvention, LoadFrame, Params};
@@ -16,45 +17,121 @@ pub struct Prepared {
     pub model: HipModel,
     /// Start and end of the run, s.
     pub window: (f64, f64),
+    /// Each stride of the run (start, end), s; empty when the run repeats its span as a cycle
+    /// a number of times other than one.
+    pub strides: Vec<(f64, f64)>,
+    /// Strides (cycles) the annual figures divide the run's damage by, 1.
+    pub stride_count: f64,
     /// What the gait is, for the table's title.
     pub label: String,
-    /// A warning about the gait, if any.
-    pub warning: Option<String>,
+    /// Warnings about the gait (implausible but run).
+    pub warnings: Vec<String>,
+    /// Notes about the gait (what was left out).
+    pub notes: Vec<String>,
+    /// Whether the gait comes from a file (the limits' messages then name likely causes).
+    pub from_file: bool,
 }
 
-fn periodic(mut gait: TabulatedGait, o: &RunOptions) -> (TabulatedGait, f64, Option<String>) {
-    let period = o.period.unwrap_or_else(|| gait.duration());
-    let mut warning = None;
-    if o.cycles != 1.0 || o.period.is_some() {
-        if o.period.is_none() {
-            let mismatch = gait.closure_mismatch();
-            if mismatch > 0.05 {
-                warning = Some(format!(
-                    "the gait's last sample differs from its first by {:.0}% of a signal's range: repeated as a cycle it jumps at every period (give --period, or trim the file to one cycle)",
-                    mismatch * 100.0
-                ));
-            }
+/// A file's span repeated as a cycle (`--cycles` other than 1, or `--period`): the span must
+/// be one stride, and the period at most the span.
+fn repeated(gait: &mut TabulatedGait, o: &RunOptions, window: (f64, f64), label: &str) -> Result<Plan, String> {
+    let span = window.1 - window.0;
+    if let Some(p) = o.period {
+        if p > span + 1e-9 {
+            return Err(format!(
+                "{label}: `--period {p}` is longer than the data to run ({span:.4} s, from {} to {} s); the period must lie inside the data",
+                window.0, window.1
+            ));
         }
-        gait.period = Some(period);
     }
-    (gait, period, warning)
+    if o.strides.is_none() {
+        let found = trial::plan(gait, window, StrideChoice::Auto);
+        if found.strides.len() > 1 {
+            return Err(format!(
+                "{label}: `--cycles`/`--period` repeat the span {} to {} s as one cycle, but it holds {} strides; choose one stride with `--from`/`--to`, or give `--strides 1` to repeat the span anyway",
+                window.0,
+                window.1,
+                found.strides.len()
+            ));
+        }
+    }
+    gait.span = window;
+    let period = o.period.unwrap_or(span);
+    let mut warnings = Vec::new();
+    if o.period.is_none() {
+        let mismatch = gait.closure_mismatch();
+        if mismatch > 0.05 {
+            warnings.push(format!(
+                "the gait's last sample differs from its first by {:.0}% of a signal's range: repeated as a cycle it jumps at every period (give --period, or trim the file to one cycle)",
+                mismatch * 100.0
+            ));
+        }
+    }
+    gait.period = Some(period);
+    let end = window.0 + o.cycles * period;
+    Ok(Plan {
+        run: (window.0, end),
+        strides: if o.cycles == 1.0 {
+            vec![(window.0, end)]
+        } else {
+            Vec::new()
+        },
+        cycle_period: period,
+        notes: Vec::new(),
+        warnings,
+    })
 }
 
-/// The model the options describe. Errors are bad input (exit status 2).
+/// The plan of a file gait: its window, its strides and the checks on its content.
+fn file_plan(
+    gait: &mut TabulatedGait,
+    o: &RunOptions,
+    window: TimeWindow,
+    body_weight: f64,
+    label: &str,
+) -> Result<Plan, String> {
+    let window = (window.0.unwrap_or(gait.span.0), window.1.unwrap_or(gait.span.1));
+    let mut plan = if o.cycles != 1.0 || o.period.is_some() {
+        repeated(gait, o, window, label)?
+    } else {
+        trial::plan(gait, window, o.strides.unwrap_or(StrideChoice::Auto))
+    };
+    trial::check_peak_load(gait, plan.run, body_weight, label)?;
+    let strides = if plan.strides.is_empty() {
+        vec![plan.run]
+    } else {
+        plan.strides.clone()
+    };
+    plan.warnings.extend(trial::check_flexion(gait, &strides, label)?);
+    Ok(plan)
+}
+
+/// The model the options describe, with `window` the part of a gait file to run (s). Errors
+/// are bad input (exit status 2).
 pub fn prepare(o: &RunOptions) -> Result<Prepared, String> {
+    prepare_window(o, o.window)
+}
+
+/// [`prepare`] with the window given (an activity's own).
+pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, String> {
     let mut params: Params = o.params.clone();
-    let (signal, period, start, label, warning): (Box<dyn GaitSignal>, f64, f64, String, Option<String>) = match &o.gait
-    {
+    let (signal, plan, label): (Box<dyn GaitSignal>, Plan, String) = match &o.gait {
         GaitChoice::Builtin => {
             params.input_source = InputSource::BuiltinWalking;
             let signal = hipwear::model::builtin_signal(&params).expect("builtin");
-            (
-                signal,
-                hipwear::gait::builtin::WALKING_PERIOD,
-                0.0,
-                "builtin walking".into(),
-                None,
-            )
+            let period = hipwear::gait::builtin::WALKING_PERIOD;
+            let plan = Plan {
+                run: (0.0, o.cycles * period),
+                strides: if o.cycles == 1.0 {
+                    vec![(0.0, period)]
+                } else {
+                    Vec::new()
+                },
+                cycle_period: period,
+                notes: Vec::new(),
+                warnings: Vec::new(),
+            };
+            (signal, plan, "builtin walking".into())
         }
         GaitChoice::Csv(path) => {
             params.input_source = InputSource::Host;
@@ -62,10 +139,9 @@ pub fn prepare(o: &RunOptions) -> Result<Prepared, String> {
                 convention: params.load_convention,
                 frame: params.load_frame,
             };
-            let gait = csv::read(path, params.body_weight(), spec).map_err(|e| e.to_string())?;
-            let start = gait.span.0;
-            let (gait, period, warning) = periodic(gait, o);
-            (Box::new(gait), period, start, path.clone(), warning)
+            let mut gait = csv::read(path, params.body_weight(), spec, window).map_err(|e| e.to_string())?;
+            let plan = file_plan(&mut gait, o, window, params.body_weight(), path)?;
+            (Box::new(gait), plan, path.clone())
         }
         GaitChoice::OpenSim {
             motion,
@@ -73,31 +149,73 @@ pub fn prepare(o: &RunOptions) -> Result<Prepared, String> {
             options,
         } => {
             params.input_source = InputSource::Host;
-            let gait = opensim::read(motion, forces, options).map_err(|e| e.to_string())?;
+            let mut options = options.clone();
+            options.window = window;
+            let trial = opensim::read(motion, forces, &options).map_err(|e| e.to_string())?;
+            let mut gait = trial.gait;
+            params.side = trial.side;
             params.load_convention = gait.spec.convention;
             params.load_frame = gait.spec.frame;
-            let start = gait.span.0;
-            let (gait, period, warning) = periodic(gait, o);
-            (Box::new(gait), period, start, format!("{motion} + {forces}"), warning)
+            let label = format!("{motion} + {forces}");
+            let plan = file_plan(&mut gait, o, window, params.body_weight(), &label)?;
+            (Box::new(gait), plan, label)
         }
     };
     if !o.cycle_period_given {
-        params.cycle_period = period;
+        params.cycle_period = plan.cycle_period;
     }
     debug_assert!(matches!(
         params.load_convention,
         LoadConvention::Drive | LoadConvention::JointReaction
     ));
     debug_assert!(matches!(params.load_frame, LoadFrame::Pelvis | LoadFrame::Femur));
-    let end = start + o.cycles * period;
+    let (start, end) = plan.run;
     let mut model = HipModel::new(params, signal, RunWindow { start, end: Some(end) }).map_err(|e| e.to_string())?;
     model.set_kernel_threads(o.kernel_threads);
     Ok(Prepared {
         model,
-        window: (start, end),
+        window: plan.run,
+        stride_count: (end - start) / plan.cycle_period,
+        strides: plan.strides,
+        from_file: !matches!(o.gait, GaitChoice::Builtin),
         label,
-        warning,
+        warnings: plan.warnings,
+        notes: plan.notes,
     })
+}
+
+/// Adds the span keys of a run to its summary: `window_s`, `stride_count`, the gait's
+/// `warnings`, and `strides` when the run is one stride (its own figures).
+pub fn with_span(mut summary: hipwear::summary::Summary, p: &Prepared) -> hipwear::summary::Summary {
+    summary.window_s = Some([p.window.0, p.window.1]);
+    summary.stride_count = Some(p.stride_count);
+    if let [one] = p.strides.as_slice() {
+        summary.strides = Some(vec![hipwear::summary::StrideFigures::of(&summary, one.0)]);
+    }
+    summary.warnings.extend(p.warnings.iter().cloned());
+    summary
+}
+
+/// Runs one stride of a prepared trial on its own (a fresh model from the stride's heel
+/// strike, as one cycle) and returns its figures; kernel threads: one.
+pub fn stride_figures(p: &Prepared, stride: (f64, f64)) -> Result<hipwear::summary::StrideFigures, ModelError> {
+    let mut params = p.model.params().clone();
+    params.cycle_period = stride.1 - stride.0;
+    let signal = p.model.signal().0.clone_box();
+    let mut model = HipModel::new(
+        params,
+        signal,
+        RunWindow {
+            start: stride.0,
+            end: Some(stride.1),
+        },
+    )?;
+    model.set_kernel_threads(1);
+    model.advance_to(stride.1)?;
+    Ok(hipwear::summary::StrideFigures::of(
+        &hipwear::summary::Summary::of(&model, 0.0),
+        stride.0,
+    ))
 }
 
 /// A progress bar on standard error, shown only on a terminal and unless quiet.

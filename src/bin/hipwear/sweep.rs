@@ -81,8 +81,10 @@ pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summa
                         };
                         (status, format!("design {}: {e}", describe(&design.values)))
                     })?;
-                    crate::run::summarize(&p.model, started)
-                        .map_err(|e| (1, format!("design {}: {e}", describe(&design.values))))
+                    let mut summary = crate::run::summarize(&p.model, started)
+                        .map_err(|e| (1, format!("design {}: {e}", describe(&design.values))))?;
+                    summary.warnings = p.model.take_warnings();
+                    Ok(crate::run::with_span(summary, &p))
                 });
                 results.lock().expect("no poisoned lock")[k] = Some(result);
                 let n = done.fetch_add(1, Ordering::Relaxed) + 1;

@@ -5,6 +5,7 @@
 use super::{name_and_unit, parse_rows, read_text, ReadError, Table};
 use crate::gait::spline::Spline;
 use crate::gait::tabulated::TabulatedGait;
+use crate::gait::trial::TimeWindow;
 use crate::gait::LoadSpec;
 
 /// The six signal columns, in order.
@@ -89,6 +90,9 @@ pub fn gait_from_table(table: &Table, body_weight: f64, spec: LoadSpec) -> Resul
         let column = table.column(name)?;
         let s = unit_of(column, if k < 3 { "force" } else { "angle" })?;
         let values: Vec<f64> = table.values(column).iter().map(|v| v * s).collect();
+        if k >= 3 {
+            check_angle_units(table, column, &values)?;
+        }
         splines.push(Spline::not_a_knot(&t, &values));
     }
     let mut it = splines.into_iter();
@@ -102,10 +106,35 @@ pub fn gait_from_table(table: &Table, body_weight: f64, spec: LoadSpec) -> Resul
     })
 }
 
-/// Reads a CSV gait file.
-pub fn read(path: &str, body_weight: f64, spec: LoadSpec) -> Result<TabulatedGait, ReadError> {
+/// Hip angles beyond pi rad after the column's unit are degrees labelled `[rad]`: an error
+/// naming the line and the column.
+fn check_angle_units(table: &Table, column: usize, radians: &[f64]) -> Result<(), ReadError> {
+    let Some((row, value)) = radians
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+    else {
+        return Ok(());
+    };
+    if value.abs() > std::f64::consts::PI {
+        return Err(table.error(
+            Some(table.lines[row]),
+            Some(&table.names[column]),
+            format!(
+                "the hip angle reaches {value:.3} rad, beyond pi: the values look like degrees, but the header says [{}]",
+                table.units[column]
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Reads a CSV gait file; `window` (`--from`, `--to`, s) must lie inside its data.
+pub fn read(path: &str, body_weight: f64, spec: LoadSpec, window: TimeWindow) -> Result<TabulatedGait, ReadError> {
     let text = read_text(path)?;
-    gait_from_table(&parse_table(path, &text)?, body_weight, spec)
+    let gait = gait_from_table(&parse_table(path, &text)?, body_weight, spec)?;
+    super::check_window(window, &[(path, gait.span)])?;
+    Ok(gait)
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 pub mod csv;
 pub mod opensim;
 
+use crate::gait::trial::TimeWindow;
 use std::fmt;
 
 /// A malformed gait file: where and what.
@@ -60,15 +61,27 @@ impl Table {
         }
     }
 
-    /// Index of the column `name`, or an error naming it and the columns there are.
+    /// Index of the column `name`, or an error naming it, the three closest names of the file
+    /// and at most ten others.
     pub fn column(&self, name: &str) -> Result<usize, ReadError> {
         self.names.iter().position(|n| n == name).ok_or_else(|| {
             self.error(
                 Some(self.header_line()),
                 Some(name),
-                format!("the column is missing (the file has {})", self.names.join(", ")),
+                format!("the column is missing; {}", closest_names(name, &self.names)),
             )
         })
+    }
+
+    /// First and last time of the data, s (column `k` is the time, already checked).
+    pub fn time_range(&self, k: usize) -> (f64, f64) {
+        (self.rows[0][k], self.rows[self.rows.len() - 1][k])
+    }
+
+    /// Mean interval between samples of the time column `k`, s.
+    pub fn sample_interval(&self, k: usize) -> f64 {
+        let (a, b) = self.time_range(k);
+        (b - a) / (self.rows.len() - 1) as f64
     }
 
     /// Line of the header (the line before the first data row).
@@ -97,6 +110,70 @@ impl Table {
         }
         Ok(())
     }
+}
+
+/// "the closest names are A, B, C" and at most ten other names of `names`, for a message about
+/// the missing column `name`.
+pub fn closest_names(name: &str, names: &[String]) -> String {
+    let mut scored: Vec<(usize, &str)> = names
+        .iter()
+        .map(|n| (crate::params::edit_distance(name, n), n.as_str()))
+        .collect();
+    scored.sort();
+    let close: Vec<&str> = scored.iter().take(3).map(|(_, n)| *n).collect();
+    let others: Vec<&str> = names
+        .iter()
+        .map(String::as_str)
+        .filter(|n| !close.contains(n))
+        .collect();
+    let mut text = format!("the closest names in the file are {}", close.join(", "));
+    if !others.is_empty() {
+        let shown = others.len().min(10);
+        text += &format!("; it also has {}", others[..shown].join(", "));
+        if others.len() > shown {
+            text += &format!(" and {} more", others.len() - shown);
+        }
+    }
+    text
+}
+
+/// Checks a time window `(from, to)` (either end `None`: the data's) against the time range
+/// of each file `(name, (first, last))`: the window must lie inside every one (to 1e-9 s).
+pub fn check_window(window: TimeWindow, files: &[(&str, (f64, f64))]) -> Result<(), ReadError> {
+    let (from, to) = window;
+    if let (Some(a), Some(b)) = (from, to) {
+        if b <= a {
+            return Err(ReadError {
+                file: files[0].0.into(),
+                line: None,
+                column: None,
+                message: format!("the window `--from {a} --to {b}` is empty: `--to` must be later than `--from`"),
+            });
+        }
+    }
+    for (file, (first, last)) in files {
+        let outside = from.is_some_and(|a| a < first - 1e-9 || a > last + 1e-9)
+            || to.is_some_and(|b| b > last + 1e-9 || b < first - 1e-9);
+        if outside {
+            let ranges: Vec<String> = files
+                .iter()
+                .map(|(f, (a, b))| format!("{f} covers {a} to {b} s"))
+                .collect();
+            let asked = match (from, to) {
+                (Some(a), Some(b)) => format!("`--from {a} --to {b}`"),
+                (Some(a), None) => format!("`--from {a}`"),
+                (None, Some(b)) => format!("`--to {b}`"),
+                (None, None) => unreachable!("an empty window is inside every file"),
+            };
+            return Err(ReadError {
+                file: (*file).into(),
+                line: None,
+                column: None,
+                message: format!("the window {asked} lies outside its data ({})", ranges.join("; ")),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Splits `name[unit]` into its name and unit.

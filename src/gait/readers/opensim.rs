@@ -7,6 +7,7 @@ use super::{parse_rows, read_text, ReadError, Table};
 use crate::gait::kinematics::femur_rotation;
 use crate::gait::spline::Spline;
 use crate::gait::tabulated::TabulatedGait;
+use crate::gait::trial::TimeWindow;
 use crate::gait::LoadSpec;
 use crate::params::{LoadConvention, LoadFrame, Side};
 use nalgebra::Vector3;
@@ -31,23 +32,296 @@ pub enum ForceBody {
     Pelvis,
 }
 
-/// How to read a motion and a force file.
+/// How to read a motion and a force file. Where an option is `None`, the names of the force
+/// columns tell it (OpenSim's JointReaction names `JOINT_on_BODY_in_FRAME_fx`), and where they
+/// do not, the default applies; an option that contradicts the names is an error.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OpenSimOptions {
-    /// The hip (`_r` or `_l` columns).
-    pub side: Side,
-    /// Names of the force columns x, y, z (`None`: `hip_r_on_femur_r_in_femur_r_fx` ...).
+    /// The hip (`_r` or `_l` columns); `None`: from the force columns, else right.
+    pub side: Option<Side>,
+    /// Names of the force columns x, y, z (`None`: the file's one hip joint reaction).
     pub force_columns: Option<[String; 3]>,
-    /// Frame of the forces.
-    pub frame: ForceFrame,
-    /// Body the force acts on.
-    pub on: ForceBody,
+    /// Frame of the forces (`None`: from the names, else femur).
+    pub frame: Option<ForceFrame>,
+    /// Body the force acts on (`None`: from the names, else femur).
+    pub on: Option<ForceBody>,
+    /// The part of the trial asked for (`--from`, `--to`), s; it must lie inside both files.
+    pub window: TimeWindow,
+}
+
+/// A motion and a force file read as one gait.
+#[derive(Debug, Clone)]
+pub struct Trial {
+    /// The gait (its `span` is the part both files cover).
+    pub gait: TabulatedGait,
+    /// The hip the columns are for.
+    pub side: Side,
+    /// The force columns read, x, y, z.
+    pub force_columns: [String; 3],
 }
 
 /// The default force columns of a JointReaction analysis expressed in the femur.
 pub fn default_force_columns(side: Side) -> [String; 3] {
-    let s = if side == Side::Left { "l" } else { "r" };
+    let s = side_letter(side);
     ["x", "y", "z"].map(|a| format!("hip_{s}_on_femur_{s}_in_femur_{s}_f{a}"))
+}
+
+fn side_letter(side: Side) -> &'static str {
+    if side == Side::Left {
+        "l"
+    } else {
+        "r"
+    }
+}
+
+/// What an OpenSim JointReaction column name `JOINT_on_BODY_in_FRAME_f{x,y,z}` says.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ReactionName {
+    /// `JOINT`, e.g. `hip_r`.
+    pub joint: String,
+    /// `BODY`, e.g. `femur_r`.
+    pub body: String,
+    /// `FRAME`, e.g. `ground`.
+    pub frame: String,
+    /// The component: `x`, `y` or `z`.
+    pub axis: char,
+}
+
+impl ReactionName {
+    /// Parses a column name; `None` if it does not follow OpenSim's pattern for a force.
+    pub fn parse(name: &str) -> Option<ReactionName> {
+        let (stem, axis) = name.rsplit_once("_f")?;
+        let axis = match axis {
+            "x" | "y" | "z" => axis.chars().next()?,
+            _ => return None,
+        };
+        let (joint, rest) = stem.split_once("_on_")?;
+        let (body, frame) = rest.rsplit_once("_in_")?;
+        (!joint.is_empty() && !body.is_empty() && !frame.is_empty()).then(|| ReactionName {
+            joint: joint.into(),
+            body: body.into(),
+            frame: frame.into(),
+            axis,
+        })
+    }
+
+    /// The body the force acts on, if the name tells.
+    pub fn force_body(&self) -> Option<ForceBody> {
+        body_kind(&self.body).map(|femur| if femur { ForceBody::Femur } else { ForceBody::Pelvis })
+    }
+
+    /// The frame of the force, if the name tells.
+    pub fn force_frame(&self) -> Option<ForceFrame> {
+        if self.frame == "ground" {
+            return Some(ForceFrame::Ground);
+        }
+        body_kind(&self.frame).map(|femur| if femur { ForceFrame::Femur } else { ForceFrame::Pelvis })
+    }
+
+    /// The hip side the joint, the body or the frame names (`hip_r`, `femur_l`).
+    pub fn side(&self) -> Option<Side> {
+        [&self.joint, &self.body, &self.frame].iter().find_map(|n| {
+            if n.ends_with("_r") {
+                Some(Side::Right)
+            } else if n.ends_with("_l") {
+                Some(Side::Left)
+            } else {
+                None
+            }
+        })
+    }
+
+    /// The name's stem `JOINT_on_BODY_in_FRAME`.
+    fn stem(&self) -> String {
+        format!("{}_on_{}_in_{}", self.joint, self.body, self.frame)
+    }
+}
+
+/// `Some(true)` for a femur body name, `Some(false)` for a pelvis, else `None`.
+fn body_kind(name: &str) -> Option<bool> {
+    if name.starts_with("femur") {
+        Some(true)
+    } else if name.starts_with("pelvis") {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+fn frame_name(frame: ForceFrame) -> &'static str {
+    match frame {
+        ForceFrame::Ground => "ground",
+        ForceFrame::Pelvis => "pelvis",
+        ForceFrame::Femur => "femur",
+    }
+}
+
+fn body_name(body: ForceBody) -> &'static str {
+    match body {
+        ForceBody::Femur => "femur",
+        ForceBody::Pelvis => "pelvis",
+    }
+}
+
+fn side_name(side: Side) -> &'static str {
+    if side == Side::Left {
+        "left"
+    } else {
+        "right"
+    }
+}
+
+/// The force columns to read: the given ones, or the file's one hip joint reaction (the
+/// femur-frame reaction on the femur, today's default, when the file has several).
+fn choose_force_columns(forces: &Table, options: &OpenSimOptions) -> Result<[String; 3], ReadError> {
+    if let Some(columns) = &options.force_columns {
+        for c in columns {
+            forces.column(c)?;
+        }
+        return Ok(columns.clone());
+    }
+    // Every complete hip joint reaction of the file, with its side.
+    let mut reactions: Vec<(String, Option<Side>)> = Vec::new();
+    for name in &forces.names {
+        let Some(r) = ReactionName::parse(name) else { continue };
+        let stem = r.stem();
+        let complete = ["x", "y", "z"]
+            .iter()
+            .all(|a| forces.names.iter().any(|n| *n == format!("{stem}_f{a}")));
+        let hip = r.joint == "hip_r" || r.joint == "hip_l";
+        if hip && complete && !reactions.iter().any(|(s, _)| *s == stem) {
+            reactions.push((stem, r.side()));
+        }
+    }
+    let stems: Vec<String> = reactions
+        .iter()
+        .filter(|(_, side)| options.side.is_none_or(|s| *side == Some(s)))
+        .map(|(stem, _)| stem.clone())
+        .collect();
+    if let (Some(side), true, Some((other, Some(other_side)))) = (options.side, stems.is_empty(), reactions.first()) {
+        return Err(forces.error(
+            Some(forces.header_line()),
+            None,
+            format!(
+                "`--set side={}` contradicts the force columns {other}_fx, _fy, _fz, whose names say they are the {} hip's; drop the option or give the {} hip's columns",
+                side_name(side),
+                side_name(*other_side),
+                side_name(side)
+            ),
+        ));
+    }
+    let default = default_force_columns(options.side.unwrap_or(Side::Right));
+    let default_stem = default[0].trim_end_matches("_fx").to_string();
+    let stem = match stems.as_slice() {
+        [one] => one.clone(),
+        [] => {
+            let side = options
+                .side
+                .map(|s| format!(" of the {} hip", side_name(s)))
+                .unwrap_or_default();
+            return Err(forces.error(
+                Some(forces.header_line()),
+                None,
+                format!(
+                    "no hip joint reaction columns{side} (JOINT_on_BODY_in_FRAME_fx, _fy, _fz, e.g. {}); name the force columns with `--force-columns X,Y,Z`; {}",
+                    default[0],
+                    super::closest_names(&default[0], &forces.names)
+                ),
+            ));
+        }
+        several if several.contains(&default_stem) => default_stem,
+        several => {
+            return Err(forces.error(
+                Some(forces.header_line()),
+                None,
+                format!(
+                    "the file has {} hip joint reactions ({}); choose one with `--force-columns X,Y,Z`",
+                    several.len(),
+                    several
+                        .iter()
+                        .map(|s| format!("{s}_fx,_fy,_fz"))
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                ),
+            ))
+        }
+    };
+    Ok(["x", "y", "z"].map(|a| format!("{stem}_f{a}")))
+}
+
+/// What the column names say of body, frame and side, checked against the options; the
+/// values to use.
+fn resolve_meaning(
+    forces: &Table,
+    columns: &[String; 3],
+    options: &OpenSimOptions,
+) -> Result<(ForceBody, ForceFrame, Side), ReadError> {
+    let header = Some(forces.header_line());
+    for c in columns {
+        if ["_mx", "_my", "_mz"].iter().any(|m| c.ends_with(m)) {
+            return Err(forces.error(
+                header,
+                Some(c),
+                "is a moment column (_mx, _my, _mz), not a force; give the force columns _fx, _fy, _fz to `--force-columns`",
+            ));
+        }
+    }
+    let names: Vec<Option<ReactionName>> = columns.iter().map(|c| ReactionName::parse(c)).collect();
+    let told = |f: &dyn Fn(&ReactionName) -> Option<String>| -> Option<String> {
+        let said: Vec<Option<String>> = names.iter().map(|n| n.as_ref().and_then(f)).collect();
+        (said.iter().all(|s| s.is_some() && *s == said[0])).then(|| said[0].clone().expect("some"))
+    };
+    let listed = columns.join(", ");
+    let contradiction = |option: String, names_say: String| {
+        forces.error(
+            header,
+            None,
+            format!(
+                "`{option}` contradicts the force columns {listed}, whose names say {names_say}; drop the option or choose other columns"
+            ),
+        )
+    };
+    let body_told = told(&|n| n.force_body().map(|b| body_name(b).to_string()));
+    let frame_told = told(&|n| n.force_frame().map(|f| frame_name(f).to_string()));
+    let side_told = told(&|n| n.side().map(|s| side_name(s).to_string()));
+    let on = match (options.on, &body_told) {
+        (Some(on), Some(told)) if body_name(on) != told => {
+            return Err(contradiction(
+                format!("--force-on {}", body_name(on)),
+                format!("the force acts on the {told}"),
+            ))
+        }
+        (Some(on), _) => on,
+        (None, Some(told)) if told == "pelvis" => ForceBody::Pelvis,
+        (None, _) => ForceBody::Femur,
+    };
+    let frame = match (options.frame, &frame_told) {
+        (Some(frame), Some(told)) if frame_name(frame) != told => {
+            return Err(contradiction(
+                format!("--force-frame {}", frame_name(frame)),
+                format!("it is expressed in the {told} frame"),
+            ))
+        }
+        (Some(frame), _) => frame,
+        (None, Some(told)) => match told.as_str() {
+            "ground" => ForceFrame::Ground,
+            "pelvis" => ForceFrame::Pelvis,
+            _ => ForceFrame::Femur,
+        },
+        (None, None) => ForceFrame::Femur,
+    };
+    let side = match (options.side, &side_told) {
+        (Some(side), Some(told)) if side_name(side) != told => {
+            return Err(contradiction(
+                format!("--set side={}", side_name(side)),
+                format!("they are the {told} hip's"),
+            ))
+        }
+        (Some(side), _) => side,
+        (None, Some(told)) if told == "left" => Side::Left,
+        (None, _) => Side::Right,
+    };
+    Ok((on, frame, side))
 }
 
 /// Parses an OpenSim storage (`.mot` or `.sto`): header lines up to `endheader`, a line of
@@ -120,25 +394,77 @@ fn splines_of(table: &Table, columns: &[&str], scale: f64) -> Result<Vec<Spline>
         .collect()
 }
 
+/// Hip angles beyond pi rad (after units) are degrees read as radians: an error naming the
+/// column, the line and the header's word.
+fn check_angle_units(motion: &Table, columns: &[String], scale: f64, degrees: bool) -> Result<(), ReadError> {
+    for c in columns {
+        let k = motion.column(c)?;
+        let Some((row, value)) = motion
+            .rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (i, r[k] * scale))
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        else {
+            continue;
+        };
+        if value.abs() > std::f64::consts::PI {
+            let header = if degrees {
+                "the header says inDegrees=yes, so they are degrees beyond 180"
+            } else {
+                "the header does not say inDegrees=yes"
+            };
+            return Err(motion.error(
+                Some(motion.lines[row]),
+                Some(c),
+                format!("the hip angle reaches {value:.3} rad, beyond pi: the values look like degrees, but {header}"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The two files must cover the same time, to a sample interval, unless the window asked for
+/// lies inside both (checked by [`super::check_window`]).
+fn check_time_bases(motion: &Table, forces: &Table, window_given: bool) -> Result<(), ReadError> {
+    let (km, kf) = (motion.column("time")?, forces.column("time")?);
+    let (m, f) = (motion.time_range(km), forces.time_range(kf));
+    let interval = motion.sample_interval(km).max(forces.sample_interval(kf));
+    let differ = (m.0 - f.0).abs() > interval * 1.001 || (m.1 - f.1).abs() > interval * 1.001;
+    if differ && !window_given {
+        return Err(forces.error(
+            None,
+            Some("time"),
+            format!(
+                "its time range {} to {} s differs from the motion's ({}: {} to {} s) by more than a sample interval ({:.4} s); choose a part both files cover with `--from T0 --to T1`",
+                f.0, f.1, motion.file, m.0, m.1, interval
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Reads the motion and the forces as one gait.
-pub fn read(motion_path: &str, forces_path: &str, options: &OpenSimOptions) -> Result<TabulatedGait, ReadError> {
+pub fn read(motion_path: &str, forces_path: &str, options: &OpenSimOptions) -> Result<Trial, ReadError> {
     let (motion, degrees) = parse_storage(motion_path, &read_text(motion_path)?)?;
     let (forces, _) = parse_storage(forces_path, &read_text(forces_path)?)?;
-    let s = if options.side == Side::Left { "l" } else { "r" };
+    let (km, kf) = (motion.column("time")?, forces.column("time")?);
+    motion.check_time(km)?;
+    forces.check_time(kf)?;
+    let columns = choose_force_columns(&forces, options)?;
+    let (on, frame, side) = resolve_meaning(&forces, &columns, options)?;
+    let s = side_letter(side);
     let angle_scale = if degrees { std::f64::consts::PI / 180.0 } else { 1.0 };
     let hip: Vec<String> = ["flexion", "adduction", "rotation"]
         .iter()
         .map(|a| format!("hip_{a}_{s}"))
         .collect();
+    check_angle_units(&motion, &hip, angle_scale, degrees)?;
+    let window_given = options.window.0.is_some() || options.window.1.is_some();
+    check_time_bases(&motion, &forces, window_given)?;
     let hip_refs: Vec<&str> = hip.iter().map(String::as_str).collect();
     let mut angles = splines_of(&motion, &hip_refs, angle_scale)?.into_iter();
-    let columns = options
-        .force_columns
-        .clone()
-        .unwrap_or_else(|| default_force_columns(options.side));
-    let time = forces.column("time")?;
-    forces.check_time(time)?;
-    let t = forces.values(time);
+    let t = forces.values(kf);
     let ks = columns
         .iter()
         .map(|c| forces.column(c))
@@ -148,7 +474,7 @@ pub fn read(motion_path: &str, forces_path: &str, options: &OpenSimOptions) -> R
         .iter()
         .map(|r| Vector3::new(r[ks[0]], r[ks[1]], r[ks[2]]))
         .collect();
-    if options.frame == ForceFrame::Ground {
+    if frame == ForceFrame::Ground {
         let pelvis = splines_of(&motion, &["pelvis_tilt", "pelvis_list", "pelvis_rotation"], angle_scale)?;
         for (v, time) in vectors.iter_mut().zip(&t) {
             // Pelvis in ground, body-fixed Z-X-Y like the hip: F_pelvis = R^T F_ground.
@@ -157,23 +483,25 @@ pub fn read(motion_path: &str, forces_path: &str, options: &OpenSimOptions) -> R
         }
     }
     let component = |k: usize| Spline::not_a_knot(&t, &vectors.iter().map(|v| v[k]).collect::<Vec<_>>());
-    let span_motion = (
-        motion.rows[0][motion.column("time")?],
-        motion.rows[motion.rows.len() - 1][motion.column("time")?],
-    );
-    let span = (span_motion.0.max(t[0]), span_motion.1.min(t[t.len() - 1]));
+    let span_motion = motion.time_range(km);
+    let span_forces = forces.time_range(kf);
+    let span = (span_motion.0.max(span_forces.0), span_motion.1.min(span_forces.1));
     if span.1 <= span.0 {
         return Err(ReadError {
             file: forces_path.into(),
             line: None,
             column: Some("time".into()),
             message: format!(
-                "its time range does not overlap the motion's ({} to {} s)",
-                span_motion.0, span_motion.1
+                "its time range ({} to {} s) does not overlap the motion's ({} to {} s)",
+                span_forces.0, span_forces.1, span_motion.0, span_motion.1
             ),
         });
     }
-    Ok(TabulatedGait {
+    super::check_window(
+        options.window,
+        &[(motion_path, span_motion), (forces_path, span_forces)],
+    )?;
+    let gait = TabulatedGait {
         forces: [component(0), component(1), component(2)],
         angles: [
             angles.next().expect("3"),
@@ -181,17 +509,22 @@ pub fn read(motion_path: &str, forces_path: &str, options: &OpenSimOptions) -> R
             angles.next().expect("3"),
         ],
         spec: LoadSpec {
-            convention: match options.on {
+            convention: match on {
                 ForceBody::Femur => LoadConvention::JointReaction,
                 ForceBody::Pelvis => LoadConvention::Drive,
             },
-            frame: match options.frame {
+            frame: match frame {
                 ForceFrame::Femur => LoadFrame::Femur,
                 _ => LoadFrame::Pelvis,
             },
         },
         span,
         period: None,
+    };
+    Ok(Trial {
+        gait,
+        side,
+        force_columns: columns,
     })
 }
 
