@@ -104,11 +104,28 @@ def fmu_inputs(motion, forces, side, force_columns, frame, on):
     return t_motion, angles, t_forces, force, parameters
 
 
-def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur", on="femur", step=1e-3,
-        start_values=None):
-    """Drives the FMU step by step over the files' shared time; returns (times, outputs, flags)."""
-    t_motion, angles, t_forces, force, parameters = fmu_inputs(motion, forces, side, force_columns, frame, on)
+def window_inside(window, motion, t_motion, forces, t_forces):
+    """The window (from, to; either None: the files' shared time) checked against both files'
+    ranges, as the CLI's `--from`/`--to`; returns (start, stop), s."""
     start, stop = max(t_motion[0], t_forces[0]), min(t_motion[-1], t_forces[-1])
+    low, high = window
+    if low is not None and high is not None and high <= low:
+        raise InputError(f"the window --from {low} --to {high} is empty: --to must be later than --from")
+    for name, t in ((motion, t_motion), (forces, t_forces)):
+        if (low is not None and not t[0] - 1e-9 <= low <= t[-1] + 1e-9) or \
+                (high is not None and not t[0] - 1e-9 <= high <= t[-1] + 1e-9):
+            raise InputError(
+                f"{name}: the window --from {low} --to {high} lies outside its data ({motion} covers "
+                f"{t_motion[0]:g} to {t_motion[-1]:g} s; {forces} covers {t_forces[0]:g} to {t_forces[-1]:g} s)")
+    return (start if low is None else low), (stop if high is None else high)
+
+
+def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur", on="femur", step=1e-3,
+        start_values=None, window=(None, None)):
+    """Drives the FMU step by step over the files' shared time, or `window` (from, to, s);
+    returns (times, outputs, flags)."""
+    t_motion, angles, t_forces, force, parameters = fmu_inputs(motion, forces, side, force_columns, frame, on)
+    start, stop = window_inside(window, motion, t_motion, forces, t_forces)
     if stop - start < 10 * step:
         raise InputError(f"{motion} and {forces} share only {max(stop - start, 0):.4g} s of time")
     steps = int(round((stop - start) / step))
@@ -166,6 +183,8 @@ def main(argv=None):
                         help="an FMU parameter, SI units or an item name (repeatable)")
     parser.add_argument("--out", default="opensim_to_hipwear.png", help="plot file")
     parser.add_argument("--json", help="also write the summary to this JSON file")
+    parser.add_argument("--from", dest="start", type=float, help="start of the part to run, s (default: the files' shared start)")
+    parser.add_argument("--to", dest="stop", type=float, help="end of the part to run, s (default: the files' shared end)")
     args = parser.parse_args(argv)
 
     try:
@@ -179,7 +198,7 @@ def main(argv=None):
             parser.error(f"--force-columns needs three names X,Y,Z, not `{args.force_columns}`")
     try:
         times, outputs, flags = run(args.fmu, args.motion, args.forces, args.side, columns, args.force_frame,
-                             args.force_on, args.step, start_values)
+                             args.force_on, args.step, start_values, (args.start, args.stop))
     except InputError as e:
         sys.exit(f"opensim_to_hipwear: {e}")
     result = summary(outputs, flags)

@@ -293,6 +293,41 @@ fn host_inputs_drive_the_head_into_equilibrium() {
 }
 
 #[test]
+fn implausible_host_inputs_warn_once_per_episode() {
+    let fmu = Fmu::ours();
+    assert_eq!(fmu.set_real("gravity", 0.0), OK);
+    unsafe { assert_eq!(fmi2EnterInitializationMode(fmu.c), OK) };
+    assert_eq!(fmu.set_real("hip_force_y", 2000.0), OK);
+    unsafe { assert_eq!(fmi2ExitInitializationMode(fmu.c), OK) };
+    let warnings = |fmu: &Fmu| {
+        fmu.messages
+            .lock()
+            .unwrap()
+            .iter()
+            .filter(|m| m.0 == 1)
+            .map(|m| m.2.clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(fmu.step(0.0, 1e-3), OK);
+    // Flexion of 30 "rad": degrees sent as radians.
+    assert_eq!(fmu.set_real("hip_flexion", 30.0), OK);
+    assert_eq!(fmu.step(1e-3, 1e-3), 1, "fmi2Warning");
+    assert_eq!(fmu.step(2e-3, 1e-3), OK, "the same episode warns once");
+    let w = warnings(&fmu);
+    assert!(
+        w.len() == 1 && w[0].contains("hip_flexion = 30 rad") && w[0].contains("degrees"),
+        "{w:?}"
+    );
+    assert_eq!(fmu.set_real("hip_flexion", 0.3), OK);
+    assert_eq!(fmu.step(3e-3, 1e-3), OK);
+    // 15 kN, 18 body weights: a force in other units or of another joint.
+    assert_eq!(fmu.set_real("hip_force_y", 15e3), OK);
+    assert_eq!(fmu.step(4e-3, 1e-3), 1, "fmi2Warning");
+    let w = warnings(&fmu);
+    assert!(w[1].contains("15000 N") && w[1].contains("body weights"), "{w:?}");
+}
+
+#[test]
 fn the_builtin_cycle_gives_the_clis_annual_wear() {
     let fmu = builtin_cycle(90);
     let mut model = HipModel::builtin_walking(

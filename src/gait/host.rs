@@ -23,7 +23,16 @@ pub struct HostInput {
     pub history_rates: [f64; 3],
     /// How the load is read (the FMU's `load_convention` and `load_frame`).
     pub spec: LoadSpec,
+    /// Whether the host's angles are beyond pi rad since the last warning (an episode).
+    pub angles_implausible: bool,
+    /// Whether the host's load is above [`HOST_LOAD_MAX_BW`] since the last warning.
+    pub load_implausible: bool,
 }
+
+/// Largest plausible hip load from a host, in body weights: in vivo hip loads peak at 2.5 to
+/// 5 in walking and stairs and below 9 in stumbling; above 12 the load is in other units or
+/// from another joint.
+pub const HOST_LOAD_MAX_BW: f64 = 12.0;
 
 impl HostInput {
     /// Zero inputs at `time`, read with `spec`.
@@ -35,7 +44,38 @@ impl HostInput {
             angle_rates_given: false,
             history_rates: [0.0; 3],
             spec,
+            angles_implausible: false,
+            load_implausible: false,
         }
+    }
+
+    /// A warning for each episode of implausible values at this communication point: a hip
+    /// angle beyond pi rad, or a load above [`HOST_LOAD_MAX_BW`] times `body_weight` (N). An
+    /// episode ends when the values are plausible again; its first point is the one warned of.
+    pub fn implausible_values(&mut self, body_weight: f64) -> Vec<String> {
+        let mut warnings = Vec::new();
+        let names = ["hip_flexion", "hip_adduction", "hip_rotation"];
+        let beyond = (0..3).find(|&k| self.values[3 + k].abs() > std::f64::consts::PI);
+        if let (Some(k), false) = (beyond, self.angles_implausible) {
+            warnings.push(format!(
+                "host input at t = {} s: {} = {} rad is beyond pi (180 deg); the FMU takes radians, and the host looks to send degrees",
+                self.time,
+                names[k],
+                self.values[3 + k]
+            ));
+        }
+        self.angles_implausible = beyond.is_some();
+        let load = Vector3::new(self.values[0], self.values[1], self.values[2]).norm();
+        let heavy = load > HOST_LOAD_MAX_BW * body_weight;
+        if heavy && !self.load_implausible {
+            warnings.push(format!(
+                "host input at t = {} s: the hip load is {load:.0} N, {:.1} body weights, above the plausible {HOST_LOAD_MAX_BW} (in vivo hip loads stay below 9); check the force's units and columns",
+                self.time,
+                load / body_weight
+            ));
+        }
+        self.load_implausible = heavy;
+        warnings
     }
 
     /// Moves to a new communication point `time` with new `values` and optional derivatives.
@@ -90,5 +130,39 @@ impl GaitSignal for HostInput {
 
     fn clone_box(&self) -> Box<dyn GaitSignal> {
         Box::new(*self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::{LoadConvention, LoadFrame};
+
+    #[test]
+    fn implausible_host_values_are_warned_of_once_per_episode() {
+        let spec = LoadSpec {
+            convention: LoadConvention::Drive,
+            frame: LoadFrame::Pelvis,
+        };
+        let mut host = HostInput::new(0.0, spec);
+        let walking = [100.0, 2000.0, -300.0, 0.4, 0.05, -0.1];
+        let degrees = [100.0, 2000.0, -300.0, 25.0, 3.0, -6.0];
+        let newtons_as_millinewtons = [1e5, 2e6, -3e5, 0.4, 0.05, -0.1];
+        let mut warned = |t: f64, values| {
+            host.advance(t, values, None, false);
+            host.implausible_values(833.85)
+        };
+        assert!(warned(0.001, walking).is_empty());
+        let w = warned(0.002, degrees);
+        assert!(
+            w.len() == 1 && w[0].contains("hip_flexion = 25 rad") && w[0].contains("degrees"),
+            "{w:?}"
+        );
+        assert!(warned(0.003, degrees).is_empty(), "the same episode");
+        assert!(warned(0.004, walking).is_empty());
+        assert_eq!(warned(0.005, degrees).len(), 1, "a new episode");
+        let w = warned(0.006, newtons_as_millinewtons);
+        assert!(w.len() == 1 && w[0].contains("body weights"), "{w:?}");
+        assert!(warned(0.007, newtons_as_millinewtons).is_empty());
     }
 }

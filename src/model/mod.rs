@@ -518,6 +518,8 @@ impl HipModel {
             .downcast_mut::<HostInput>()
             .ok_or(ModelError::NotHostDriven)?;
         host.advance(time, values, slopes, angle_rates_given);
+        let implausible = host.implausible_values(self.params.body_weight());
+        self.warnings.extend(implausible);
         let system = self.dynamics.system(&self.body, self.signal.as_ref(), self.spec);
         self.dynamics.stepper.refresh(&system);
         Ok(())

@@ -31,10 +31,17 @@ def test_opensim_files_give_the_builtin_figures(fmu, tmp_path):
         assert rel(figure(files, path), figure(builtin, path)) < 0.005, path
     assert files["parameters"]["load_convention"] == "joint_reaction"
 
+    # Without options the column names tell the frame and the body: the same figures.
+    raw = subprocess.run([CLI, "simulate", "--json", "--set", "mesh_resolution=90", "--motion", str(tmp_path / "ik.mot"),
+                          "--forces", str(tmp_path / "jr.sto")], capture_output=True, text=True)
+    assert raw.returncode == 0, raw.stderr
+    assert json.loads(raw.stdout)["linear_wear_mm_per_year"] == files["linear_wear_mm_per_year"]
+
     # A missing column is one clear sentence and exit status 2.
-    bad = subprocess.run([CLI, "simulate", "--motion", str(tmp_path / "ik.mot"), "--forces", str(tmp_path / "jr.sto")],
-                         capture_output=True, text=True)
+    bad = subprocess.run([CLI, "simulate", "--motion", str(tmp_path / "ik.mot"), "--forces", str(tmp_path / "jr.sto"),
+                          "--force-columns", "hip_r_on_femur_r_in_femur_r_fx,b,c"], capture_output=True, text=True)
     assert bad.returncode == 2 and "hip_r_on_femur_r_in_femur_r_fx" in bad.stderr and "jr.sto" in bad.stderr, bad.stderr
+    assert "closest names" in bad.stderr and len(bad.stderr.strip().splitlines()) == 1, bad.stderr
 
 
 def test_maps_vtk_is_read_by_meshio(tmp_path):

@@ -26,6 +26,12 @@ pub fn table(s: &Summary, cycles: f64, gait: &str) -> String {
     let mut out = String::new();
     let length = if s.activities.is_some() {
         format!("{cycles} cycle(s) of each")
+    } else if s.strides.as_ref().is_some_and(|v| v.len() > 1) {
+        format!(
+            "{} strides, {:.3} s each on average",
+            s.stride_count.unwrap_or(1.0),
+            s.cycle_period_s
+        )
     } else {
         format!("{cycles} cycle(s) of {:.3} s", s.cycle_period_s)
     };
@@ -145,12 +151,62 @@ pub fn table(s: &Summary, cycles: f64, gait: &str) -> String {
     if let Some(activities) = &s.activities {
         out.push_str(&activity_table(activities, &s.wear_law));
     }
+    if let (Some(strides), Some(spread)) = (&s.strides, &s.stride_spread) {
+        out.push_str(&stride_table(strides, spread, s, &s.wear_law));
+    }
+    for w in &s.warnings {
+        let _ = writeln!(out, "warning: {w}");
+    }
     if let Some(years) = &s.yearly {
         out.push_str(&yearly_table(years, p.geometry_update_cycles));
     }
     if fig.linear_wear_mm_per_year.is_some() {
         let _ = writeln!(out, "paper: Askari & Andersen 2019, in vivo loads (Bergmann 2001); HipWear's builtin cycle is a stand-in, so compare magnitude and trend.");
     }
+    out
+}
+
+/// One row per stride of a trial (each simulated on its own), their mean and spread, and the
+/// window the figures above come from.
+fn stride_table(
+    strides: &[hipwear::summary::StrideFigures],
+    spread: &hipwear::summary::StrideSpread,
+    s: &Summary,
+    law: &str,
+) -> String {
+    let mut out = String::new();
+    let window = s
+        .window_s
+        .map_or_else(String::new, |w| format!(" from {:.3} to {:.3} s", w[0], w[1]));
+    let _ = writeln!(
+        out,
+        "
+strides{window} (each simulated on its own; wear law {law}; the figures above are the whole run per stride):
+{:>7}{:>11}{:>11}{:>11}{:>14}{:>15}{:>12}",
+        "stride", "start [s]", "dur. [s]", "peak [N]", "wear [mm/yr]", "vol. [mm3/yr]", "creep [mm]"
+    );
+    let line = |out: &mut String, name: &str, f: &hipwear::summary::StrideFigures, start: String| {
+        let _ = writeln!(
+            out,
+            "{name:>7}{start:>11}{:>11.3}{:>11.1}{:>14.4}{:>15.2}{:>12.4}",
+            f.duration_s, f.peak_load_n, f.linear_wear_mm_per_year, f.volumetric_wear_mm3_per_year, f.creep_mm
+        );
+    };
+    for (k, f) in strides.iter().enumerate() {
+        line(&mut out, &(k + 1).to_string(), f, format!("{:.3}", f.start_s));
+    }
+    let n = strides.len().max(1) as f64;
+    let mean = hipwear::summary::StrideFigures {
+        start_s: 0.0,
+        duration_s: strides.iter().map(|f| f.duration_s).sum::<f64>() / n,
+        peak_load_n: strides.iter().map(|f| f.peak_load_n).sum::<f64>() / n,
+        linear_wear_mm_per_year: strides.iter().map(|f| f.linear_wear_mm_per_year).sum::<f64>() / n,
+        volumetric_wear_mm3_per_year: strides.iter().map(|f| f.volumetric_wear_mm3_per_year).sum::<f64>() / n,
+        creep_mm: strides.iter().map(|f| f.creep_mm).sum::<f64>() / n,
+    };
+    line(&mut out, "mean", &mean, "-".into());
+    line(&mut out, "min", &spread.min, "-".into());
+    line(&mut out, "max", &spread.max, "-".into());
     out
 }
 

@@ -1,0 +1,122 @@
+"""Raw multi-stride trials written by OpenSim's own writer (STOFileAdapter): the CLI runs them
+with no option but the two files and gives the builtin cycle's figures per stride; the OpenSim
+example runs one of the strides the CLI found with --from/--to."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+from conftest import CLI, ROOT, builtin_table, rel, rotation, write_table
+
+EXAMPLE = os.path.join(ROOT, "examples", "opensim_to_hipwear.py")
+PERIOD = 1.1
+KEYS = [("linear_wear_mm_per_year", "kang2008"), ("volumetric_wear_mm3_per_year", "kang2008"), ("creep_mm",)]
+
+
+def figure(summary, path):
+    for key in path:
+        summary = summary[key]
+    return summary
+
+
+def write_trial(fmu_path, directory, strides, side="r", lead=0.35, tail=0.45, motion_hz=60.0, forces_hz=200.0,
+                noise_n=15.0):
+    """The builtin cycle as `strides` cycles (plus `lead` and `tail` shares of a cycle before
+    and after) recorded as OpenSim writes them: motion at `motion_hz` in degrees, the reaction on
+    the femur in ground at `forces_hz` with Gaussian noise. Returns the two paths."""
+    cycle = builtin_table(fmu_path)
+    t_cycle = np.asarray(cycle["time"], dtype=float)
+    phase = lambda t: np.mod(t, PERIOD)
+    sample = lambda name, t: np.interp(phase(t), t_cycle, np.asarray(cycle[name], dtype=float), period=PERIOD)
+    start, stop = -lead * PERIOD, (strides + tail) * PERIOD
+    t_motion = np.arange(start, stop, 1.0 / motion_hz)
+    # Its own time base, within a sample interval of the motion's range at both ends.
+    t_forces = np.arange(start + 0.26 / forces_hz, stop - 0.4 / forces_hz, 1.0 / forces_hz)
+    pelvis = np.radians([8.0, -4.0, 3.0])
+    motion = {
+        "pelvis_tilt": np.full(len(t_motion), np.degrees(pelvis[0])),
+        "pelvis_list": np.full(len(t_motion), np.degrees(pelvis[1])),
+        "pelvis_rotation": np.full(len(t_motion), np.degrees(pelvis[2])),
+    }
+    for name in ("flexion", "adduction", "rotation"):
+        motion[f"hip_{name}_{side}"] = np.degrees(sample(f"hip_{name}", t_motion))
+    drive = np.stack([sample(f"hip_force_{a}", t_forces) for a in "xyz"])
+    ground = -(rotation(*pelvis) @ drive) + np.random.default_rng(3).normal(0.0, noise_n, drive.shape)
+    columns = [f"hip_{side}_on_femur_{side}_in_ground_f{a}" for a in "xyz"]
+    motion_path, forces_path = os.path.join(directory, "ik.mot"), os.path.join(directory, "jr.sto")
+    write_table(motion_path, t_motion, motion, in_degrees=True)
+    write_table(forces_path, t_forces, dict(zip(columns, ground)))
+    return motion_path, forces_path
+
+
+def cli(*args):
+    out = subprocess.run([CLI, "simulate", "--json", "--quiet", "--set", "mesh_resolution=90", *args],
+                         capture_output=True, text=True)
+    return out
+
+
+def test_a_raw_trial_needs_only_its_two_files(fmu, tmp_path):
+    motion, forces = write_trial(fmu, tmp_path, strides=3, noise_n=5.0)
+    out = cli("--motion", motion, "--forces", forces)
+    assert out.returncode == 0, out.stderr
+    trial = json.loads(out.stdout)
+    assert "partial strides" in out.stderr, out.stderr
+    assert trial["stride_count"] == 3
+    assert len(trial["strides"]) == 3
+    builtin = json.loads(cli().stdout)
+    # The noise itself moves the figures (15 N: the cross-shear ratio +3%, the volume +1.4%);
+    # 5 N moves them by less than 0.5%.
+    for key in KEYS:
+        assert rel(figure(trial, key), figure(builtin, key)) < 5e-3, key
+    for stride in trial["strides"]:
+        assert abs(stride["duration_s"] - PERIOD) < 5e-3, stride
+    assert trial["warnings"] == []
+
+
+def test_the_example_runs_a_stride_the_cli_found(fmu, tmp_path):
+    # Both at 1 kHz, so that the example's linear interpolation and the CLI's splines agree.
+    motion, forces = write_trial(fmu, tmp_path, strides=2, motion_hz=1000.0, forces_hz=1000.0, noise_n=0.0)
+    trial = json.loads(cli("--motion", motion, "--forces", forces).stdout)
+    first = trial["strides"][0]
+    window = ["--from", str(first["start_s"]), "--to", str(first["start_s"] + first["duration_s"])]
+    one = cli("--motion", motion, "--forces", forces, *window)
+    assert one.returncode == 0, one.stderr
+    one = json.loads(one.stdout)
+    assert one["stride_count"] == 1
+    out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
+                          "--force-frame", "ground", "--force-on", "femur",
+                          "--force-columns", ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz"),
+                          "--set", "mesh_resolution=90", "--out", str(tmp_path / "plot.png"),
+                          "--json", str(tmp_path / "example.json"), *window], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    with open(tmp_path / "example.json") as f:
+        example = json.load(f)
+    for key in KEYS:
+        assert rel(example[key[0]], figure(one, key)) < 0.01, key
+    outside = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
+                              "--force-frame", "ground",
+                              "--force-columns", ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz"),
+                              "--from", "0", "--to", "99", "--out", str(tmp_path / "no.png")],
+                             capture_output=True, text=True)
+    assert outside.returncode != 0
+    assert "outside its data" in outside.stderr and "covers" in outside.stderr, outside.stderr
+    assert not (tmp_path / "no.png").exists()
+
+
+def test_a_left_trial_with_a_short_force_file_is_refused_then_windowed(fmu, tmp_path):
+    motion, forces = write_trial(fmu, tmp_path, strides=2, side="l")
+    with open(forces) as f:
+        lines = f.read().splitlines()
+    header_end = lines.index("endheader") + 2
+    kept = lines[:header_end] + [l for l in lines[header_end:] if float(l.split("\t")[0]) <= 1.3]
+    short = os.path.join(tmp_path, "short.sto")
+    with open(short, "w") as f:
+        f.write("\n".join(kept) + "\n")
+    out = cli("--motion", motion, "--forces", short)
+    assert out.returncode == 2, out.stderr
+    assert "short.sto" in out.stderr and "differs from the motion's" in out.stderr, out.stderr
+    out = cli("--motion", motion, "--forces", short, "--from", "0", "--to", "1.25")
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout)["parameters"]["side"] == "left"
