@@ -19,7 +19,7 @@ By default the tasks run on a `LocalCluster` of this machine (`--workers`, one t
 `--scheduler ADDRESS` uses an existing cluster instead (the FMU and the gaits are sent to the
 workers, which need Python with FMPy, NumPy and Dask; nothing is read from a shared disk).
 
-Distributions (MODEL.md parameter names; clipped to the ranges given):
+Distributions (docs/model.md parameter names; clipped to the ranges given):
   body_mass        normal, mean 80 kg, sd 15 kg, in [45, 150] kg
   activity level   log-normal cycles per year, median 1.0e6, sigma 0.5, in [2e5, 4e6]
   cup_inclination  normal, mean 45 deg, sd 7 deg, in [25, 65] deg
@@ -115,7 +115,7 @@ def load_activities(specs):
 
 
 def lee_pienkowski_strain(loaded_time, mean_pressure):
-    """Eq. 34 as MODEL.md section 6 reads it: loaded time in s, mean pressure in Pa."""
+    """Eq. 34 as docs/model.md section 6 reads it: loaded time in s, mean pressure in Pa."""
     with np.errstate(divide="ignore", invalid="ignore"):
         strain = (3.491e-3 + 7.996e-4 * (np.log10(loaded_time / 60.0) - 4.0)) * mean_pressure * 1e-6
     return np.where(loaded_time > 0, np.maximum(strain, 0.0), 0.0)

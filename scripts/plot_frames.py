@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""Draws docs/frames.png: HipWear's pelvis frame, the cup orientation (MODEL.md section 1) and
+"""Draws docs/frames.png: HipWear's pelvis frame, the cup orientation (docs/model.md section 1) and
 the sign conventions of the hip load, for a right hip.
 
     .venv/bin/python scripts/plot_frames.py            # writes docs/frames.png
 
-The geometry is computed from MODEL.md's formulas (cup opening o = (sin RA, -cos RA cos RI,
+The geometry is computed from docs/model.md's formulas (cup opening o = (sin RA, -cos RA cos RI,
 cos RA sin RI)) at the default RI = 45 deg, RA = 15 deg, and the drive at the builtin cycle's
 first load peak (read from `target/release/hipwear cycle builtin_walking`, pelvis frame).
 """

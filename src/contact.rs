@@ -1,5 +1,5 @@
 //! The elastic-foundation contact law of the paper (Eqs. 1-20) as pure functions, written so
-//! that no digits are lost at small penetrations (MODEL.md section 2).
+//! that no digits are lost at small penetrations (docs/model.md section 2).
 //!
 //! Notation: head radius `r`, cup radius `R = r + c`, eccentricity `e = c + delta`.
 //! Two exact rewrites remove the cancellations of the paper's forms:

@@ -1,5 +1,5 @@
-//! The run summary (INTERFACE.md: the `--json` object and `summary.json`), with units in the
-//! key names, and the paper's published figures for comparison (MODEL.md section 8).
+//! The run summary (docs/interface.md: the `--json` object and `summary.json`), with units in the
+//! key names, and the paper's published figures for comparison (docs/model.md section 8).
 
 use crate::model::HipModel;
 use crate::params::{Choice, Params, WearLaw};
@@ -8,7 +8,7 @@ use crate::surface::KernelThreads;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// The figures of one run (MODEL.md section 7). Wear and creep are for one year of service.
+/// The figures of one run (docs/model.md section 7). Wear and creep are for one year of service.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// Largest |F_f| (without gravity) at the samples, N.
@@ -345,7 +345,7 @@ impl Summary {
     }
 }
 
-/// The paper's published figures for one design (MODEL.md section 8); `None` where the paper
+/// The paper's published figures for one design (docs/model.md section 8); `None` where the paper
 /// gives none.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PaperFigures {

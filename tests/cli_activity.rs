@@ -87,7 +87,7 @@ fn an_activity_split_in_two_is_the_same_year() {
     assert!(figure(&halves[0], &["creep_mm"]) < figure(&whole, &["creep_mm"]));
 }
 
-/// Eq. 34 as MODEL.md section 6 writes it: strain of the loaded time (s) and mean pressure
+/// Eq. 34 as docs/model.md section 6 writes it: strain of the loaded time (s) and mean pressure
 /// (MPa), times the 8 mm liner, in mm.
 fn lee_pienkowski_creep_mm(loaded_time_s: f64, mean_pressure_mpa: f64) -> f64 {
     if loaded_time_s <= 0.0 {

@@ -496,6 +496,24 @@ fn a_state_from_bytes_keeps_the_instance_on_every_core() {
 }
 
 #[test]
+fn a_host_tolerance_that_replaces_relative_tolerance_is_logged() {
+    let fmu = Fmu::ours();
+    unsafe {
+        assert_eq!(fmi2SetDebugLogging(fmu.c, 1, 0, null()), OK);
+        assert_eq!(fmi2SetupExperiment(fmu.c, 1, 1e-4, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(fmu.c), OK);
+        assert_eq!(fmi2ExitInitializationMode(fmu.c), OK);
+    }
+    let logged: Vec<String> = fmu.messages.lock().unwrap().iter().map(|m| m.2.clone()).collect();
+    assert!(
+        logged
+            .iter()
+            .any(|m| m.contains("tolerance 0.0001") && m.contains("replaces relative_tolerance = 0.000001")),
+        "{logged:?}"
+    );
+}
+
+#[test]
 fn reset_returns_to_the_instantiated_state() {
     let fmu = builtin_cycle(45);
     unsafe { assert_eq!(fmi2Reset(fmu.c), OK) };

@@ -1,4 +1,4 @@
-//! The batched, vectorised surface kernel against a direct evaluation of MODEL.md section 5 on
+//! The batched, vectorised surface kernel against a direct evaluation of docs/model.md section 5 on
 //! every element of the mesh: the contact law's own compression (Eq. 11, its chord form) less
 //! the element's depth, the slip `v(q) = omega x (q - x) + x'` of the head surface projected
 //! on the element's tangent frame, or the contact centre's slip turned into that frame, and
@@ -76,7 +76,7 @@ fn reference(c: &Case) -> (Accumulators, Vec<f64>) {
         let n = cup.to_cup(&s.normal);
         let (omega, x, x_dot) = (cup.to_cup(&s.omega), cup.to_cup(&s.position), cup.to_cup(&s.velocity));
         // The contact centre's slip direction as an angle in the cup's tangent plane (e1, e2),
-        // measured at the centre's own azimuth (MODEL.md section 1).
+        // measured at the centre's own azimuth (docs/model.md section 1).
         let v_c = cup.to_cup(&s.slip_velocity);
         let phi_n = n.y.atan2(n.x);
         let theta_n = n.xy().norm().atan2(n.z);

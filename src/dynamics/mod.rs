@@ -14,9 +14,9 @@ use stepper::{OdeSystem, StepError, Stepper, StepperSettings};
 /// Speed scale of the regularised Coulomb friction `mu f_n tanh(|v_c| / v_0)`, m/s.
 pub const FRICTION_REGULARISATION_SPEED: f64 = 1e-3;
 
-/// Absolute tolerance on head positions, m (MODEL.md section 3).
+/// Absolute tolerance on head positions, m (docs/model.md section 3).
 pub const POSITION_TOLERANCE: f64 = 1e-10;
-/// Absolute tolerance on head velocities, m/s (MODEL.md section 3).
+/// Absolute tolerance on head velocities, m/s (docs/model.md section 3).
 pub const VELOCITY_TOLERANCE: f64 = 1e-7;
 
 /// The head as a body: its mass, the contact law, gravity, friction and how to read inputs.
@@ -65,7 +65,7 @@ pub struct ContactForces {
 }
 
 /// Slip velocity of the head's surface at the cup point `q`, tangential to the cup:
-/// `v(q) = omega x (q - x) + x'` minus its part along `q/|q|`, m/s (MODEL.md section 5).
+/// `v(q) = omega x (q - x) + x'` minus its part along `q/|q|`, m/s (docs/model.md section 5).
 pub fn slip_velocity(omega: &Vector3<f64>, x: &Vector3<f64>, v: &Vector3<f64>, q: &Vector3<f64>) -> Vector3<f64> {
     let velocity = omega.cross(&(q - x)) + v;
     let u = q.normalize();
@@ -171,7 +171,7 @@ pub struct HeadDynamics {
 }
 
 impl HeadDynamics {
-    /// The initial state at `t0` (MODEL.md section 3): static equilibrium under the first
+    /// The initial state at `t0` (docs/model.md section 3): static equilibrium under the first
     /// load plus gravity, at rest, or centred at rest.
     pub fn start(p: &Params, body: &HeadBody, signal: &dyn GaitSignal, spec: LoadSpec, t0: f64) -> HeadDynamics {
         let x = match p.initial_state {

@@ -2,7 +2,7 @@
 //! Norsett & Wanner, Solving ODEs I, section II.5-6). The stepper owns only fixed-size
 //! arrays: nothing is allocated per step.
 //!
-//! Error control (MODEL.md section 3): the scaled RMS of `err_i / (atol_i + rtol max|y_i|)`;
+//! Error control (docs/model.md section 3): the scaled RMS of `err_i / (atol_i + rtol max|y_i|)`;
 //! a step is accepted when it is at most 1. `min_step` is a failure threshold, not a floor.
 
 use serde::{Deserialize, Serialize};

@@ -316,9 +316,20 @@ impl Instance {
         self.damage_cache = None;
         let c = &self.current;
         let mut params = c.params.clone();
+        let mut replaced = None;
         if let Some(tol) = c.experiment.tolerance {
+            if tol != params.relative_tolerance {
+                replaced = Some(format!(
+                    "the tolerance {tol} of fmi2SetupExperiment replaces relative_tolerance = {} for this run (docs/interface.md); the CLI's figures match at the same tolerance",
+                    params.relative_tolerance
+                ));
+            }
             params.relative_tolerance = tol;
         }
+        if let Some(text) = replaced {
+            self.event(&text);
+        }
+        let c = &self.current;
         if params.geometry_update_cycles != 0 {
             return Err(format!(
                 "geometry_update_cycles = {} asks for the multi-year run on an updated cup surface, which repeats a whole gait cycle that an FMU stepped by its host does not have; keep it 0 here and run `hipwear simulate --set service_years=N --set geometry_update_cycles=M`",

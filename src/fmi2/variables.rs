@@ -1,5 +1,5 @@
 //! The FMU's variable table: the single source of truth for value references, names,
-//! causality, variability, initial, types, units and display units (INTERFACE.md). The model
+//! causality, variability, initial, types, units and display units (docs/interface.md). The model
 //! description XML and the GUID are produced from it.
 
 use crate::params::{ParamKind, ParamSpec, Params, PARAMETERS};
@@ -94,7 +94,7 @@ pub enum Role {
 pub struct Variable {
     /// Value reference.
     pub value_reference: u32,
-    /// Name (INTERFACE.md).
+    /// Name (docs/interface.md).
     pub name: &'static str,
     /// Base type.
     pub ty: VarType,

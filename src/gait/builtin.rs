@@ -1,4 +1,4 @@
-//! The builtin walking cycle (MODEL.md section 9): a smooth, periodic stand-in for an in vivo
+//! The builtin walking cycle (docs/model.md section 9): a smooth, periodic stand-in for an in vivo
 //! hip load record, with analytic angle rates.
 
 use super::{GaitSample, GaitSignal, LoadSpec};
@@ -99,7 +99,7 @@ mod tests {
 
     #[test]
     fn load_humps_match_model_md() {
-        // MODEL.md section 9: 237.2 %BW at s = 0.152, 151 at 0.32, 225 at 0.48, swing 25.
+        // docs/model.md section 9: 237.2 %BW at s = 0.152, 151 at 0.32, 225 at 0.48, swing 25.
         let peak = (0..=100_000)
             .map(|i| BuiltinWalking::load_percent_bw(i as f64 / 100_000.0))
             .fold(0.0, f64::max);

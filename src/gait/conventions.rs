@@ -1,5 +1,5 @@
 //! The one place where a source's load convention, frame and the hip side are turned into
-//! the model's frame: the drive F_f of Eq. 35 in the right-hip pelvis frame (MODEL.md
+//! the model's frame: the drive F_f of Eq. 35 in the right-hip pelvis frame (docs/model.md
 //! section 1).
 
 use super::kinematics::{angular_velocity, femur_rotation};

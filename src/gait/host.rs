@@ -1,5 +1,5 @@
 //! Inputs set by a host at communication points (the FMU's six inputs): held over a step, or
-//! extrapolated linearly when the host gives first derivatives (INTERFACE.md).
+//! extrapolated linearly when the host gives first derivatives (docs/interface.md).
 
 use super::{GaitSample, GaitSignal, LoadSpec};
 use nalgebra::Vector3;

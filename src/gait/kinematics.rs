@@ -1,4 +1,4 @@
-//! Hip rotation kinematics (MODEL.md section 1): OpenSim hip coordinates, body-fixed Z-X-Y.
+//! Hip rotation kinematics (docs/model.md section 1): OpenSim hip coordinates, body-fixed Z-X-Y.
 
 use nalgebra::{Matrix3, Vector3};
 

@@ -1,4 +1,4 @@
-//! The wear sample clock (MODEL.md section 5): the run is cut into intervals of `dt_w`, each
+//! The wear sample clock (docs/model.md section 5): the run is cut into intervals of `dt_w`, each
 //! represented by one sample at its midpoint with its length as weight.
 
 /// One sample: its time and weight.

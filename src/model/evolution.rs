@@ -20,7 +20,7 @@
 //!
 //! Creep (Eq. 34) comes from each element's loaded time accumulated in service and its
 //! time-weighted mean pressure over all of it ([`CreepForm::Totals`], as the issue asks),
-//! never decreasing (no recovery, MODEL.md section 6); [`CreepForm::TimeHardening`] is the
+//! never decreasing (no recovery, docs/model.md section 6); [`CreepForm::TimeHardening`] is the
 //! alternative that integrates the law's rate at the current pressure.
 
 use super::{HipModel, ModelError};
@@ -235,7 +235,7 @@ impl SurfaceState {
                 self.pressure_time[j] += acc.pressure_time[j] * per_cycle * cycles;
             }
             if form == CreepForm::Totals && self.loaded_time[j] > 0.0 {
-                // No recovery (MODEL.md section 6): as pressures fall on the conforming
+                // No recovery (docs/model.md section 6): as pressures fall on the conforming
                 // surface the log law's value may drop, the deformation does not.
                 let mean = self.pressure_time[j] / self.loaded_time[j];
                 let c = creep_strain(self.loaded_time[j], mean) * p.liner_thickness;

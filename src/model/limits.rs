@@ -1,4 +1,4 @@
-//! The model's validity limits (MODEL.md section 2): a warning once per episode above the
+//! The model's validity limits (docs/model.md section 2): a warning once per episode above the
 //! liner's compressive yield; a hard stop above the pressure limit, past a share of the liner
 //! thickness, or when the contact centre leaves the cup under a real load (a dislocation).
 //! Checked at the end of every accepted integration step.

@@ -361,7 +361,7 @@ impl HipModel {
         &self.accumulators
     }
 
-    /// The settings that turn the sums into one year's damage (year factor of MODEL.md
+    /// The settings that turn the sums into one year's damage (year factor of docs/model.md
     /// section 7 from the time sampled so far).
     pub fn damage_settings(&self) -> DamageSettings {
         DamageSettings::new(&self.params, self.stats.sampled_time)

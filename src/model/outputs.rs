@@ -1,4 +1,4 @@
-//! The model's instantaneous outputs (INTERFACE.md), in the pelvis frame of the modelled side.
+//! The model's instantaneous outputs (docs/interface.md), in the pelvis frame of the modelled side.
 
 use super::stats::RunStats;
 use crate::dynamics::HeadBody;

@@ -1,4 +1,4 @@
-//! Run figures gathered at the samples (MODEL.md section 7): peak load and pressure, contact
+//! Run figures gathered at the samples (docs/model.md section 7): peak load and pressure, contact
 //! radius range, contact-path length, edge loading.
 
 use crate::contact::ContactLaw;

@@ -1,4 +1,4 @@
-//! Stepping a model (MODEL.md sections 3 and 5): the head dynamics advanced step by step, and
+//! Stepping a model (docs/model.md sections 3 and 5): the head dynamics advanced step by step, and
 //! the wear samples taken inside each step into the batch being filled. [`Stepping`] borrows
 //! the parts of a [`super::HipModel`] this touches apart from the surface sums, so that a full
 //! batch can be applied to the sums while the next one fills.

@@ -65,7 +65,7 @@ macro_rules! choice {
 }
 
 choice!(
-    /// Which hip is modelled (MODEL.md section 1): a left hip is mirrored (Z -> -Z) into a right one.
+    /// Which hip is modelled (docs/model.md section 1): a left hip is mirrored (Z -> -Z) into a right one.
     Side {
         /// Right hip: inputs used as given.
         Right = "right": "right hip: inputs used as given",
@@ -75,7 +75,7 @@ choice!(
 );
 
 choice!(
-    /// Sign convention of the load input (MODEL.md section 1).
+    /// Sign convention of the load input (docs/model.md section 1).
     LoadConvention {
         /// The physiological load F_f of Eq. 35, pushing the head into the cup.
         Drive = "drive": "the load F_f of Eq. 35 pushing the head into the cup",
@@ -85,7 +85,7 @@ choice!(
 );
 
 choice!(
-    /// Frame in which the load vector is expressed (MODEL.md section 1).
+    /// Frame in which the load vector is expressed (docs/model.md section 1).
     LoadFrame {
         /// Pelvis frame (X anterior, Y superior, Z lateral right).
         Pelvis = "pelvis": "pelvis frame: X anterior, Y superior, Z lateral",
@@ -99,13 +99,13 @@ choice!(
     InputSource {
         /// The host's inputs (FMU) or a gait file (CLI).
         Host = "host": "inputs set by the host (FMU) or read from a gait file (CLI)",
-        /// The builtin walking cycle of MODEL.md section 9.
-        BuiltinWalking = "builtin_walking": "the builtin walking cycle (MODEL.md section 9)",
+        /// The builtin walking cycle of docs/model.md section 9.
+        BuiltinWalking = "builtin_walking": "the builtin walking cycle (docs/model.md section 9)",
     }
 );
 
 choice!(
-    /// How the head starts (MODEL.md section 3).
+    /// How the head starts (docs/model.md section 3).
     InitialState {
         /// Static equilibrium under the first load plus gravity, at rest.
         Equilibrium = "equilibrium": "static equilibrium under the first load plus gravity, at rest",
@@ -115,7 +115,7 @@ choice!(
 );
 
 choice!(
-    /// Wear factor law (MODEL.md section 5).
+    /// Wear factor law (docs/model.md section 5).
     WearLaw {
         /// Kang et al. 2008, Eq. 32: k = 3.28e-7 ln(CS) + 1.62e-6 mm^3/(N m).
         Kang2008 = "kang2008": "Eq. 32: k = 3.28e-7 ln CS + 1.62e-6 mm^3/(N m)",
@@ -127,7 +127,7 @@ choice!(
 );
 
 choice!(
-    /// How sliding distance is attributed to elements (MODEL.md section 5).
+    /// How sliding distance is attributed to elements (docs/model.md section 5).
     SlidingModel {
         /// Each element slides with the head's own surface velocity at that element.
         Kinematic = "kinematic": "each element gets the slip of the head surface at that element",
@@ -137,7 +137,7 @@ choice!(
 );
 
 choice!(
-    /// Where the cross-shear ratio is evaluated (MODEL.md section 5).
+    /// Where the cross-shear ratio is evaluated (docs/model.md section 5).
     CrossShearModel {
         /// Each element's own CS from its orientation tensor.
         Element = "element": "each element's own CS from its orientation tensor",

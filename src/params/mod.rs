@@ -1,4 +1,4 @@
-//! Every model parameter, in SI units, with the paper's defaults (INTERFACE.md), serde
+//! Every model parameter, in SI units, with the paper's defaults (docs/interface.md), serde
 //! (TOML and JSON) and validation.
 
 mod choices;
@@ -14,7 +14,7 @@ pub use validate::{ParamError, MAX_MESH_RESOLUTION};
 
 use serde::{Deserialize, Serialize};
 
-/// The parameters of one model run. Field names are the contract of INTERFACE.md (the FMU's
+/// The parameters of one model run. Field names are the contract of docs/interface.md (the FMU's
 /// variable names, `--set name=value`, the `parameters` object of `summary.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -33,7 +33,7 @@ pub struct Params {
     pub head_density: f64,
     /// Coefficient of restitution `c_e`, 1 (Eq. 17: `D = (1 - c_e^2)/c_e`).
     pub restitution_coefficient: f64,
-    /// Floor of the captured impact speed `v_imp`, m/s (Eq. 20; MODEL.md section 2).
+    /// Floor of the captured impact speed `v_imp`, m/s (Eq. 20; docs/model.md section 2).
     pub reference_impact_speed: f64,
     /// Coulomb friction coefficient `mu`, 1 (0 as in the paper's Eq. 35).
     pub friction_coefficient: f64,
@@ -57,7 +57,7 @@ pub struct Params {
     pub input_source: InputSource,
     /// Mesh resolution `rho`: polar and azimuthal steps of pi/rho, 1.
     pub mesh_resolution: u32,
-    /// Wear sample interval `dt_w`, s (MODEL.md section 5).
+    /// Wear sample interval `dt_w`, s (docs/model.md section 5).
     pub wear_sample_interval: f64,
     /// Relative tolerance of the RK 4(5) error control, 1.
     pub relative_tolerance: f64,
@@ -75,9 +75,9 @@ pub struct Params {
     pub sliding_model: SlidingModel,
     /// Where the cross-shear ratio is evaluated.
     pub cross_shear_model: CrossShearModel,
-    /// Gait cycles per year of service, 1/yr (MODEL.md section 7).
+    /// Gait cycles per year of service, 1/yr (docs/model.md section 7).
     pub cycles_per_year: f64,
-    /// Period of one gait cycle, s (MODEL.md section 7).
+    /// Period of one gait cycle, s (docs/model.md section 7).
     pub cycle_period: f64,
     /// Years of service to predict, yr.
     pub service_years: u32,
@@ -90,7 +90,7 @@ pub struct Params {
     /// Largest penetration as a fraction of the liner thickness, 1.
     pub max_penetration_fraction: f64,
     /// Contact force below which a contact centre outside the cup is no dislocation and no
-    /// edge loading, N (MODEL.md section 2).
+    /// edge loading, N (docs/model.md section 2).
     pub dislocation_force_threshold: f64,
     /// Folder for result files written at the end of an FMU run ("" writes none).
     pub results_dir: String,

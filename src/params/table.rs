@@ -38,7 +38,7 @@ pub enum ParamValue {
 /// One row of the parameter table.
 #[derive(Clone, Copy)]
 pub struct ParamSpec {
-    /// The name (INTERFACE.md).
+    /// The name (docs/interface.md).
     pub name: &'static str,
     /// SI unit ("" for dimensionless).
     pub unit: &'static str,
@@ -140,7 +140,7 @@ const DEG: Option<&str> = Some("deg");
 const MM: Option<&str> = Some("mm");
 const MPA: Option<&str> = Some("MPa");
 
-/// Every parameter, in the order of INTERFACE.md.
+/// Every parameter, in the order of docs/interface.md.
 pub const PARAMETERS: &[ParamSpec] = &[
     real!(head_diameter, "m", MM, false, "femoral head diameter 2 R_h"),
     real!(radial_clearance, "m", MM, false, "radial clearance c = R_c - R_h"),

@@ -8,7 +8,7 @@ use std::fmt;
 /// A parameter outside its allowed range.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamError {
-    /// The parameter's name (INTERFACE.md).
+    /// The parameter's name (docs/interface.md).
     pub name: &'static str,
     /// The offending value as text, with its unit.
     pub value: String,

@@ -73,7 +73,7 @@ impl ElementFields {
 }
 
 /// The per-element map as CSV: one row per element of the cup mesh, after one year of
-/// service (MODEL.md sections 5-7); positions in the cup frame (e1, e2, p), mm.
+/// service (docs/model.md sections 5-7); positions in the cup frame (e1, e2, p), mm.
 pub fn maps_csv(mesh: &CupMesh, fields: &ElementFields) -> String {
     let mut out = String::with_capacity(mesh.len() * 160);
     out.push_str("theta[deg],phi[deg],x[mm],y[mm],z[mm],area[mm2],wear_kang2008[mm/yr],wear_kang2009[mm/yr],wear_constant[mm/yr],creep[mm],total[mm],mean_pressure[MPa],loaded_time[s/yr],cross_shear[1],wear_factor[mm3/Nm]\n");

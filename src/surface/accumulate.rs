@@ -1,4 +1,4 @@
-//! Per-element accumulators over a run (MODEL.md section 5): `sum P ds`, `sum P dt`, the
+//! Per-element accumulators over a run (docs/model.md section 5): `sum P ds`, `sum P dt`, the
 //! contact time `sum dt`, `sum ds` and the orientation tensor, updated at each wear sample
 //! over the elements of the patch only.
 //!
@@ -130,7 +130,7 @@ fn tangential(v: &Vector3<f64>, (st, ct): (f64, f64), (sp, cp): (f64, f64)) -> (
 }
 
 /// A local direction `(a_theta, a_phi)` at azimuth `(sin, cos)` turned into (e1, e2):
-/// the angle `phi + alpha` of MODEL.md section 1.
+/// the angle `phi + alpha` of docs/model.md section 1.
 fn to_cup_tangent((a_t, a_p): (f64, f64), (sp, cp): (f64, f64)) -> (f64, f64) {
     (cp * a_t - sp * a_p, sp * a_t + cp * a_p)
 }

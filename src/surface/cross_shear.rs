@@ -1,4 +1,4 @@
-//! Cross-shear from the 2x2 orientation tensor `T = sum w d d^T` (MODEL.md section 5,
+//! Cross-shear from the 2x2 orientation tensor `T = sum w d d^T` (docs/model.md section 5,
 //! Eqs. 30-31): `CS = lambda_min / trace`, the PMO along the `lambda_max` eigenvector.
 
 use serde::{Deserialize, Serialize};
@@ -31,7 +31,7 @@ impl OrientationTensor {
 
     /// This tensor, given in an element's tangent frame (e_theta, e_phi), in the cup frame
     /// (e1, e2) at the element's azimuth `(sin, cos)`: a direction at angle alpha from e_theta
-    /// has the angle `phi + alpha` there (MODEL.md section 1), so `T' = R(phi) T R(phi)^T`.
+    /// has the angle `phi + alpha` there (docs/model.md section 1), so `T' = R(phi) T R(phi)^T`.
     #[inline]
     pub fn turned(&self, (sp, cp): (f64, f64)) -> OrientationTensor {
         OrientationTensor {

@@ -1,4 +1,4 @@
-//! From the accumulated sums to damage (MODEL.md sections 5-7): cross-shear, wear factors,
+//! From the accumulated sums to damage (docs/model.md sections 5-7): cross-shear, wear factors,
 //! linear and volumetric wear under each law, creep and total penetration, scaled to a year of
 //! service by the year factor.
 //!
@@ -23,7 +23,7 @@ use crate::params::{CrossShearModel, Params, WearLaw};
 /// What the damage figures are computed with.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DamageSettings {
-    /// `cycles_per_year * cycle_period / simulated_time`, 1 (MODEL.md section 7).
+    /// `cycles_per_year * cycle_period / simulated_time`, 1 (docs/model.md section 7).
     pub year_factor: f64,
     /// Gait cycles per year of this run, 1/yr.
     pub cycles_per_year: f64,
@@ -403,7 +403,7 @@ fn path_figures(activities: &[Activity]) -> (f64, f64) {
     (cross_shear, tensor.pmo_angle())
 }
 
-/// The surface figures after one year of service of a mix of activities (MODEL.md sections
+/// The surface figures after one year of service of a mix of activities (docs/model.md sections
 /// 5-7), computed over chunks of elements split between `threads`: the even chunks combined
 /// in order, the odd ones likewise, then the two, so the result is the same for any thread
 /// count; nothing is allocated. 1 to 16 activities that pass [`check_mix`], all on `mesh`.
@@ -507,7 +507,7 @@ pub fn damage_figures(acc: &Accumulators, mesh: &CupMesh, s: &DamageSettings) ->
     damage_figures_threaded(acc, mesh, s, &KernelThreads::single())
 }
 
-/// One year of service under the paper's constant geometry (MODEL.md section 7).
+/// One year of service under the paper's constant geometry (docs/model.md section 7).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct YearFigures {
     /// The year, from 1.
@@ -616,7 +616,7 @@ mod tests {
     }
 
     /// Each element's damage from the sums with the standard library's logarithm and
-    /// exponential, as MODEL.md sections 5-7 write it, against the vectorised evaluation; and
+    /// exponential, as docs/model.md sections 5-7 write it, against the vectorised evaluation; and
     /// the figures' maxima are the elements' maxima.
     #[test]
     fn element_damage_follows_the_model_and_makes_the_figures() {

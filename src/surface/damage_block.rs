@@ -1,4 +1,4 @@
-//! The damage of a block of consecutive elements (MODEL.md sections 5-7), one array per
+//! The damage of a block of consecutive elements (docs/model.md sections 5-7), one array per
 //! quantity, in branch-free loops that the compiler vectorises (with [`super::vecmath`]'s
 //! logarithm and exponential): the per-element arithmetic behind [`super::damage`]'s element
 //! damage, maps and figures, so that all three agree exactly.

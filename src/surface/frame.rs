@@ -1,4 +1,4 @@
-//! The cup's orientation and tangent frame (MODEL.md section 1).
+//! The cup's orientation and tangent frame (docs/model.md section 1).
 
 use crate::params::Params;
 use nalgebra::Vector3;

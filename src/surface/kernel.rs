@@ -1,4 +1,4 @@
-//! The surface kernel (MODEL.md section 5): a batch of wear samples applied to the sums of a
+//! The surface kernel (docs/model.md section 5): a batch of wear samples applied to the sums of a
 //! range of rows.
 //!
 //! Per row and sample, every per-element quantity is a linear form in the element's

@@ -1,4 +1,4 @@
-//! The cup mesh (MODEL.md section 4): a spherical grid about the cup pole, polar and
+//! The cup mesh (docs/model.md section 4): a spherical grid about the cup pole, polar and
 //! azimuthal steps of pi/rho, a partial last row where the opening angle is not a multiple of
 //! the step, exact element areas.
 

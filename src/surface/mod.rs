@@ -1,5 +1,5 @@
 //! The cup's bearing surface: its frame and mesh, the contact patch, and the damage
-//! accumulators (MODEL.md sections 4-8).
+//! accumulators (docs/model.md sections 4-8).
 
 pub mod accumulate;
 pub mod cross_shear;

@@ -1,4 +1,4 @@
-//! The contact-patch search (MODEL.md section 4): the rows the patch spans and, in each, the
+//! The contact-patch search (docs/model.md section 4): the rows the patch spans and, in each, the
 //! column span found directly from spherical trigonometry, so that only the elements inside
 //! the patch are touched. Never a scan of the whole mesh.
 

@@ -1,7 +1,7 @@
 //! Natural and base-10 logarithms and the exponential on `f64`, written with bit operations,
 //! selects and polynomials only: no branch and no library call, so that a loop over elements
 //! calling them is vectorised by the compiler (eight elements at a time with AVX-512), where
-//! `f64::ln` and `f64::exp` are a call per element. The damage evaluation (MODEL.md sections
+//! `f64::ln` and `f64::exp` are a call per element. The damage evaluation (docs/model.md sections
 //! 5-6: Eqs. 32-34) uses them for every element, so its figures and the maps agree exactly.
 //!
 //! Accuracy against the standard library (tests below, 200,000 arguments each over the

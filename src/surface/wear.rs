@@ -1,5 +1,5 @@
 //! Wear factor laws (Eqs. 32, 33), Archard wear (Eq. 23) and Lee-Pienkowski creep
-//! (Eq. 34 as MODEL.md section 6 reads it). The logarithms and the exponential are
+//! (Eq. 34 as docs/model.md section 6 reads it). The logarithms and the exponential are
 //! [`super::vecmath`]'s (within 1-2 ulp of the library's), so that the damage evaluation's
 //! loops over elements are vectorised; the functions are branch-free for the same reason.
 
@@ -40,7 +40,7 @@ pub fn kang_factors(cross_shear: f64, mean_pressure: f64) -> [f64; 2] {
     [kang2008_of_ln(ln_cs), kang2009_of_ln(ln_cs, mean_pressure)]
 }
 
-/// Creep strain of Lee & Pienkowski (Eq. 34 read as in MODEL.md section 6):
+/// Creep strain of Lee & Pienkowski (Eq. 34 read as in docs/model.md section 6):
 /// `[3.491e-3 + 7.996e-4 (log10(t / min) - 4)] * p_mean / MPa`, clamped at 0.
 /// `loaded_time` in s, `mean_pressure` in Pa; returns a strain, 1.
 #[inline]

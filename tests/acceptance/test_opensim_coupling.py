@@ -45,7 +45,7 @@ def test_ground_frame_joint_reaction_gives_the_cli_figures(fmu, tmp_path):
 
 
 def test_a_left_hip_drive_in_the_pelvis_frame_is_the_mirrored_right(fmu, tmp_path):
-    # Mirroring Z -> -Z (MODEL.md section 1): the pelvis-frame drive's z component changes sign;
+    # Mirroring Z -> -Z (docs/model.md section 1): the pelvis-frame drive's z component changes sign;
     # OpenSim's left-hip coordinates are anatomical, so the angles are the right hip's.
     cycle = builtin_table(fmu)
     motion, forces = tmp_path / "left.mot", tmp_path / "left.sto"

@@ -18,7 +18,7 @@ USAGE:
     hipwear cycle builtin_walking
     hipwear help
 
-simulate   runs a gait (default: the builtin walking cycle, MODEL.md section 9) with the
+simulate   runs a gait (default: the builtin walking cycle, docs/model.md section 9) with the
            paper's implant and prints the summary next to the paper's figures
   GAIT: nothing (the builtin walking cycle), or
   --gait FILE.csv  a CSV table: time[s],hip_force_x[N],hip_force_y[N],hip_force_z[N],

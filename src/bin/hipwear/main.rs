@@ -1,4 +1,4 @@
-//! `hipwear`: the command line of the HipWear model (INTERFACE.md).
+//! `hipwear`: the command line of the HipWear model (docs/interface.md).
 
 mod args;
 mod report;
