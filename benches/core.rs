@@ -102,7 +102,7 @@ fn fmu_steps(c: &mut Criterion) {
 /// Three FMU instances on one host thread, every real output read after every 1 ms step:
 /// stepped in turn (a host coupling three models, each step of each in lockstep) and, against
 /// it, one after the other. Each instance keeps a helper thread of its own, so that in turn the
-/// helpers wait beside each other's work (BENCHMARKS.md, the eleventh session).
+/// helpers wait beside each other's work (BENCHMARKS.md, "Decisions measured").
 fn fmu_instances(c: &mut Criterion) {
     let mut group = c.benchmark_group("fmu_three_instances");
     group.sample_size(10).measurement_time(Duration::from_secs(30));
@@ -254,7 +254,8 @@ fn multiply_adds_avx512(seed: f64) -> f64 {
 /// The machine's own speed, to read the other figures against on a shared and noisy VM
 /// (BENCHMARKS.md): 1e8 eight-lane multiply-adds in independent chains, so that the vector
 /// ports, not a latency, bound them. Vector multiply-adds per second are 1e8 over the time;
-/// this machine's cores retire two a cycle. Skipped on CPUs without AVX-512.
+/// a core with two 512-bit ports retires two a cycle, one with one port one. Skipped on CPUs
+/// without AVX-512.
 fn reference(c: &mut Criterion) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx512f") {

@@ -165,7 +165,7 @@ impl<const N: usize> DamageBlock<N> {
             self.pressure[i] = pressure_time[i] / contact_time[i];
         }
         // The wear factors in a loop of their own, after the square root and the divisions:
-        // measured faster than one loop (BENCHMARKS.md, the eighth session).
+        // measured faster than one loop (BENCHMARKS.md, "Decisions measured").
         for i in 0..len {
             let loaded = contact_time[i] > 0.0;
             let (cross_shear, mean_pressure) = (self.ratio[i], self.pressure[i]);

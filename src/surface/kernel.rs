@@ -17,10 +17,9 @@
 //! the patch): 30 vector operations per chunk and sample with AVX-512 where Eq. 11's series
 //! takes three terms, 31 where it takes four (the `(K / Gamma) dt` of the pressure folded into
 //! the compression's constants, the compression written in `cos psi` so that `sin^2 psi` is
-//! one operation, the masks into the sums' additions), which the two vector ports of this
-//! machine's cores retire in 15 cycles at best; measured about 21 (91% of a 0.52 s run on
-//! one CPU, `perf record`, at the reference bench's 3.2 GHz over 7.2e7 chunk-samples), 2.6
-//! cycles per element-sample.
+//! one operation, the masks into the sums' additions), which a core with two 512-bit vector
+//! ports retires in 15 cycles at best; such a core runs it in about 21 (BENCHMARKS.md, "What
+//! bounds the CLI"), 2.6 cycles per element-sample.
 
 use super::accumulate::{BatchPart, RowSums, SampleTerms, Span, BATCH_SAMPLES};
 #[cfg(target_arch = "x86_64")]

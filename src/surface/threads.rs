@@ -119,8 +119,8 @@ impl KernelThreads {
     /// 0.9, 0.5 at first. Overlapped, the helper takes the larger share while the calling
     /// thread steps the dynamics; plain, the share evens out what else differs between the
     /// threads (the rows' costs, the caches, the two CPUs of a virtual machine: the helper's
-    /// upper rows took 16% longer than the caller's lower ones at an even split of FMU
-    /// reads, BENCHMARKS.md, the eleventh session). The share changes the balance only,
+    /// upper rows can take 16% longer than the caller's lower ones at an even split of FMU
+    /// reads, BENCHMARKS.md, "Decisions measured"). The share changes the balance only,
     /// never the sums.
     pub fn helper_share(&self, kind: SplitKind) -> f64 {
         f64::from_bits(self.shares[kind as usize].load(Ordering::Relaxed))
@@ -232,8 +232,8 @@ impl Helper {
 
     /// Waits until the helper is done with the job posted last; its panic, if it panicked.
     /// Awake for up to [`BUSY_WAIT`] first ([`wait_awake`]): a caller asleep on the condition
-    /// variable took 20-36 us a hand-over to wake on this machine, about a tenth of an FMU
-    /// read's share of the samples (BENCHMARKS.md, the eleventh session).
+    /// variable takes 20-36 us a hand-over to wake, about a tenth of an FMU read's share of
+    /// the samples (BENCHMARKS.md, "Decisions measured").
     fn wait(&self) -> Option<Box<dyn Any + Send>> {
         let posted = self.shared.jobs_posted.load(Ordering::Relaxed);
         wait_awake(|| self.shared.jobs_done.load(Ordering::Acquire) == posted);
@@ -292,9 +292,9 @@ const BUSY_WAIT: Duration = Duration::from_millis(1);
 
 /// Returns once `ready` holds or [`BUSY_WAIT`] has passed, yielding the CPU between looks: a
 /// thread with work on the same CPU runs meanwhile (with none, the yield returns at once).
-/// Spinning instead took the CPU from it: three FMU instances stepped in turn by one host
+/// Spinning instead takes the CPU from it: three FMU instances stepped in turn by one host
 /// thread took twice as long as one after the other, and three CLI runs at once on two cores
-/// a quarter longer (BENCHMARKS.md, the eleventh session).
+/// a quarter longer (BENCHMARKS.md, "Decisions measured").
 fn wait_awake(ready: impl Fn() -> bool) {
     let start = Instant::now();
     while !ready() && start.elapsed() < BUSY_WAIT {

@@ -96,7 +96,7 @@ pub fn ln(x: f64) -> f64 {
     let z = s * s;
     // Estrin's scheme (pairs, then pairs of pairs in z^2, z^4): a dependency chain half as
     // long as Horner's, at two products more, measured faster in the damage evaluation's
-    // loop (BENCHMARKS.md, the eighth session).
+    // loop (BENCHMARKS.md, "Decisions measured").
     let c = &LN_SERIES;
     let z2 = z * z;
     let z4 = z2 * z2;

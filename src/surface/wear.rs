@@ -46,7 +46,7 @@ pub fn kang_factors(cross_shear: f64, mean_pressure: f64) -> [f64; 2] {
 #[inline]
 pub fn creep_strain(loaded_time: f64, mean_pressure: f64) -> f64 {
     // A product rather than a quotient (within an ulp of `loaded_time / 60`): the division
-    // took a tenth of the damage evaluation's time (BENCHMARKS.md).
+    // took a tenth of the damage evaluation's time (BENCHMARKS.md, "Decisions measured").
     let minutes = loaded_time * (1.0 / 60.0);
     let strain = ((3.491e-3 + 7.996e-4 * (log10(minutes) - 4.0)) * mean_pressure * 1e-6).max(0.0);
     if loaded_time > 0.0 && mean_pressure > 0.0 {
