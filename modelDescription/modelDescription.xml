@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hipwear" guid="{8dce8ffc-cf47-1b13-7dd2-0ca95206ecf4}" description="Wear and creep of a metal-on-polyethylene hip implant (Askari and Andersen 2019)" generationTool="hipwear 0.1.0" version="0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="hipwear" guid="{c55ff5fb-6692-34e1-95bd-57576209cb50}" description="Wear and creep of a metal-on-polyethylene hip implant (Askari and Andersen 2019)" generationTool="hipwear 0.1.0" version="0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="hipwear" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/yr"/>
@@ -33,7 +33,7 @@
     </Enumeration></SimpleType>
     <SimpleType name="InputSource"><Enumeration>
       <Item name="host" value="1" description="inputs set by the host (FMU) or read from a gait file (CLI)"/>
-      <Item name="builtin_walking" value="2" description="the builtin walking cycle (MODEL.md section 9)"/>
+      <Item name="builtin_walking" value="2" description="the builtin walking cycle (docs/model.md section 9)"/>
     </Enumeration></SimpleType>
     <SimpleType name="InitialState"><Enumeration>
       <Item name="equilibrium" value="1" description="static equilibrium under the first load plus gravity, at rest"/>

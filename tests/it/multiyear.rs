@@ -2,9 +2,7 @@
 //! (`geometry_update_cycles` > 0): the rates fall as the surface conforms, the result converges
 //! in the update interval, and the settings that cannot take it say so.
 
-mod support;
-
-use support::cli::{hipwear, json, rel, scratch};
+use crate::support::cli::{hipwear, json, rel, scratch};
 
 /// The multi-year settings of docs/multiyear.md, coarser than the defaults (measured there).
 const SETTINGS: [&str; 4] = ["--set", "mesh_resolution=90", "--set", "wear_sample_interval=7e-4"];

@@ -3,8 +3,7 @@
 //! threads, and agreement with the CLI's model.
 #![allow(unsafe_code)]
 
-mod support;
-
+use crate::support::fmu::*;
 use hipwear::fmi2::variables::PARAMETER_BASE;
 use hipwear::fmi2::xml::guid;
 use hipwear::model::HipModel;
@@ -13,7 +12,6 @@ use hipwear::summary::Summary;
 use std::ffi::{c_char, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
-use support::fmu::*;
 #[test]
 fn version_and_platform() {
     assert_eq!(unsafe { CStr::from_ptr(fmi2GetVersion()) }.to_str().unwrap(), "2.0");

@@ -2,13 +2,11 @@
 //! 100 s, a million small steps without memory growth, 16 instances in 16 threads.
 #![allow(unsafe_code)]
 
-mod support;
-
+use crate::support::fmu::*;
 use hipwear::gait::{ConstantLoad, LoadSpec};
 use hipwear::model::{HipModel, ModelError, RunWindow, Violation};
 use hipwear::params::{InitialState, LoadConvention, LoadFrame, Params};
 use nalgebra::Vector3;
-use support::fmu::*;
 
 const SPEC: LoadSpec = LoadSpec {
     convention: LoadConvention::Drive,
@@ -140,7 +138,7 @@ fn step_sizes_from_1e_9_to_100_s_work() {
 }
 
 fn resident_kb() -> u64 {
-    support::counting::resident_bytes().expect("this test reads VmRSS of /proc/self/status") / 1024
+    crate::support::counting::resident_bytes().expect("this test reads VmRSS of /proc/self/status") / 1024
 }
 
 #[test]

@@ -5,14 +5,12 @@
 //! the seven sums. No patch search, no series, no batching: a brute-force loop over all
 //! elements and samples, so the kernel's spans, series and arithmetic are all under test.
 
+use crate::support::fuzz::Rng;
 use hipwear::contact::ContactLaw;
 use hipwear::params::{Params, SlidingModel};
 use hipwear::surface::accumulate::{accumulate, flush, Accumulators, Batch};
 use hipwear::surface::{ContactSample, CupFrame, CupMesh, KernelThreads};
 use nalgebra::Vector3;
-use support::fuzz::Rng;
-
-mod support;
 
 /// Walking-like samples: normals scattered about a point 20 deg off the cup pole, penetrations
 /// of 5 to 30 um, head velocities and angular velocities of gait's size.

@@ -1,6 +1,6 @@
 //! Years of service under the paper's constant geometry: every year wears like the first, and
 //! creep follows Lee-Pienkowski's log law of the accumulated loaded time. (The updated surface:
-//! tests/multiyear.rs.)
+//! tests/it/multiyear.rs.)
 
 use std::process::Command;
 

@@ -3,15 +3,13 @@
 //! noise, separate time bases for motion and forces, and every mistake that once gave a
 //! confident wrong answer, each with its exit status and the key words of its sentence.
 
-mod support;
-
+use crate::support::cli::{figure, hipwear, json, rel, scratch};
 use hipwear::gait::builtin::{BuiltinWalking, WALKING_PERIOD};
 use hipwear::gait::kinematics::femur_rotation;
 use hipwear::gait::GaitSignal;
 use hipwear::params::Side;
 use std::fmt::Write as _;
 use std::path::Path;
-use support::cli::{figure, hipwear, json, rel, scratch};
 
 /// A trial made of the builtin cycle, time-scaled stride by stride.
 struct TrialSpec {

@@ -2,10 +2,8 @@
 //! the activities, creep follows Eq. 34 of the year's total loaded time at the time-weighted
 //! mean pressure, per element; one activity is the single run; bad mixes get one sentence.
 
-mod support;
-
+use crate::support::cli::{figure, hipwear, rel, scratch, simulate_rho90};
 use std::path::Path;
-use support::cli::{figure, hipwear, rel, scratch, simulate_rho90};
 
 /// A second activity: the builtin cycle with its loads 1.25 times and its period 1.4 s (a
 /// stand-in for stair climbing), written as a CSV gait into `dir`.

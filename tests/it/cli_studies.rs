@@ -1,10 +1,8 @@
 //! The command line for studies: gait files, result files, sweeps, and clear errors that leave
 //! nothing behind.
 
-mod support;
-
+use crate::support::cli::{figure, hipwear, json, rel, scratch, simulate_rho90};
 use std::path::Path;
-use support::cli::{figure, hipwear, json, rel, scratch, simulate_rho90};
 
 const FIGURES: [&[&str]; 4] = [
     &["volumetric_wear_mm3_per_year", "kang2008"],

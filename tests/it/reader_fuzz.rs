@@ -11,9 +11,7 @@ const SPEC: LoadSpec = LoadSpec {
     frame: LoadFrame::Pelvis,
 };
 
-mod support;
-
-use support::fuzz::Rng;
+use crate::support::fuzz::Rng;
 
 /// A number in `0..n` as an index.
 fn below(rng: &mut Rng, n: usize) -> usize {
