@@ -35,11 +35,11 @@ fi
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy -D warnings"
-cargo clippy --release --workspace --all-targets -- -D warnings
+cargo clippy --release --workspace --all-targets --features test-hooks -- -D warnings
 echo "== build target/fmu/hipwear.fmu (the importer tests and the acceptance tests load it)"
 bash fmu/build.sh
-echo "== cargo test --release (the library, the CLI, the FMU's exports)"
-cargo test --release
+echo "== cargo test --release --features test-hooks (the library, the CLI, the FMU's exports)"
+cargo test --release --features test-hooks
 echo "== cargo test --release -p hipwear-importer-tests (the fmi and fmi-sys crates)"
 cargo test --release -p hipwear-importer-tests
 echo "== benchmarks compile"

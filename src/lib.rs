@@ -5,6 +5,7 @@
 //! -> samples -> [`surface`] accumulators -> [`summary`] -> the outside world.
 //! [`model::HipModel`] is the one object a driver steps.
 #![deny(unsafe_code)]
+#![deny(unsafe_op_in_unsafe_fn)]
 #![warn(missing_docs)]
 
 pub mod contact;

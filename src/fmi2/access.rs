@@ -1,8 +1,9 @@
 //! Value access by reference (`fmi2GetXXX`, `fmi2SetXXX`), input derivatives, status queries
 //! and the serialized FMU state, in safe Rust on [`Instance`].
 
-use super::instance::{allowed, FmiState, Instance, Snapshot, Status};
-use super::variables::{by_reference, Output, Role, VarType, Variable};
+use super::instance::Instance;
+use super::state::{allowed, FmiState, Status};
+use super::variables::{by_reference, DamageOutput, NowOutput, Output, Role, VarType, Variable};
 use crate::model::HipModel;
 use crate::params::{ParamValue, WearLaw};
 use crate::surface::damage::law_index;
@@ -42,6 +43,31 @@ enum Value {
     Text(String),
 }
 
+/// The family of get and set functions a call came through (`fmi2GetReal`, ...).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Access {
+    /// `fmi2GetReal`, `fmi2SetReal`, input derivatives.
+    Real,
+    /// `fmi2GetInteger`, `fmi2SetInteger` (and enumerations).
+    Integer,
+    /// `fmi2GetBoolean`, `fmi2SetBoolean`.
+    Boolean,
+    /// `fmi2GetString`, `fmi2SetString`.
+    String,
+}
+
+impl Access {
+    /// The FMI type name, for messages.
+    fn name(self) -> &'static str {
+        match self {
+            Access::Real => "Real",
+            Access::Integer => "Integer",
+            Access::Boolean => "Boolean",
+            Access::String => "String",
+        }
+    }
+}
+
 fn type_name(ty: VarType) -> &'static str {
     match ty {
         VarType::Real => "Real",
@@ -52,24 +78,28 @@ fn type_name(ty: VarType) -> &'static str {
     }
 }
 
-/// Whether `ty` is accessed through the functions of `access` ("Real", "Integer", ...).
-fn accessed_as(ty: VarType, access: &str) -> bool {
+/// Whether a variable of type `ty` is read and written through the functions of `access`
+/// (an enumeration through the Integer ones, FMI 2.0 section 2.2.7).
+fn accessed_as(ty: VarType, access: Access) -> bool {
     match ty {
-        VarType::Enumeration(_) => access == "Integer",
-        other => type_name(other) == access,
+        VarType::Real => access == Access::Real,
+        VarType::Integer | VarType::Enumeration(_) => access == Access::Integer,
+        VarType::Boolean => access == Access::Boolean,
+        VarType::String => access == Access::String,
     }
 }
 
 impl Instance {
-    fn lookup(&mut self, function: &str, access: &str, vr: u32) -> Result<&'static Variable, Status> {
+    fn lookup(&mut self, function: &str, access: Access, vr: u32) -> Result<&'static Variable, Status> {
         match by_reference(vr) {
             Some(var) if accessed_as(var.ty, access) => Ok(var),
             Some(var) => Err(self.fail(
                 Status::Error,
                 &format!(
-                    "{function}: value reference {vr} is `{}`, a {} variable, not {access}",
+                    "{function}: value reference {vr} is `{}`, a {} variable, not {}",
                     var.name,
-                    type_name(var.ty)
+                    type_name(var.ty),
+                    access.name()
                 ),
             )),
             None => Err(self.fail(Status::Error, &format!("{function}: unknown value reference {vr}"))),
@@ -106,46 +136,47 @@ impl Instance {
         let o = model.outputs();
         let law = law_index(model.params().wear_law);
         let year_factor = model.damage_settings().year_factor;
-        let real = |x: f64| Ok(Value::Real(x));
         match output {
-            Output::ContactForceX => real(o.contact_force.x),
-            Output::ContactForceY => real(o.contact_force.y),
-            Output::ContactForceZ => real(o.contact_force.z),
-            Output::ContactForce => real(o.contact_force_magnitude),
-            Output::Penetration => real(o.penetration),
-            Output::EccentricityX => real(o.eccentricity.x),
-            Output::EccentricityY => real(o.eccentricity.y),
-            Output::EccentricityZ => real(o.eccentricity.z),
-            Output::ContactPressureMax => real(o.contact_pressure_max),
-            Output::ContactRadius => real(o.contact_radius),
-            Output::ContactHalfAngle => real(o.contact_half_angle),
-            Output::SlidingSpeed => real(o.sliding_speed),
-            Output::FrictionMomentX => real(o.friction_moment.x),
-            Output::FrictionMomentY => real(o.friction_moment.y),
-            Output::FrictionMomentZ => real(o.friction_moment.z),
-            Output::SlidingDistance => real(o.sliding_distance),
-            Output::InContact => Ok(Value::Boolean(o.in_contact)),
-            Output::EdgeLoading => Ok(Value::Boolean(o.edge_loading)),
-            damage_output => {
+            Output::Now(now) => Ok(match now {
+                NowOutput::ContactForceX => Value::Real(o.contact_force.x),
+                NowOutput::ContactForceY => Value::Real(o.contact_force.y),
+                NowOutput::ContactForceZ => Value::Real(o.contact_force.z),
+                NowOutput::ContactForce => Value::Real(o.contact_force_magnitude),
+                NowOutput::Penetration => Value::Real(o.penetration),
+                NowOutput::EccentricityX => Value::Real(o.eccentricity.x),
+                NowOutput::EccentricityY => Value::Real(o.eccentricity.y),
+                NowOutput::EccentricityZ => Value::Real(o.eccentricity.z),
+                NowOutput::ContactPressureMax => Value::Real(o.contact_pressure_max),
+                NowOutput::ContactRadius => Value::Real(o.contact_radius),
+                NowOutput::ContactHalfAngle => Value::Real(o.contact_half_angle),
+                NowOutput::SlidingSpeed => Value::Real(o.sliding_speed),
+                NowOutput::FrictionMomentX => Value::Real(o.friction_moment.x),
+                NowOutput::FrictionMomentY => Value::Real(o.friction_moment.y),
+                NowOutput::FrictionMomentZ => Value::Real(o.friction_moment.z),
+                NowOutput::SlidingDistance => Value::Real(o.sliding_distance),
+                NowOutput::InContact => Value::Boolean(o.in_contact),
+                NowOutput::EdgeLoading => Value::Boolean(o.edge_loading),
+            }),
+            Output::Damage(damage) => {
                 let d = self.damage();
                 let per_run = |annual: f64| if year_factor > 0.0 { annual / year_factor } else { 0.0 };
-                real(match damage_output {
-                    Output::WearDepthMax => per_run(d.linear_wear[law]),
-                    Output::WearVolume => per_run(d.volumetric_wear[law]),
-                    Output::AnnualWearDepth => d.linear_wear[law],
-                    Output::AnnualWearVolume => d.volumetric_wear[law],
-                    Output::AnnualCreepDepth => d.creep_max,
-                    Output::AnnualTotalPenetration => d.total_penetration_max,
-                    Output::CrossShearRatio => d.cross_shear,
-                    Output::PmoAngle => d.pmo_angle,
-                    Output::WearFactor => d.wear_factor,
-                    _ => d.mean_pressure_max,
-                })
+                Ok(Value::Real(match damage {
+                    DamageOutput::WearDepthMax => per_run(d.linear_wear[law]),
+                    DamageOutput::WearVolume => per_run(d.volumetric_wear[law]),
+                    DamageOutput::AnnualWearDepth => d.linear_wear[law],
+                    DamageOutput::AnnualWearVolume => d.volumetric_wear[law],
+                    DamageOutput::AnnualCreepDepth => d.creep_max,
+                    DamageOutput::AnnualTotalPenetration => d.total_penetration_max,
+                    DamageOutput::CrossShearRatio => d.cross_shear,
+                    DamageOutput::PmoAngle => d.pmo_angle,
+                    DamageOutput::WearFactor => d.wear_factor,
+                    DamageOutput::MeanPressureMax => d.mean_pressure_max,
+                }))
             }
         }
     }
 
-    fn read(&mut self, function: &str, access: &str, vr: u32) -> Result<Value, Status> {
+    fn read(&mut self, function: &str, access: Access, vr: u32) -> Result<Value, Status> {
         let var = self.lookup(function, access, vr)?;
         match var.role {
             Role::Input(k) => Ok(Value::Real(self.current.inputs[k])),
@@ -160,10 +191,11 @@ impl Instance {
     }
 
     /// `fmi2GetReal`, `fmi2GetInteger`, `fmi2GetBoolean`: reads each reference with `store`.
-    fn get_each(&mut self, function: &str, access: &str, vrs: &[u32], mut store: impl FnMut(usize, Value)) -> Status {
+    fn get_each(&mut self, function: &str, access: Access, vrs: &[u32], mut store: impl FnMut(usize, Value)) -> Status {
         if let Err(s) = self.check_state(function, allowed::GET) {
             return s;
         }
+        #[cfg(feature = "test-hooks")]
         self.maybe_panic();
         for (k, vr) in vrs.iter().enumerate() {
             match self.read(function, access, *vr) {
@@ -176,7 +208,7 @@ impl Instance {
 
     /// `fmi2GetReal`.
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
-        self.get_each("fmi2GetReal", "Real", vrs, |k, v| {
+        self.get_each("fmi2GetReal", Access::Real, vrs, |k, v| {
             if let Value::Real(x) = v {
                 values[k] = x;
             }
@@ -185,7 +217,7 @@ impl Instance {
 
     /// `fmi2GetInteger` (integers and enumerations, items numbered from 1).
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Status {
-        self.get_each("fmi2GetInteger", "Integer", vrs, |k, v| {
+        self.get_each("fmi2GetInteger", Access::Integer, vrs, |k, v| {
             if let Value::Integer(x) = v {
                 values[k] = x;
             }
@@ -194,7 +226,7 @@ impl Instance {
 
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Status {
-        self.get_each("fmi2GetBoolean", "Boolean", vrs, |k, v| {
+        self.get_each("fmi2GetBoolean", Access::Boolean, vrs, |k, v| {
             if let Value::Boolean(x) = v {
                 values[k] = x;
             }
@@ -204,7 +236,7 @@ impl Instance {
     /// `fmi2GetString`: the texts stay valid until the next call on this instance.
     pub fn get_string(&mut self, vrs: &[u32]) -> Result<&[std::ffi::CString], Status> {
         let mut texts = Vec::with_capacity(vrs.len());
-        let status = self.get_each("fmi2GetString", "String", vrs, |_, v| {
+        let status = self.get_each("fmi2GetString", Access::String, vrs, |_, v| {
             if let Value::Text(s) = v {
                 texts.push(std::ffi::CString::new(s.replace('\0', "")).unwrap_or_default());
             }
@@ -216,7 +248,7 @@ impl Instance {
         Ok(&self.strings)
     }
 
-    fn write(&mut self, function: &str, access: &str, vr: u32, value: ParamValue) -> Result<(), Status> {
+    fn write(&mut self, function: &str, access: Access, vr: u32, value: ParamValue) -> Result<(), Status> {
         let var = self.lookup(function, access, vr)?;
         let state = self.current.state;
         if let ParamValue::Real(x) = value {
@@ -287,10 +319,11 @@ impl Instance {
     /// and parameters the call had written get back the values they held before it (the
     /// parameters are copied once, when the call first reaches one, so that setting inputs
     /// copies nothing).
-    fn set_each(&mut self, function: &str, access: &str, vrs: &[u32], value: impl Fn(usize) -> ParamValue) -> Status {
+    fn set_each(&mut self, function: &str, access: Access, vrs: &[u32], value: impl Fn(usize) -> ParamValue) -> Status {
         if let Err(s) = self.check_state(function, allowed::SET) {
             return s;
         }
+        #[cfg(feature = "test-hooks")]
         self.maybe_panic();
         let inputs_before = self.current.inputs;
         let mut params_before = None;
@@ -324,24 +357,26 @@ impl Instance {
 
     /// `fmi2SetReal`.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        self.set_each("fmi2SetReal", "Real", vrs, |k| ParamValue::Real(values[k]))
+        self.set_each("fmi2SetReal", Access::Real, vrs, |k| ParamValue::Real(values[k]))
     }
 
     /// `fmi2SetInteger`.
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
-        self.set_each("fmi2SetInteger", "Integer", vrs, |k| {
+        self.set_each("fmi2SetInteger", Access::Integer, vrs, |k| {
             ParamValue::Integer(i64::from(values[k]))
         })
     }
 
     /// `fmi2SetBoolean`: the FMU has no Boolean inputs or parameters.
     pub fn set_boolean(&mut self, vrs: &[u32], _values: &[bool]) -> Status {
-        self.set_each("fmi2SetBoolean", "Boolean", vrs, |_| ParamValue::Integer(0))
+        self.set_each("fmi2SetBoolean", Access::Boolean, vrs, |_| ParamValue::Integer(0))
     }
 
     /// `fmi2SetString`.
     pub fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Status {
-        self.set_each("fmi2SetString", "String", vrs, |k| ParamValue::Text(values[k].clone()))
+        self.set_each("fmi2SetString", Access::String, vrs, |k| {
+            ParamValue::Text(values[k].clone())
+        })
     }
 
     /// `fmi2SetRealInputDerivatives`: first derivatives of inputs for the next step.
@@ -353,7 +388,7 @@ impl Instance {
         // All or none: the slopes are written once every value passed.
         let mut slopes = self.current.input_slopes;
         for (k, vr) in vrs.iter().enumerate() {
-            let var = match self.lookup(NAME, "Real", *vr) {
+            let var = match self.lookup(NAME, Access::Real, *vr) {
                 Ok(v) => v,
                 Err(s) => return s,
             };
@@ -440,69 +475,4 @@ impl Instance {
 fn set_tunables(model: &mut HipModel, params: &crate::params::Params) -> Result<(), crate::model::ModelError> {
     model.set_cycles_per_year(params.cycles_per_year)?;
     model.set_cycle_period(params.cycle_period)
-}
-
-/// The serialisable form of a [`Snapshot`].
-#[derive(serde::Serialize, serde::Deserialize)]
-struct SerialSnapshot {
-    state: FmiState,
-    params: crate::params::Params,
-    inputs: [f64; 6],
-    input_slopes: [Option<f64>; 6],
-    experiment: super::instance::Experiment,
-    model: Option<Vec<u8>>,
-    last_successful_time: f64,
-    run_time: f64,
-}
-
-const SERIAL_MAGIC: &[u8; 8] = b"HWFMU2S1";
-
-impl Snapshot {
-    /// The snapshot as bytes (`fmi2SerializeFMUstate`).
-    pub fn to_bytes(&self) -> Vec<u8> {
-        let s = SerialSnapshot {
-            state: self.state,
-            params: self.params.clone(),
-            inputs: self.inputs,
-            input_slopes: self.input_slopes,
-            experiment: self.experiment,
-            model: self.model.as_ref().map(HipModel::to_bytes),
-            last_successful_time: self.last_successful_time,
-            run_time: self.run_time,
-        };
-        let mut bytes = SERIAL_MAGIC.to_vec();
-        bincode::serialize_into(&mut bytes, &s).expect("serialising to memory cannot fail");
-        bytes
-    }
-
-    /// A snapshot from bytes (`fmi2DeSerializeFMUstate`).
-    pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot, String> {
-        let body = bytes
-            .strip_prefix(SERIAL_MAGIC.as_slice())
-            .ok_or("the bytes are not a serialized HipWear FMU state")?;
-        let s: SerialSnapshot =
-            bincode::deserialize(body).map_err(|e| format!("the serialized state is damaged: {e}"))?;
-        let model = match s.model {
-            Some(bytes) => {
-                let mut model = HipModel::from_bytes(&bytes).map_err(|e| e.to_string())?;
-                // As an instance's own model: set into one, it keeps that instance's threads.
-                model.set_kernel_threads(super::instance::kernel_threads());
-                Some(model)
-            }
-            None => None,
-        };
-        if matches!(s.state, FmiState::Error | FmiState::Fatal) {
-            return Err("the serialized state is an error state".into());
-        }
-        Ok(Snapshot {
-            state: s.state,
-            params: s.params,
-            inputs: s.inputs,
-            input_slopes: s.input_slopes,
-            experiment: s.experiment,
-            model,
-            last_successful_time: s.last_successful_time,
-            run_time: s.run_time,
-        })
-    }
 }

@@ -4,8 +4,10 @@
 //! safe values to [`Instance`].
 
 use super::access::StatusKind;
-use super::instance::{allowed, FmiState, Instance, Snapshot, Status};
+use super::instance::Instance;
 use super::logging::HostLogger;
+use super::snapshot::Snapshot;
+use super::state::{allowed, FmiState, Status};
 use libc::{c_char, c_int, c_uint, c_void, size_t};
 use std::ffi::{CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -301,15 +303,17 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     n: size_t,
     categories: *const Fmi2String,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            let Some(list) = slice(categories, n) else {
-                return null_array(i, "fmi2SetDebugLogging");
-            };
-            let names: Vec<String> = list.iter().map(|s| text(*s).unwrap_or_default()).collect();
-            i.set_debug_logging(logging_on != 0, &names)
-        })
-    }
+    let call = |i: &mut Instance| {
+        // SAFETY: `categories` is NULL or holds `n` strings (this function's contract).
+        let Some(list) = (unsafe { slice(categories, n) }) else {
+            return null_array(i, "fmi2SetDebugLogging");
+        };
+        // SAFETY: each of the `n` strings is NUL-terminated (this function's contract).
+        let names: Vec<String> = list.iter().map(|s| unsafe { text(*s) }.unwrap_or_default()).collect();
+        i.set_debug_logging(logging_on != 0, &names)
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2SetupExperiment`.
@@ -325,15 +329,15 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stop_time_defined: Fmi2Boolean,
     stop_time: Fmi2Real,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            i.setup_experiment(
-                (tolerance_defined != 0).then_some(tolerance),
-                start_time,
-                (stop_time_defined != 0).then_some(stop_time),
-            )
-        })
-    }
+    let call = |i: &mut Instance| {
+        i.setup_experiment(
+            (tolerance_defined != 0).then_some(tolerance),
+            start_time,
+            (stop_time_defined != 0).then_some(stop_time),
+        )
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 macro_rules! simple_export {
@@ -344,6 +348,7 @@ macro_rules! simple_export {
         /// `c` must be NULL or a live instance.
         #[no_mangle]
         pub unsafe extern "C" fn $name(c: Fmi2Component) -> Fmi2Status {
+            // SAFETY: `c` is NULL or a live instance, by this function's contract.
             unsafe { with_instance(c, |i| i.$method()) }
         }
     };
@@ -392,23 +397,27 @@ macro_rules! get_export {
         /// `vr` and `value` must be NULL or hold `nvr` elements.
         #[no_mangle]
         pub unsafe extern "C" fn $name(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: size_t, value: *mut $c_ty) -> Fmi2Status {
-            unsafe {
-                with_instance(c, |i| {
-                    let (Some(refs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
-                        return null_array(i, stringify!($name));
-                    };
-                    // Read into scratch first: `value` is written only if every read succeeds.
-                    with_scratch(refs.len(), |values: &mut [$rust_ty]| {
-                        let status = i.$method(refs, values);
-                        if status == Status::Ok {
-                            for (o, v) in out.iter_mut().zip(values.iter()) {
-                                *o = $convert(*v);
-                            }
-                        }
-                        status
-                    })
-                })
-            }
+            let call = |i: &mut Instance| {
+            // SAFETY: `vr` is NULL or holds `nvr` elements (this function's contract).
+                let refs = unsafe { slice(vr, nvr) };
+                // SAFETY: `value` is NULL or holds `nvr` writable elements (this function's contract).
+                let out = unsafe { slice_mut(value, nvr) };
+                let (Some(refs), Some(out)) = (refs, out) else {
+                return null_array(i, stringify!($name));
+            };
+            // Read into scratch first: `value` is written only if every read succeeds.
+            with_scratch(refs.len(), |values: &mut [$rust_ty]| {
+                let status = i.$method(refs, values);
+                if status == Status::Ok {
+                    for (o, v) in out.iter_mut().zip(values.iter()) {
+                        *o = $convert(*v);
+                    }
+                }
+                status
+            })
+            };
+            // SAFETY: `c` is NULL or a live instance, by this function's contract.
+            unsafe { with_instance(c, call) }
         }
     };
 }
@@ -437,22 +446,26 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: size_t,
     value: *mut Fmi2String,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            let (Some(refs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
-                return null_array(i, "fmi2GetString");
-            };
-            match i.get_string(refs) {
-                Ok(texts) => {
-                    for (o, t) in out.iter_mut().zip(texts) {
-                        *o = t.as_ptr();
-                    }
-                    Status::Ok
+    let call = |i: &mut Instance| {
+        // SAFETY: `vr` is NULL or holds `nvr` elements (this function's contract).
+        let refs = unsafe { slice(vr, nvr) };
+        // SAFETY: `value` is NULL or holds `nvr` writable elements (this function's contract).
+        let out = unsafe { slice_mut(value, nvr) };
+        let (Some(refs), Some(out)) = (refs, out) else {
+            return null_array(i, "fmi2GetString");
+        };
+        match i.get_string(refs) {
+            Ok(texts) => {
+                for (o, t) in out.iter_mut().zip(texts) {
+                    *o = t.as_ptr();
                 }
-                Err(status) => status,
+                Status::Ok
             }
-        })
-    }
+            Err(status) => status,
+        }
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 macro_rules! set_export {
@@ -463,19 +476,23 @@ macro_rules! set_export {
         /// `vr` and `value` must be NULL or hold `nvr` elements.
         #[no_mangle]
         pub unsafe extern "C" fn $name(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: size_t, value: *const $c_ty) -> Fmi2Status {
-            unsafe {
-                with_instance(c, |i| {
-                    let (Some(refs), Some(values)) = (slice(vr, nvr), slice(value, nvr)) else {
-                        return null_array(i, stringify!($name));
-                    };
-                    with_scratch(values.len(), |converted| {
-                        for (c, v) in converted.iter_mut().zip(values) {
-                            *c = $convert(v);
-                        }
-                        i.$method(refs, converted)
-                    })
-                })
-            }
+            let call = |i: &mut Instance| {
+            // SAFETY: `vr` is NULL or holds `nvr` elements (this function's contract).
+                let refs = unsafe { slice(vr, nvr) };
+                // SAFETY: `value` is NULL or holds `nvr` elements (this function's contract).
+                let values = unsafe { slice(value, nvr) };
+                let (Some(refs), Some(values)) = (refs, values) else {
+                return null_array(i, stringify!($name));
+            };
+            with_scratch(values.len(), |converted| {
+                for (c, v) in converted.iter_mut().zip(values) {
+                    *c = $convert(v);
+                }
+                i.$method(refs, converted)
+            })
+            };
+            // SAFETY: `c` is NULL or a live instance, by this function's contract.
+            unsafe { with_instance(c, call) }
         }
     };
 }
@@ -494,7 +511,9 @@ set_export!(
 );
 set_export!(
     /// `fmi2SetString`.
-    fmi2SetString, Fmi2String, set_string, |v: &Fmi2String| text(*v).unwrap_or_default()
+    fmi2SetString, Fmi2String, set_string,
+    // SAFETY: each string is NULL or NUL-terminated (this function's contract).
+    |v: &Fmi2String| unsafe { text(*v) }.unwrap_or_default()
 );
 
 /// `fmi2GetFMUstate`: a copy of the whole state; an existing state of ours is overwritten.
@@ -503,28 +522,33 @@ set_export!(
 /// `state` must be NULL or point to NULL or to a state from this FMU.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            if let Err(s) = i.check_state("fmi2GetFMUstate", allowed::ANY_BUT_FATAL) {
-                return s;
+    let call = |i: &mut Instance| {
+        if let Err(s) = i.check_state("fmi2GetFMUstate", allowed::ANY_BUT_FATAL) {
+            return s;
+        }
+        if state.is_null() {
+            return i.fail(Status::Error, "fmi2GetFMUstate: the FMUstate pointer is NULL");
+        }
+        // SAFETY: `state` is non-NULL and points to NULL or a state (this function's contract).
+        match unsafe { state_box(*state) } {
+            Some(existing) => {
+                i.snapshot_into(&mut existing.snapshot);
+                existing.bytes = None;
             }
-            if state.is_null() {
-                return i.fail(Status::Error, "fmi2GetFMUstate: the FMUstate pointer is NULL");
-            }
-            let existing = *state as *mut StateBox;
-            if !existing.is_null() && (*existing).magic == STATE_MAGIC {
-                i.snapshot_into(&mut (*existing).snapshot);
-                (*existing).bytes = None;
-            } else {
-                *state = Box::into_raw(Box::new(StateBox {
+            None => {
+                let fresh = Box::into_raw(Box::new(StateBox {
                     magic: STATE_MAGIC,
                     snapshot: i.snapshot(),
                     bytes: None,
                 })) as Fmi2FmuState;
+                // SAFETY: `state` is non-NULL and writable (this function's contract).
+                unsafe { *state = fresh };
             }
-            Status::Ok
-        })
-    }
+        }
+        Status::Ok
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// The state box behind `state`, if it is one of ours.
@@ -543,23 +567,24 @@ unsafe fn state_box<'a>(state: Fmi2FmuState) -> Option<&'a mut StateBox> {
 /// `state` must be NULL or a state from this FMU.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            if let Err(s) = i.check_state("fmi2SetFMUstate", allowed::ANY_BUT_FATAL) {
-                return s;
+    let call = |i: &mut Instance| {
+        if let Err(s) = i.check_state("fmi2SetFMUstate", allowed::ANY_BUT_FATAL) {
+            return s;
+        }
+        // SAFETY: `state` is NULL or a state from this FMU (this function's contract).
+        match unsafe { state_box(state) } {
+            Some(b) => {
+                i.restore(&b.snapshot);
+                Status::Ok
             }
-            match state_box(state) {
-                Some(b) => {
-                    i.restore(&b.snapshot);
-                    Status::Ok
-                }
-                None => i.fail(
-                    Status::Error,
-                    "fmi2SetFMUstate: the FMUstate is NULL or not a state of this FMU",
-                ),
-            }
-        })
-    }
+            None => i.fail(
+                Status::Error,
+                "fmi2SetFMUstate: the FMUstate is NULL or not a state of this FMU",
+            ),
+        }
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2FreeFMUstate`: frees the state and sets `*state` to NULL.
@@ -568,25 +593,34 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) 
 /// `state` must be NULL or point to NULL or to a state from this FMU.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            if state.is_null() || (*state).is_null() {
-                return Status::Ok;
+    let call = |i: &mut Instance| {
+        if state.is_null() {
+            return Status::Ok;
+        }
+        // SAFETY: `state` is non-NULL and points to NULL or a state (this function's contract).
+        let target = unsafe { *state };
+        if target.is_null() {
+            return Status::Ok;
+        }
+        // SAFETY: `target` is a state from this FMU, or not ours (then `None`).
+        match unsafe { state_box(target) } {
+            Some(b) => {
+                b.magic = 0;
+                // SAFETY: `b` came from `Box::into_raw` in fmi2GetFMUstate or
+                // fmi2DeSerializeFMUstate, and its tag was live until the line above.
+                drop(unsafe { Box::from_raw(b as *mut StateBox) });
+                // SAFETY: `state` is non-NULL and writable (this function's contract).
+                unsafe { *state = std::ptr::null_mut() };
+                Status::Ok
             }
-            match state_box(*state) {
-                Some(b) => {
-                    b.magic = 0;
-                    drop(Box::from_raw(b as *mut StateBox));
-                    *state = std::ptr::null_mut();
-                    Status::Ok
-                }
-                None => i.fail(
-                    Status::Error,
-                    "fmi2FreeFMUstate: the FMUstate is not a state of this FMU",
-                ),
-            }
-        })
-    }
+            None => i.fail(
+                Status::Error,
+                "fmi2FreeFMUstate: the FMUstate is not a state of this FMU",
+            ),
+        }
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2SerializedFMUstateSize`.
@@ -599,22 +633,24 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: Fmi2FmuState,
     size: *mut size_t,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            let Some(b) = state_box(state) else {
-                return i.fail(
-                    Status::Error,
-                    "fmi2SerializedFMUstateSize: the FMUstate is NULL or not a state of this FMU",
-                );
-            };
-            if size.is_null() {
-                return i.fail(Status::Error, "fmi2SerializedFMUstateSize: the size pointer is NULL");
-            }
-            let bytes = b.bytes.get_or_insert_with(|| b.snapshot.to_bytes());
-            *size = bytes.len();
-            Status::Ok
-        })
-    }
+    let call = |i: &mut Instance| {
+        // SAFETY: `state` is NULL or a state from this FMU (this function's contract).
+        let Some(b) = (unsafe { state_box(state) }) else {
+            return i.fail(
+                Status::Error,
+                "fmi2SerializedFMUstateSize: the FMUstate is NULL or not a state of this FMU",
+            );
+        };
+        if size.is_null() {
+            return i.fail(Status::Error, "fmi2SerializedFMUstateSize: the size pointer is NULL");
+        }
+        let bytes = b.bytes.get_or_insert_with(|| b.snapshot.to_bytes());
+        // SAFETY: `size` is non-NULL and writable (this function's contract).
+        unsafe { *size = bytes.len() };
+        Status::Ok
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2SerializeFMUstate`: `size` must be at least `fmi2SerializedFMUstateSize` (whose bytes
@@ -629,32 +665,34 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     out: *mut Fmi2Byte,
     size: size_t,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            let Some(b) = state_box(state) else {
-                return i.fail(
-                    Status::Error,
-                    "fmi2SerializeFMUstate: the FMUstate is NULL or not a state of this FMU",
-                );
-            };
-            let bytes = b.bytes.get_or_insert_with(|| b.snapshot.to_bytes());
-            if size < bytes.len() {
-                let text = format!(
-                    "fmi2SerializeFMUstate: the buffer holds {size} bytes, the state needs {}",
-                    bytes.len()
-                );
-                return i.fail(Status::Error, &text);
-            }
-            let Some(dest) = slice_mut(out as *mut u8, bytes.len()) else {
-                return i.fail(Status::Error, "fmi2SerializeFMUstate: the buffer is NULL");
-            };
-            dest.copy_from_slice(bytes);
-            // The host holds them now: a state kept after it was saved holds no second copy
-            // (6.2 MB at rho = 360); a second `fmi2SerializeFMUstate` serializes it again.
-            b.bytes = None;
-            Status::Ok
-        })
-    }
+    let call = |i: &mut Instance| {
+        // SAFETY: `state` is NULL or a state from this FMU (this function's contract).
+        let Some(b) = (unsafe { state_box(state) }) else {
+            return i.fail(
+                Status::Error,
+                "fmi2SerializeFMUstate: the FMUstate is NULL or not a state of this FMU",
+            );
+        };
+        let bytes = b.bytes.get_or_insert_with(|| b.snapshot.to_bytes());
+        if size < bytes.len() {
+            let text = format!(
+                "fmi2SerializeFMUstate: the buffer holds {size} bytes, the state needs {}",
+                bytes.len()
+            );
+            return i.fail(Status::Error, &text);
+        }
+        // SAFETY: `out` is NULL or holds `size` >= `bytes.len()` writable bytes (contract).
+        let Some(dest) = (unsafe { slice_mut(out as *mut u8, bytes.len()) }) else {
+            return i.fail(Status::Error, "fmi2SerializeFMUstate: the buffer is NULL");
+        };
+        dest.copy_from_slice(bytes);
+        // The host holds them now: a state kept after it was saved holds no second copy
+        // (6.2 MB at rho = 360); a second `fmi2SerializeFMUstate` serializes it again.
+        b.bytes = None;
+        Status::Ok
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2DeSerializeFMUstate`: a state from bytes; an existing state of ours is overwritten.
@@ -668,37 +706,42 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: size_t,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            if let Err(s) = i.check_state("fmi2DeSerializeFMUstate", allowed::ANY_BUT_FATAL) {
-                return s;
+    let call = |i: &mut Instance| {
+        if let Err(s) = i.check_state("fmi2DeSerializeFMUstate", allowed::ANY_BUT_FATAL) {
+            return s;
+        }
+        // SAFETY: `data` is NULL or holds `size` bytes (this function's contract).
+        let data = unsafe { slice(data as *const u8, size) };
+        let (Some(bytes), false) = (data, state.is_null()) else {
+            return i.fail(
+                Status::Error,
+                "fmi2DeSerializeFMUstate: the data or the FMUstate pointer is NULL",
+            );
+        };
+        let snapshot = match Snapshot::from_bytes(bytes) {
+            Ok(s) => s,
+            Err(e) => return i.fail(Status::Error, &format!("fmi2DeSerializeFMUstate: {e}")),
+        };
+        // SAFETY: `state` is non-NULL and points to NULL or a state (this function's contract).
+        match unsafe { state_box(*state) } {
+            Some(b) => {
+                b.snapshot = snapshot;
+                b.bytes = None;
             }
-            let (Some(bytes), false) = (slice(data as *const u8, size), state.is_null()) else {
-                return i.fail(
-                    Status::Error,
-                    "fmi2DeSerializeFMUstate: the data or the FMUstate pointer is NULL",
-                );
-            };
-            let snapshot = match Snapshot::from_bytes(bytes) {
-                Ok(s) => s,
-                Err(e) => return i.fail(Status::Error, &format!("fmi2DeSerializeFMUstate: {e}")),
-            };
-            match state_box(*state) {
-                Some(b) => {
-                    b.snapshot = snapshot;
-                    b.bytes = None;
-                }
-                None => {
-                    *state = Box::into_raw(Box::new(StateBox {
-                        magic: STATE_MAGIC,
-                        snapshot,
-                        bytes: None,
-                    })) as Fmi2FmuState;
-                }
+            None => {
+                let fresh = Box::into_raw(Box::new(StateBox {
+                    magic: STATE_MAGIC,
+                    snapshot,
+                    bytes: None,
+                })) as Fmi2FmuState;
+                // SAFETY: `state` is non-NULL and writable (this function's contract).
+                unsafe { *state = fresh };
             }
-            Status::Ok
-        })
-    }
+        }
+        Status::Ok
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative="false"`).
@@ -715,11 +758,11 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dv_known: *const Fmi2Real,
     _dv_unknown: *mut Fmi2Real,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            i.refuse("fmi2GetDirectionalDerivative: not provided by this FMU (providesDirectionalDerivative=false)")
-        })
-    }
+    let call = |i: &mut Instance| {
+        i.refuse("fmi2GetDirectionalDerivative: not provided by this FMU (providesDirectionalDerivative=false)")
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2SetRealInputDerivatives`: first derivatives (order 1) of inputs for the next step.
@@ -734,15 +777,16 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     order: *const Fmi2Integer,
     value: *const Fmi2Real,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            let (Some(refs), Some(orders), Some(values)) = (slice(vr, nvr), slice(order, nvr), slice(value, nvr))
-            else {
-                return null_array(i, "fmi2SetRealInputDerivatives");
-            };
-            i.set_real_input_derivatives(refs, orders, values)
-        })
-    }
+    let call = |i: &mut Instance| {
+        // SAFETY: `vr`, `order` and `value` are NULL or hold `nvr` elements (contract).
+        let arrays = unsafe { (slice(vr, nvr), slice(order, nvr), slice(value, nvr)) };
+        let (Some(refs), Some(orders), Some(values)) = arrays else {
+            return null_array(i, "fmi2SetRealInputDerivatives");
+        };
+        i.set_real_input_derivatives(refs, orders, values)
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2GetRealOutputDerivatives`: not provided (`maxOutputDerivativeOrder="0"`).
@@ -757,11 +801,11 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const Fmi2Integer,
     _value: *mut Fmi2Real,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            i.refuse("fmi2GetRealOutputDerivatives: not provided by this FMU (maxOutputDerivativeOrder=0)")
-        })
-    }
+    let call = |i: &mut Instance| {
+        i.refuse("fmi2GetRealOutputDerivatives: not provided by this FMU (maxOutputDerivativeOrder=0)")
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2DoStep`.
@@ -775,12 +819,13 @@ pub unsafe extern "C" fn fmi2DoStep(
     h: Fmi2Real,
     _no_set_prior: Fmi2Boolean,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            i.maybe_panic();
-            i.do_step(t, h)
-        })
-    }
+    let call = |i: &mut Instance| {
+        #[cfg(feature = "test-hooks")]
+        i.maybe_panic();
+        i.do_step(t, h)
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// Writes a status query's answer through the host's pointer, or reports why not.
@@ -805,12 +850,13 @@ unsafe fn answer<T>(i: &mut Instance, function: &str, result: Result<T, Status>,
 /// `value` must be NULL or writable.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Status) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            let result = i.get_status(StatusKind::from_raw(kind)).map(|s| s as Fmi2Status);
-            answer(i, "fmi2GetStatus", result, value)
-        })
-    }
+    let call = |i: &mut Instance| {
+        let result = i.get_status(StatusKind::from_raw(kind)).map(|s| s as Fmi2Status);
+        // SAFETY: `value` is NULL or writable (this function's contract).
+        unsafe { answer(i, "fmi2GetStatus", result, value) }
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
@@ -819,12 +865,13 @@ pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: Fmi2StatusKind, v
 /// `value` must be NULL or writable.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Real) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            let result = i.get_real_status(StatusKind::from_raw(kind));
-            answer(i, "fmi2GetRealStatus", result, value)
-        })
-    }
+    let call = |i: &mut Instance| {
+        let result = i.get_real_status(StatusKind::from_raw(kind));
+        // SAFETY: `value` is NULL or writable (this function's contract).
+        unsafe { answer(i, "fmi2GetRealStatus", result, value) }
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2GetIntegerStatus`: there is no Integer status.
@@ -837,13 +884,13 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     kind: Fmi2StatusKind,
     _value: *mut Fmi2Integer,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            i.get_integer_status(StatusKind::from_raw(kind))
-                .err()
-                .unwrap_or(Status::Discard)
-        })
-    }
+    let call = |i: &mut Instance| {
+        i.get_integer_status(StatusKind::from_raw(kind))
+            .err()
+            .unwrap_or(Status::Discard)
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2GetBooleanStatus`: `fmi2Terminated`.
@@ -856,12 +903,13 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     kind: Fmi2StatusKind,
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            let result = i.get_boolean_status(StatusKind::from_raw(kind)).map(Fmi2Boolean::from);
-            answer(i, "fmi2GetBooleanStatus", result, value)
-        })
-    }
+    let call = |i: &mut Instance| {
+        let result = i.get_boolean_status(StatusKind::from_raw(kind)).map(Fmi2Boolean::from);
+        // SAFETY: `value` is NULL or writable (this function's contract).
+        unsafe { answer(i, "fmi2GetBooleanStatus", result, value) }
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
 /// `fmi2GetStringStatus`: no step is ever pending.
@@ -874,20 +922,21 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     kind: Fmi2StatusKind,
     _value: *mut Fmi2String,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(c, |i| {
-            i.get_string_status(StatusKind::from_raw(kind))
-                .err()
-                .unwrap_or(Status::Discard)
-        })
-    }
+    let call = |i: &mut Instance| {
+        i.get_string_status(StatusKind::from_raw(kind))
+            .err()
+            .unwrap_or(Status::Discard)
+    };
+    // SAFETY: `c` is NULL or a live instance, by this function's contract.
+    unsafe { with_instance(c, call) }
 }
 
-/// Arms a forced panic in the instance's next call (tests of the panic guard; Rust only).
+/// Arms a forced panic in the instance's next call (tests of the panic guard; Rust only, and
+/// only in a build with the cargo feature `test-hooks`: the shipped library has no hook).
 ///
 /// # Safety
 /// `c` must be a live instance.
-#[doc(hidden)]
+#[cfg(feature = "test-hooks")]
 pub unsafe fn arm_panic_for_test(c: Fmi2Component) {
     // SAFETY: a live instance by the caller's contract.
     unsafe { (*(c as *mut Component)).instance.arm_panic_for_test() }

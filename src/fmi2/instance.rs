@@ -1,145 +1,16 @@
-//! One FMU instance in safe Rust: the standard's state machine (FMI 2.0 section 4.2.4),
-//! experiment set-up, stepping, status queries and state snapshots. Value access by reference
-//! is in [`super::access`]; the C boundary is in [`super::exports`].
+//! One FMU instance in safe Rust: its lifecycle through the standard's state machine
+//! ([`super::state`]), experiment set-up, stepping, and taking and restoring snapshots
+//! ([`super::snapshot`]). Value access by reference and status queries are in
+//! [`super::access`]; the C boundary is in [`super::exports`].
 
 use super::logging::{status_category, HostLogger, Log};
+use super::snapshot::{kernel_threads, Experiment, Snapshot};
+use super::state::{allowed, FmiState, Status};
 use super::variables::fmu_defaults;
 use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
 use crate::model::{HipModel, RunWindow};
 use crate::params::{InputSource, Params};
 use crate::surface::DamageFigures;
-
-/// `fmi2Status`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-#[repr(i32)]
-pub enum Status {
-    /// `fmi2OK`.
-    Ok = 0,
-    /// `fmi2Warning`.
-    Warning = 1,
-    /// `fmi2Discard`.
-    Discard = 2,
-    /// `fmi2Error`.
-    Error = 3,
-    /// `fmi2Fatal`.
-    Fatal = 4,
-    /// `fmi2Pending` (never returned: the FMU steps synchronously).
-    Pending = 5,
-}
-
-/// The states of a co-simulation slave (FMI 2.0 figure 9).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum FmiState {
-    /// After `fmi2Instantiate` or `fmi2Reset`.
-    Instantiated,
-    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
-    InitializationMode,
-    /// Ready for `fmi2DoStep`.
-    StepComplete,
-    /// The last `fmi2DoStep` returned `fmi2Discard`.
-    StepFailed,
-    /// After `fmi2Terminate`.
-    Terminated,
-    /// A call returned `fmi2Error`.
-    Error,
-    /// A call returned `fmi2Fatal`.
-    Fatal,
-}
-
-/// Sets of states a function may be called in.
-pub mod allowed {
-    use super::FmiState::{self, *};
-    /// `fmi2SetupExperiment`, `fmi2EnterInitializationMode`.
-    pub const INSTANTIATED: &[FmiState] = &[Instantiated];
-    /// `fmi2ExitInitializationMode`.
-    pub const INITIALIZATION: &[FmiState] = &[InitializationMode];
-    /// `fmi2DoStep`.
-    pub const STEPPING: &[FmiState] = &[StepComplete];
-    /// `fmi2Terminate`.
-    pub const TERMINATE: &[FmiState] = &[StepComplete, StepFailed];
-    /// `fmi2GetXXX` and the output-side queries.
-    pub const GET: &[FmiState] = &[InitializationMode, StepComplete, StepFailed, Terminated, Error];
-    /// `fmi2GetStatus` and its typed variants.
-    pub const STATUS: &[FmiState] = &[StepComplete, StepFailed, Terminated];
-    /// `fmi2SetXXX` (which variables may be set is checked per variable).
-    pub const SET: &[FmiState] = &[Instantiated, InitializationMode, StepComplete];
-    /// State snapshots, `fmi2Reset`, `fmi2SetDebugLogging`.
-    pub const ANY_BUT_FATAL: &[FmiState] = &[
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepFailed,
-        Terminated,
-        Error,
-    ];
-}
-
-/// The threads an instance's surface kernel uses: every core of the machine (the sums are
-/// bit-identical for any thread count).
-pub(super) fn kernel_threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
-}
-
-/// Everything of an instance that an FMU state snapshot saves.
-pub struct Snapshot {
-    pub(super) state: FmiState,
-    pub(super) params: Params,
-    pub(super) inputs: [f64; 6],
-    pub(super) input_slopes: [Option<f64>; 6],
-    pub(super) experiment: Experiment,
-    pub(super) model: Option<HipModel>,
-    pub(super) last_successful_time: f64,
-    pub(super) run_time: f64,
-}
-
-impl Clone for Snapshot {
-    fn clone(&self) -> Snapshot {
-        Snapshot {
-            state: self.state,
-            params: self.params.clone(),
-            inputs: self.inputs,
-            input_slopes: self.input_slopes,
-            experiment: self.experiment,
-            model: self.model.clone(),
-            last_successful_time: self.last_successful_time,
-            run_time: self.run_time,
-        }
-    }
-
-    /// The state of `source` in this one's model (see `HipModel::clone_from`): a state
-    /// overwritten in place, or restored into a running instance, reuses the sums' buffers.
-    fn clone_from(&mut self, source: &Snapshot) {
-        let Snapshot {
-            state,
-            params,
-            inputs,
-            input_slopes,
-            experiment,
-            model,
-            last_successful_time,
-            run_time,
-        } = source;
-        self.state = *state;
-        self.params.clone_from(params);
-        self.inputs = *inputs;
-        self.input_slopes = *input_slopes;
-        self.experiment = *experiment;
-        self.model.clone_from(model);
-        self.last_successful_time = *last_successful_time;
-        self.run_time = *run_time;
-    }
-}
-
-/// What `fmi2SetupExperiment` said.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Experiment {
-    /// Start time, s.
-    pub start: f64,
-    /// Stop time if defined, s.
-    pub stop: Option<f64>,
-    /// Tolerance if defined (overrides `relative_tolerance`), 1.
-    pub tolerance: Option<f64>,
-}
 
 /// One FMU instance.
 pub struct Instance {
@@ -149,6 +20,7 @@ pub struct Instance {
     pub(super) current: Snapshot,
     pub(super) damage_cache: Option<(f64, u64, DamageFigures)>,
     pub(super) strings: Vec<std::ffi::CString>,
+    #[cfg(feature = "test-hooks")]
     pub(super) panic_armed: bool,
 }
 
@@ -188,6 +60,7 @@ impl Instance {
             },
             damage_cache: None,
             strings: Vec::new(),
+            #[cfg(feature = "test-hooks")]
             panic_armed: false,
         }
     }
@@ -515,13 +388,14 @@ impl Instance {
     }
 
     /// Arms a panic inside the next exported call that reaches the instance: the test of
-    /// the panic guard. Not part of the FMI interface.
-    #[doc(hidden)]
+    /// the panic guard (cargo feature `test-hooks`). Not part of the FMI interface.
+    #[cfg(feature = "test-hooks")]
     pub fn arm_panic_for_test(&mut self) {
         self.panic_armed = true;
     }
 
     /// Panics if armed (see [`Instance::arm_panic_for_test`]).
+    #[cfg(feature = "test-hooks")]
     pub(super) fn maybe_panic(&mut self) {
         if std::mem::take(&mut self.panic_armed) {
             panic!("forced panic for the test of the panic guard");

@@ -4,7 +4,7 @@
 //! or a warning then says why even without debug logging); `logEvents` and `logAll` start as
 //! `fmi2Instantiate`'s `loggingOn` says; `fmi2SetDebugLogging` switches any of them.
 
-use super::instance::Status;
+use super::state::Status;
 use super::xml::LOG_CATEGORIES;
 
 /// Receives the instance's messages (the exports wrap the host's C callback in it).

@@ -6,10 +6,14 @@ pub mod access;
 pub mod docs;
 pub mod instance;
 pub mod logging;
+pub mod snapshot;
+pub mod state;
 pub mod variables;
 pub mod xml;
 
 #[allow(unsafe_code)]
 pub mod exports;
 
-pub use instance::{FmiState, Instance, Snapshot, Status};
+pub use instance::Instance;
+pub use snapshot::Snapshot;
+pub use state::{FmiState, Status};

@@ -44,10 +44,19 @@ pub enum Variability {
     Discrete,
 }
 
-/// The model outputs, in table order.
+/// The model outputs: of the present instant, or of the damage so far.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Output {
+    /// A figure of the present instant: the contact, the head, the patch.
+    Now(NowOutput),
+    /// A damage figure over the run so far (the surface's sums).
+    Damage(DamageOutput),
+}
+
+/// The outputs of the present instant, in table order (docs/interface.md): cheap to read.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[allow(missing_docs)]
-pub enum Output {
+pub enum NowOutput {
     ContactForceX,
     ContactForceY,
     ContactForceZ,
@@ -64,6 +73,15 @@ pub enum Output {
     FrictionMomentY,
     FrictionMomentZ,
     SlidingDistance,
+    InContact,
+    EdgeLoading,
+}
+
+/// The damage outputs, in table order (docs/interface.md): a read applies the pending samples
+/// and evaluates the damage over the mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum DamageOutput {
     WearDepthMax,
     WearVolume,
     AnnualWearDepth,
@@ -74,8 +92,6 @@ pub enum Output {
     PmoAngle,
     WearFactor,
     MeanPressureMax,
-    InContact,
-    EdgeLoading,
 }
 
 /// What a variable stands for.
@@ -159,7 +175,7 @@ type OutputRow = (
 
 const OUTPUTS: [OutputRow; 28] = [
     (
-        Output::ContactForceX,
+        Output::Now(NowOutput::ContactForceX),
         "contact_force_x",
         VarType::Real,
         "N",
@@ -167,7 +183,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "force of the cup on the head, X",
     ),
     (
-        Output::ContactForceY,
+        Output::Now(NowOutput::ContactForceY),
         "contact_force_y",
         VarType::Real,
         "N",
@@ -175,7 +191,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "force of the cup on the head, Y",
     ),
     (
-        Output::ContactForceZ,
+        Output::Now(NowOutput::ContactForceZ),
         "contact_force_z",
         VarType::Real,
         "N",
@@ -183,7 +199,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "force of the cup on the head, Z",
     ),
     (
-        Output::ContactForce,
+        Output::Now(NowOutput::ContactForce),
         "contact_force",
         VarType::Real,
         "N",
@@ -191,7 +207,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "magnitude of the contact force",
     ),
     (
-        Output::Penetration,
+        Output::Now(NowOutput::Penetration),
         "penetration",
         VarType::Real,
         "m",
@@ -199,7 +215,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "delta = e - c (negative when apart)",
     ),
     (
-        Output::EccentricityX,
+        Output::Now(NowOutput::EccentricityX),
         "eccentricity_x",
         VarType::Real,
         "m",
@@ -207,7 +223,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "head centre relative to cup centre, X",
     ),
     (
-        Output::EccentricityY,
+        Output::Now(NowOutput::EccentricityY),
         "eccentricity_y",
         VarType::Real,
         "m",
@@ -215,7 +231,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "head centre relative to cup centre, Y",
     ),
     (
-        Output::EccentricityZ,
+        Output::Now(NowOutput::EccentricityZ),
         "eccentricity_z",
         VarType::Real,
         "m",
@@ -223,7 +239,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "head centre relative to cup centre, Z",
     ),
     (
-        Output::ContactPressureMax,
+        Output::Now(NowOutput::ContactPressureMax),
         "contact_pressure_max",
         VarType::Real,
         "Pa",
@@ -231,7 +247,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "peak contact pressure now",
     ),
     (
-        Output::ContactRadius,
+        Output::Now(NowOutput::ContactRadius),
         "contact_radius",
         VarType::Real,
         "m",
@@ -239,7 +255,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "contact patch radius now (Eq. 26)",
     ),
     (
-        Output::ContactHalfAngle,
+        Output::Now(NowOutput::ContactHalfAngle),
         "contact_half_angle",
         VarType::Real,
         "rad",
@@ -247,7 +263,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "contact half-angle now (Eq. 10)",
     ),
     (
-        Output::SlidingSpeed,
+        Output::Now(NowOutput::SlidingSpeed),
         "sliding_speed",
         VarType::Real,
         "m/s",
@@ -255,7 +271,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "slip speed at the contact centre now",
     ),
     (
-        Output::FrictionMomentX,
+        Output::Now(NowOutput::FrictionMomentX),
         "friction_moment_x",
         VarType::Real,
         "N.m",
@@ -263,7 +279,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "friction moment on the head, X",
     ),
     (
-        Output::FrictionMomentY,
+        Output::Now(NowOutput::FrictionMomentY),
         "friction_moment_y",
         VarType::Real,
         "N.m",
@@ -271,7 +287,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "friction moment on the head, Y",
     ),
     (
-        Output::FrictionMomentZ,
+        Output::Now(NowOutput::FrictionMomentZ),
         "friction_moment_z",
         VarType::Real,
         "N.m",
@@ -279,7 +295,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "friction moment on the head, Z",
     ),
     (
-        Output::SlidingDistance,
+        Output::Now(NowOutput::SlidingDistance),
         "sliding_distance",
         VarType::Real,
         "m",
@@ -287,7 +303,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "contact-path length so far, sum |v_c| dt",
     ),
     (
-        Output::WearDepthMax,
+        Output::Damage(DamageOutput::WearDepthMax),
         "wear_depth_max",
         VarType::Real,
         "m",
@@ -295,7 +311,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "largest linear wear so far (selected law)",
     ),
     (
-        Output::WearVolume,
+        Output::Damage(DamageOutput::WearVolume),
         "wear_volume",
         VarType::Real,
         "m3",
@@ -303,7 +319,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "volumetric wear so far (selected law)",
     ),
     (
-        Output::AnnualWearDepth,
+        Output::Damage(DamageOutput::AnnualWearDepth),
         "annual_wear_depth",
         VarType::Real,
         "m/yr",
@@ -311,7 +327,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "largest linear wear per year of service",
     ),
     (
-        Output::AnnualWearVolume,
+        Output::Damage(DamageOutput::AnnualWearVolume),
         "annual_wear_volume",
         VarType::Real,
         "m3/yr",
@@ -319,7 +335,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "volumetric wear per year of service",
     ),
     (
-        Output::AnnualCreepDepth,
+        Output::Damage(DamageOutput::AnnualCreepDepth),
         "annual_creep_depth",
         VarType::Real,
         "m",
@@ -327,7 +343,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "largest creep after one year",
     ),
     (
-        Output::AnnualTotalPenetration,
+        Output::Damage(DamageOutput::AnnualTotalPenetration),
         "annual_total_penetration",
         VarType::Real,
         "m",
@@ -335,7 +351,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "largest wear plus creep after one year",
     ),
     (
-        Output::CrossShearRatio,
+        Output::Damage(DamageOutput::CrossShearRatio),
         "cross_shear_ratio",
         VarType::Real,
         "",
@@ -343,7 +359,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "global cross-shear ratio so far",
     ),
     (
-        Output::PmoAngle,
+        Output::Damage(DamageOutput::PmoAngle),
         "pmo_angle",
         VarType::Real,
         "rad",
@@ -351,7 +367,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "principal molecular orientation in the cup frame",
     ),
     (
-        Output::WearFactor,
+        Output::Damage(DamageOutput::WearFactor),
         "wear_factor",
         VarType::Real,
         "m3/(N.m)",
@@ -359,7 +375,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "reported wear factor so far (selected law)",
     ),
     (
-        Output::MeanPressureMax,
+        Output::Damage(DamageOutput::MeanPressureMax),
         "mean_pressure_max",
         VarType::Real,
         "Pa",
@@ -367,7 +383,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "largest in-contact mean element pressure",
     ),
     (
-        Output::InContact,
+        Output::Now(NowOutput::InContact),
         "in_contact",
         VarType::Boolean,
         "",
@@ -375,7 +391,7 @@ const OUTPUTS: [OutputRow; 28] = [
         "head in contact now",
     ),
     (
-        Output::EdgeLoading,
+        Output::Now(NowOutput::EdgeLoading),
         "edge_loading",
         VarType::Boolean,
         "",

@@ -201,6 +201,8 @@ fn do_step_checks_its_time_and_step() {
     assert!((fmu.real("eccentricity_y") - (-hipwear::params::Params::default().radial_clearance)).abs() < 1e-5);
 }
 
+/// Needs the cargo feature `test-hooks` (`bash scripts/test-all.sh` enables it).
+#[cfg(feature = "test-hooks")]
 #[test]
 fn a_panic_becomes_fatal_and_the_host_survives() {
     let fmu = Fmu::ours();
@@ -475,7 +477,7 @@ fn states_overwritten_in_place_and_restored_are_bit_identical() {
 /// instance's own model does (a model read from bytes alone has one kernel thread).
 #[test]
 fn a_state_from_bytes_keeps_the_instance_on_every_core() {
-    use hipwear::fmi2::instance::{Instance, Snapshot, Status};
+    use hipwear::fmi2::{Instance, Snapshot, Status};
     let mut instance = Instance::new("states".into(), None, false);
     let settings = [vr("input_source"), vr("mesh_resolution")];
     assert_eq!(instance.set_integer(&settings, &[2, 45]), Status::Ok);
