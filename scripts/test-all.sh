@@ -32,6 +32,17 @@ if ! have_libclang; then
   have_libclang || { echo "libclang-dev is installed but no libclang.so was found" >&2; exit 1; }
 fi
 
+# Wine runs the FMU's win64 binaries in tests/acceptance/test_windows.py (fmu/build.sh installs
+# the rustup target and mingw-w64 it builds them with).
+if ! command -v wine >/dev/null; then
+  echo "== installing Debian's wine64 for the win64 tests"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends wine64 wine >/dev/null
+fi
+
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy -D warnings"
@@ -44,7 +55,7 @@ echo "== cargo test --release -p hipwear-importer-tests (the fmi and fmi-sys cra
 cargo test --release -p hipwear-importer-tests
 echo "== benchmarks compile"
 cargo bench --no-run >/dev/null
-echo "== acceptance in real FMI hosts (FMPy, libcosim, fmutool), venv from a pinned list"
+echo "== acceptance in real FMI hosts (FMPy, libcosim, fmutool; win64 under Wine), venv from a pinned list"
 if [ ! -x .venv/bin/python ] || ! cmp -s tests/acceptance/requirements.txt .venv/requirements.txt; then
   rm -rf .venv
   python3 -m venv .venv

@@ -13,6 +13,7 @@
 //! + d^2 (R/2 - r)/e^2 - d^3/(3 e^2)`, with `H = 2 pi (K/Gamma) R^2 I`:
 //! every term is of order `delta^2`, so the relative error stays near machine precision.
 
+use crate::math::PortableMath;
 use crate::params::Params;
 
 /// Geometry and material of one implant's contact, SI units.
@@ -56,9 +57,9 @@ pub fn rebound_ratio(damping: f64) -> f64 {
     if damping <= 0.0 {
         return 1.0;
     }
-    let target = damping - (1.0 + damping).ln();
+    let target = damping - (1.0 + damping).ln_p();
     // g(r) = -r D - ln(1 - r D) rises monotonically from 0 on r in [0, 1/D); bisect.
-    let g = |r: f64| -r * damping - (1.0 - r * damping).ln();
+    let g = |r: f64| -r * damping - (1.0 - r * damping).ln_p();
     let (mut lo, mut hi) = (0.0, (1.0 / damping).min(1.0));
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
@@ -96,7 +97,7 @@ impl ContactLaw {
     /// Contact half-angle `psi_max`, rad (Eq. 10).
     pub fn half_angle(&self, delta: f64) -> f64 {
         // psi = 2 asin(sqrt((1 - C)/2)) keeps full precision for small angles.
-        2.0 * (0.5 * self.one_minus_cos_half_angle(delta)).sqrt().min(1.0).asin()
+        2.0 * (0.5 * self.one_minus_cos_half_angle(delta)).sqrt().min(1.0).asin_p()
     }
 
     /// Contact radius `a = R_c sin psi_max`, m (Eq. 26).
@@ -126,7 +127,7 @@ impl ContactLaw {
 
     /// Spring compression `S(psi)`, m (Eq. 11).
     pub fn compression(&self, delta: f64, psi: f64) -> f64 {
-        let half = (0.5 * psi).sin();
+        let half = (0.5 * psi).sin_p();
         self.compression_from_chord2(delta, 4.0 * half * half)
     }
 

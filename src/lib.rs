@@ -6,12 +6,14 @@
 //! [`model::HipModel`] is the one object a driver steps.
 #![deny(unsafe_code)]
 #![deny(unsafe_op_in_unsafe_fn)]
+#![cfg_attr(test, allow(clippy::disallowed_methods))]
 #![warn(missing_docs)]
 
 pub mod contact;
 pub mod dynamics;
 pub mod fmi2;
 pub mod gait;
+pub mod math;
 pub mod model;
 pub mod params;
 pub mod report;

@@ -5,6 +5,7 @@
 //! them in place), counted by a counting allocator (exact, whatever the machine;
 //! `cargo bench --bench memory` adds the resident memory). This binary holds one test, so
 //! that no other test allocates beside it.
+#![allow(clippy::disallowed_methods)] // references computed with the standard library
 
 mod support;
 

@@ -6,6 +6,7 @@
 //! largest batch its mesh can give when it is made. A counting allocator counts every
 //! allocation of the process; this binary holds one test, so that no other test allocates
 //! beside it.
+#![allow(clippy::disallowed_methods)] // references computed with the standard library
 
 mod support;
 

@@ -1,6 +1,7 @@
 //! The head's translational dynamics (Eqs. 19, 35 with gravity): state, right-hand side,
 //! impact capture (Eq. 20) and the initial state, on the embedded RK 4(5) [`stepper`].
 
+use crate::math::PortableMath;
 pub mod stepper;
 
 use crate::contact::ContactLaw;
@@ -107,7 +108,7 @@ impl HeadBody {
             let speed = forces.slip_velocity.norm();
             if self.friction_coefficient > 0.0 && speed > 0.0 {
                 let magnitude =
-                    self.friction_coefficient * normal_force * (speed / FRICTION_REGULARISATION_SPEED).tanh();
+                    self.friction_coefficient * normal_force * (speed / FRICTION_REGULARISATION_SPEED).tanh_p();
                 let friction = -forces.slip_velocity * (magnitude / speed);
                 forces.force += friction;
                 forces.friction_moment = (q - x).cross(&friction);

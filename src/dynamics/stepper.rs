@@ -5,6 +5,7 @@
 //! Error control (docs/model.md section 3): the scaled RMS of `err_i / (atol_i + rtol max|y_i|)`;
 //! a step is accepted when it is at most 1. `min_step` is a failure threshold, not a floor.
 
+use crate::math::PortableMath;
 use serde::{Deserialize, Serialize};
 
 /// A first-order system `y' = f(t, y)` of dimension `N`.
@@ -189,7 +190,7 @@ impl<const N: usize> Stepper<N> {
         let h1 = if d1.max(d2) <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
-            (0.01 / d1.max(d2)).powf(0.2)
+            (0.01 / d1.max(d2)).powf_p(0.2)
         };
         (100.0 * h0).min(h1).min(self.settings.max_step)
     }
@@ -213,7 +214,7 @@ impl<const N: usize> Stepper<N> {
                 let growth = if err == 0.0 {
                     5.0
                 } else {
-                    (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+                    (0.9 * err.powf_p(-0.2)).clamp(0.2, 5.0)
                 };
                 let growth = if rejected_once { growth.min(1.0) } else { growth };
                 self.last = DenseStep {
@@ -237,7 +238,7 @@ impl<const N: usize> Stepper<N> {
             self.rejected += 1;
             rejected_once = true;
             let shrink = if err.is_finite() {
-                (0.9 * err.powf(-0.2)).clamp(0.2, 1.0)
+                (0.9 * err.powf_p(-0.2)).clamp(0.2, 1.0)
             } else {
                 0.2
             };

@@ -2,6 +2,7 @@
 //! hip load record, with analytic angle rates.
 
 use super::{GaitSample, GaitSignal, LoadSpec};
+use crate::math::PortableMath;
 use crate::params::{LoadConvention, LoadFrame, Side};
 use nalgebra::Vector3;
 use std::f64::consts::TAU;
@@ -26,7 +27,7 @@ fn periodic_bump(s: f64, centre: f64, width: f64) -> f64 {
         .iter()
         .map(|u| {
             let z = (u - centre) / width;
-            (-z * z).exp()
+            (-z * z).exp_p()
         })
         .sum()
 }
@@ -41,7 +42,7 @@ impl BuiltinWalking {
 
     /// Unit drive direction for a right hip in the pelvis frame at phase `s`, 1.
     pub fn drive_direction(s: f64) -> Vector3<f64> {
-        let c = (TAU * s).cos();
+        let c = (TAU * s).cos_p();
         Vector3::new(0.12 * c, 0.94, -0.31 + 0.03 * c).normalize()
     }
 
@@ -54,7 +55,7 @@ impl BuiltinWalking {
 impl GaitSignal for BuiltinWalking {
     fn sample(&self, t: f64) -> GaitSample {
         let s = Self::phase(t);
-        let (sin, cos) = (TAU * s).sin_cos();
+        let (sin, cos) = (TAU * s).sin_cos_p();
         let magnitude = Self::load_percent_bw(s) * 0.01 * self.body_weight;
         let mut load = Vector3::new(0.12 * cos, 0.94, -0.31 + 0.03 * cos).normalize() * magnitude;
         if self.side == Side::Left {

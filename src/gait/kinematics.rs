@@ -1,12 +1,13 @@
 //! Hip rotation kinematics (docs/model.md section 1): OpenSim hip coordinates, body-fixed Z-X-Y.
 
+use crate::math::PortableMath;
 use nalgebra::{Matrix3, Vector3};
 
 /// `R = R_femur_in_pelvis = Rz(flex) Rx(add) Ry(rot)`, from angles in rad.
 pub fn femur_rotation(angles: [f64; 3]) -> Matrix3<f64> {
-    let (sf, cf) = angles[0].sin_cos();
-    let (sa, ca) = angles[1].sin_cos();
-    let (sr, cr) = angles[2].sin_cos();
+    let (sf, cf) = angles[0].sin_cos_p();
+    let (sa, ca) = angles[1].sin_cos_p();
+    let (sr, cr) = angles[2].sin_cos_p();
     let rz = Matrix3::new(cf, -sf, 0.0, sf, cf, 0.0, 0.0, 0.0, 1.0);
     let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
     let ry = Matrix3::new(cr, 0.0, sr, 0.0, 1.0, 0.0, -sr, 0.0, cr);
@@ -16,8 +17,8 @@ pub fn femur_rotation(angles: [f64; 3]) -> Matrix3<f64> {
 /// Angular velocity of the femur in the pelvis frame, rad/s:
 /// `omega = flex' z + add' Rz(flex) x + rot' Rz(flex) Rx(add) y`.
 pub fn angular_velocity(angles: [f64; 3], rates: [f64; 3]) -> Vector3<f64> {
-    let (sf, cf) = angles[0].sin_cos();
-    let (sa, ca) = angles[1].sin_cos();
+    let (sf, cf) = angles[0].sin_cos_p();
+    let (sa, ca) = angles[1].sin_cos_p();
     // Rz(flex) x = (cf, sf, 0); Rz(flex) Rx(add) y = Rz(flex) (0, ca, sa) = (-sf ca, cf ca, sa).
     Vector3::new(0.0, 0.0, rates[0])
         + Vector3::new(cf, sf, 0.0) * rates[1]

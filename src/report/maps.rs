@@ -1,6 +1,7 @@
 //! Per-element maps after one year of service: CSV (one row per element) and legacy VTK
 //! (the cup surface as quads with the fields as cell data, for ParaView or meshio).
 
+use crate::math::PortableMath;
 use crate::model::HipModel;
 use crate::surface::damage::{for_each_element_damage, Activity};
 use crate::surface::mesh::CupMesh;
@@ -120,9 +121,9 @@ pub fn vtk(mesh: &CupMesh, fields: &ElementFields) -> String {
             let _ = writeln!(
                 out,
                 "{:.6} {:.6} {:.6}",
-                r * theta.sin() * phi.cos(),
-                r * theta.sin() * phi.sin(),
-                r * theta.cos()
+                r * theta.sin_p() * phi.cos_p(),
+                r * theta.sin_p() * phi.sin_p(),
+                r * theta.cos_p()
             );
         }
     }

@@ -4,6 +4,7 @@
 //! Figures 8 and 10.
 
 use super::font::draw_text;
+use crate::math::PortableMath;
 use crate::surface::CupMesh;
 
 const WIDTH: usize = 560;
@@ -48,7 +49,7 @@ fn row_of(mesh: &CupMesh, theta: f64) -> Option<usize> {
 
 fn plot_point(theta: f64, phi: f64, opening: f64) -> (f64, f64) {
     let r = theta / opening * RADIUS;
-    (CENTRE.0 + r * phi.cos(), CENTRE.1 - r * phi.sin())
+    (CENTRE.0 + r * phi.cos_p(), CENTRE.1 - r * phi.sin_p())
 }
 
 fn set(image: &mut [u8], x: i64, y: i64, c: [u8; 3]) {
@@ -90,7 +91,7 @@ pub fn render_map(mesh: &CupMesh, values: &[f64], paths: &[Vec<(f64, f64)>], tit
                 continue;
             }
             let theta = r / RADIUS * opening;
-            let phi = dy.atan2(dx).rem_euclid(std::f64::consts::TAU);
+            let phi = dy.atan2_p(dx).rem_euclid(std::f64::consts::TAU);
             if let Some(row) = row_of(mesh, theta) {
                 let col = ((phi / mesh.azimuth_step) as usize).min(mesh.cols() - 1);
                 let v = values[row * mesh.cols() + col];
@@ -104,8 +105,8 @@ pub fn render_map(mesh: &CupMesh, values: &[f64], paths: &[Vec<(f64, f64)>], tit
         let a = k as f64 / 2000.0 * std::f64::consts::TAU;
         set(
             &mut image,
-            (CENTRE.0 + RADIUS * a.cos()) as i64,
-            (CENTRE.1 - RADIUS * a.sin()) as i64,
+            (CENTRE.0 + RADIUS * a.cos_p()) as i64,
+            (CENTRE.1 - RADIUS * a.sin_p()) as i64,
             [0, 0, 0],
         );
     }

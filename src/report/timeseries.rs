@@ -1,6 +1,7 @@
 //! The run's time series: one row per output interval with the inputs and the contact state.
 
 use crate::gait::conventions::mirror_for_side;
+use crate::math::PortableMath;
 use crate::model::HipModel;
 use std::fmt::Write;
 
@@ -49,8 +50,8 @@ pub fn record(model: &HipModel) -> Row {
         peak_pressure: o.contact_pressure_max,
         contact_radius: o.contact_radius,
         contact_point: [point.x, point.y, point.z],
-        contact_polar: cup.xy().norm().atan2(cup.z),
-        contact_azimuth: cup.y.atan2(cup.x).rem_euclid(std::f64::consts::TAU),
+        contact_polar: cup.xy().norm().atan2_p(cup.z),
+        contact_azimuth: cup.y.atan2_p(cup.x).rem_euclid(std::f64::consts::TAU),
     }
 }
 

@@ -1,6 +1,7 @@
 //! Cross-shear from the 2x2 orientation tensor `T = sum w d d^T` (docs/model.md section 5,
 //! Eqs. 30-31): `CS = lambda_min / trace`, the PMO along the `lambda_max` eigenvector.
 
+use crate::math::PortableMath;
 use serde::{Deserialize, Serialize};
 
 /// A symmetric 2x2 tensor `[[xx, xy], [xy, yy]]` in the cup's tangent frame (e1, e2).
@@ -72,7 +73,7 @@ impl OrientationTensor {
     /// Principal molecular orientation: the angle of the `lambda_max` eigenvector from e1
     /// towards e2, in (-pi/2, pi/2], rad (Eq. 30).
     pub fn pmo_angle(&self) -> f64 {
-        let angle = 0.5 * (2.0 * self.xy).atan2(self.xx - self.yy);
+        let angle = 0.5 * (2.0 * self.xy).atan2_p(self.xx - self.yy);
         if angle <= -std::f64::consts::FRAC_PI_2 {
             angle + std::f64::consts::PI
         } else {

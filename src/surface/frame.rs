@@ -1,5 +1,6 @@
 //! The cup's orientation and tangent frame (docs/model.md section 1).
 
+use crate::math::PortableMath;
 use crate::params::Params;
 use nalgebra::Vector3;
 
@@ -21,8 +22,8 @@ impl CupFrame {
     /// The frame of radiographic inclination `RI` and anteversion `RA` (rad):
     /// opening `o = (sin RA, -cos RA cos RI, cos RA sin RI)`, pole `p = -o`.
     pub fn new(inclination: f64, anteversion: f64, opening_angle: f64) -> CupFrame {
-        let (si, ci) = inclination.sin_cos();
-        let (sa, ca) = anteversion.sin_cos();
+        let (si, ci) = inclination.sin_cos_p();
+        let (sa, ca) = anteversion.sin_cos_p();
         let opening = Vector3::new(sa, -ca * ci, ca * si);
         let pole = -opening;
         let x = Vector3::x();
@@ -49,7 +50,7 @@ impl CupFrame {
     /// Polar angle of the unit direction `u` from the pole, rad.
     pub fn polar_angle(&self, u: &Vector3<f64>) -> f64 {
         // atan2 of the tangential and polar parts keeps precision near the pole.
-        u.cross(&self.pole).norm().atan2(u.dot(&self.pole))
+        u.cross(&self.pole).norm().atan2_p(u.dot(&self.pole))
     }
 
     /// Components of a pelvis-frame vector in the cup frame `(e1, e2, p)`.

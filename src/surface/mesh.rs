@@ -2,6 +2,7 @@
 //! azimuthal steps of pi/rho, a partial last row where the opening angle is not a multiple of
 //! the step, exact element areas.
 
+use crate::math::PortableMath;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
@@ -61,12 +62,12 @@ impl CupMesh {
             azimuth_step: step,
             row_area: row_bounds
                 .iter()
-                .map(|(a, b)| radius * radius * step * 2.0 * (0.5 * (a + b)).sin() * (0.5 * (b - a)).sin())
+                .map(|(a, b)| radius * radius * step * 2.0 * (0.5 * (a + b)).sin_p() * (0.5 * (b - a)).sin_p())
                 .collect(),
-            row_trig: row_theta.iter().map(|t| t.sin_cos()).collect(),
-            col_trig: col_phi.iter().map(|p| p.sin_cos()).collect(),
-            col_sin: col_phi.iter().map(|p| p.sin()).collect(),
-            col_cos: col_phi.iter().map(|p| p.cos()).collect(),
+            row_trig: row_theta.iter().map(|t| t.sin_cos_p()).collect(),
+            col_trig: col_phi.iter().map(|p| p.sin_cos_p()).collect(),
+            col_sin: col_phi.iter().map(|p| p.sin_p()).collect(),
+            col_cos: col_phi.iter().map(|p| p.cos_p()).collect(),
             row_theta,
             row_bounds,
             col_phi,
@@ -108,7 +109,7 @@ impl CupMesh {
     /// Exact area of the cap `2 pi R_c^2 (1 - cos opening)`, m^2.
     pub fn cap_area(&self) -> f64 {
         let opening = self.row_bounds.last().map_or(0.0, |b| b.1);
-        4.0 * PI * self.radius * self.radius * (0.5 * opening).sin().powi(2)
+        4.0 * PI * self.radius * self.radius * (0.5 * opening).sin_p().powi(2)
     }
 }
 

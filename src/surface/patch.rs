@@ -3,6 +3,7 @@
 //! the patch are touched. Never a scan of the whole mesh.
 
 use super::mesh::CupMesh;
+use crate::math::PortableMath;
 use nalgebra::Vector3;
 use std::ops::Range;
 
@@ -39,9 +40,9 @@ impl CupMesh {
     /// [`CupMesh::patch_spans`] on the rows `within` only.
     pub fn patch_spans_in(&self, patch: &Patch, within: Range<usize>, mut visit: impl FnMut(usize, Range<usize>)) {
         let n = &patch.normal;
-        let theta_n = n.xy().norm().atan2(n.z);
-        let phi_n = n.y.atan2(n.x).rem_euclid(std::f64::consts::TAU);
-        let (sin_n, cos_n) = theta_n.sin_cos();
+        let theta_n = n.xy().norm().atan2_p(n.z);
+        let phi_n = n.y.atan2_p(n.x).rem_euclid(std::f64::consts::TAU);
+        let (sin_n, cos_n) = theta_n.sin_cos_p();
         let step = self.polar_step;
         let first = ((theta_n - patch.half_angle) / step).floor() - 1.0;
         let last = ((theta_n + patch.half_angle) / step).ceil() + 1.0;
@@ -64,7 +65,7 @@ impl CupMesh {
                 if x > 1.0 + 1e-9 {
                     continue;
                 }
-                x.clamp(-1.0, 1.0).acos()
+                x.clamp(-1.0, 1.0).acos_p()
             };
             // Columns whose centre azimuth (j + 1/2) step lies within half_width of phi_n.
             let lo = floor_to_int((phi_n - half_width) / self.azimuth_step - 0.5) - 1;

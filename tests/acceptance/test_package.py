@@ -21,8 +21,8 @@ def test_the_zip_is_as_the_standard_asks(fmu):
     with zipfile.ZipFile(fmu) as z:
         infos = z.infolist()
         names = {i.filename for i in infos}
-        assert {"modelDescription.xml", "binaries/linux64/hipwear.so", "resources/builtin_walking.csv",
-                "documentation/index.html"} <= names
+        assert {"modelDescription.xml", "binaries/linux64/hipwear.so", "binaries/win64/hipwear.dll",
+                "resources/builtin_walking.csv", "documentation/index.html"} <= names
         for i in infos:
             assert "\\" not in i.filename and not i.filename.startswith("/")
             assert i.compress_type in (zipfile.ZIP_STORED, zipfile.ZIP_DEFLATED)
@@ -45,6 +45,14 @@ def test_the_library_needs_only_the_c_runtime_and_exports_every_function(fmu, tm
     symbols = subprocess.run(["nm", "-D", "--defined-only", so], check=True, capture_output=True, text=True).stdout
     exported = set(re.findall(r" T (fmi2\w+)", symbols))
     assert exported == {"fmi2" + f for f in FUNCTIONS}, exported ^ {"fmi2" + f for f in FUNCTIONS}
+
+
+def test_fmpy_sees_both_platforms_and_validates(fmu):
+    from fmpy import supported_platforms
+    from fmpy.validation import validate_fmu
+
+    assert supported_platforms(fmu) == ["linux64", "win64"]
+    assert validate_fmu(fmu) == []
 
 
 def test_fmutool_check_reports_no_error(fmu):

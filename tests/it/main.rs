@@ -4,6 +4,7 @@
 //! each installs a counting global allocator whose process-wide counters the other tests'
 //! threads would disturb.
 #![allow(unsafe_code)]
+#![allow(clippy::disallowed_methods)] // references computed with the standard library
 
 #[path = "../support/mod.rs"]
 mod support;
