@@ -1,5 +1,11 @@
 //! The model description (`modelDescription.xml`, FMI 2.0 section 2.2), produced from the
 //! variable table; the GUID is a hash of everything else in it.
+//!
+//! Written by hand rather than with an XML crate: the file is write-only here (never parsed),
+//! about 60 lines of fixed element order that the FMI schema prescribes, and its bytes are
+//! compared with the committed copy (`tests/it/model_description.rs`); `fmi-schema`, the one
+//! crate that models FMI 2 descriptions, writes element orders and empty lists that fail the
+//! schema. Every attribute value goes through [`escape`].
 
 use super::variables::{variables, Causality, Role, VarType, Variability};
 use crate::params::{ParamKind, ParamValue, PARAMETERS};

@@ -1,86 +1,11 @@
 //! Command-line arguments.
 
+use crate::usage::USAGE;
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use hipwear::gait::readers::opensim::{ForceBody, ForceFrame, OpenSimOptions};
 use hipwear::gait::trial::{StrideChoice, TimeWindow};
 use hipwear::params::Params;
 use std::path::PathBuf;
-
-/// The help text.
-pub const USAGE: &str = "\
-hipwear: polyethylene wear and creep of a metal-on-polyethylene hip (Askari & Andersen 2019)
-
-USAGE:
-    hipwear simulate [GAIT | --activity GAIT:CYCLES_PER_YEAR...] [--cycles N] [--period T]
-                     [--params FILE] [--set NAME=VALUE]... [--json] [--out DIR] [--quiet]
-    hipwear sweep NAME=V1,V2,... [NAME=V1,...]... [--set NAME=VALUE]... [--params FILE]
-                  [--json] [--out DIR] [--jobs N] [--quiet]
-    hipwear describe [--xml | --html]
-    hipwear cycle builtin_walking
-    hipwear help
-
-simulate   runs a gait (default: the builtin walking cycle, docs/model.md section 9) with the
-           paper's implant and prints the summary next to the paper's figures
-  GAIT: nothing (the builtin walking cycle), or
-  --gait FILE.csv  a CSV table: time[s],hip_force_x[N],hip_force_y[N],hip_force_z[N],
-                   hip_flexion[deg],hip_adduction[deg],hip_rotation[deg] (forces in N, kN or
-                   %BW, angles in deg or rad, time in s or ms); loads read with the parameters
-                   load_convention and load_frame
-  --motion FILE.mot --forces FILE.sto
-                   an OpenSim inverse-kinematics motion (hip_flexion_r ... or _l by `side`;
-                   inDegrees honoured) and a JointReaction storage
-  --force-columns X,Y,Z   force columns (default: the file's one hip joint reaction, or
-                   hip_r_on_femur_r_in_femur_r_fx,_fy,_fz where it has several)
-  --force-frame ground|pelvis|femur   their frame (default: from the column names
-                   JOINT_on_BODY_in_FRAME_fx, else femur; ground uses the pelvis orientation
-                   pelvis_tilt, pelvis_list, pelvis_rotation of the motion)
-  --force-on femur|pelvis   the body they act on (default: from the column names, else
-                   femur: the pelvis on the femur); an option the names contradict is an error
-  --from T0 --to T1  the part of the trial to run, s of the files' own time (default: all
-                   the data both files cover)
-  --strides auto|N how many strides the span holds: auto (default) finds the heel strikes in
-                   the hip load and runs the whole strides inside the span, annualised per
-                   stride, with each stride's figures; N takes the span as N equal strides
-                   (1: the span is one cycle)
-  --activity GAIT[@T0:T1]:CYCLES_PER_YEAR
-                   one activity of a year of service (repeatable, up to 16): GAIT is
-                   builtin_walking, FILE.csv or MOTION.mot+FORCES.sto (with the force options
-                   above), optionally with a window, e.g. --activity builtin_walking:1.2e6
-                   --activity stairs.csv:5e4 --activity ik.mot+jr.sto@2.1:6.3:1e6;
-                   wear adds up over the activities, creep follows the year's total loaded
-                   time and time-weighted mean pressure (docs/coupling.md); the summary has
-                   the total and `activities`, one summary per activity
-  --cycles N       cycles to simulate (default 1); a file with N > 1 repeats its span as a
-                   cycle (it must hold one stride)
-  --period T       repeat the file's span with this period, s (at most the span)
-  --json           print the summary as one JSON object on stdout, nothing else
-  --out DIR        write summary.json, timeseries.csv, maps.csv, maps.vtk and PNG maps
-                   (wear, creep, total penetration, mean pressure) into DIR
-  --params FILE    parameters from a TOML (.toml) or JSON (.json) file
-  --set NAME=VALUE set one parameter: SI number, or with a unit suffix (45deg, 28mm, 80um,
-                   0.5GPa), or an item name for enumerations (wear_law=kang2009); applied
-                   after --params; repeatable
-  --quiet          no progress bar
-  years of service: --set service_years=10 adds the year-by-year figures (the paper's
-                   constant geometry); with --set geometry_update_cycles=250000 the cup
-                   surface is updated by its wear and creep (docs/multiyear.md: use
-                   mesh_resolution=90 and wear_sample_interval=7e-4 there)
-sweep      runs the Cartesian grid of designs on all cores and prints one row per design in
-           the layout of the paper's Tables 4 and 5, e.g.
-           hipwear sweep head_diameter=22mm,28mm,32mm,36mm radial_clearance=40um,80um
-  --json           print a JSON array of summaries, one per design, instead of the table
-  --out DIR        also write DIR/sweep.csv and DIR/sweep.json
-  --jobs N         worker threads (default: the number of cores)
-describe   lists every FMU variable and parameter with causality, unit, default, meaning
-  --xml            print the FMU's modelDescription.xml instead (generated from the
-                   variable table; see modelDescription/README.md)
-  --html           print the FMU's documentation page (documentation/index.html)
-cycle      prints a builtin cycle as CSV at 1 ms (time, loads in N, angles in deg)
-
-Exit status: 0 success (warnings possible), 2 bad input (arguments, parameters, files, and
-contradictions between options and file contents), 3 a run stopped at a
-validity limit (contact_pressure_limit, max_penetration_fraction, a dislocation), 1 another
-failed run. Warnings (pressure above contact_pressure_warning) go to standard error.
-";
 
 /// What `hipwear describe` prints.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -183,188 +108,266 @@ fn read_params_file(path: &str) -> Result<Params, String> {
     parsed.map_err(|e| format!("in the parameter file {path}: {e}"))
 }
 
-/// Parses the arguments after the program name.
-pub fn parse(argv: &[String]) -> Result<Command, String> {
-    let Some(command) = argv.first() else {
-        return Err("no command given; use `hipwear simulate`".into());
-    };
-    let rest = &argv[1..];
-    match command.as_str() {
-        "help" | "--help" | "-h" => Ok(Command::Help),
-        "describe" => match rest {
-            [] => Ok(Command::Describe {
-                format: DescribeFormat::Text,
-            }),
-            [flag] if flag == "--xml" => Ok(Command::Describe {
-                format: DescribeFormat::Xml,
-            }),
-            [flag] if flag == "--html" => Ok(Command::Describe {
-                format: DescribeFormat::Html,
-            }),
-            [extra, ..] => Err(format!("`describe` takes `--xml` or `--html`, but got `{extra}`")),
-        },
-        "cycle" => match rest {
-            [name] if name == "builtin_walking" => Ok(Command::Cycle),
-            _ => Err("`cycle` takes the name of a builtin cycle: builtin_walking".into()),
-        },
-        "simulate" => {
-            let (options, axes, _) = parse_run(rest, false)?;
-            debug_assert!(axes.is_empty());
-            Ok(Command::Simulate(Box::new(options)))
+/// The command line as clap reads it (`--help` and `help` print [`USAGE`]).
+#[derive(Parser)]
+#[command(name = "hipwear", override_help = USAGE, disable_help_subcommand = true, disable_version_flag = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Sub,
+}
+
+#[derive(Subcommand)]
+enum Sub {
+    /// Prints the help.
+    Help,
+    /// Lists every FMU variable, or the model description (`--xml`) or the documentation page.
+    Describe {
+        #[arg(long, conflicts_with = "html")]
+        xml: bool,
+        #[arg(long)]
+        html: bool,
+    },
+    /// Prints a builtin cycle as CSV.
+    Cycle {
+        #[arg(value_parser = ["builtin_walking"])]
+        name: String,
+    },
+    /// Runs a gait.
+    Simulate {
+        #[command(flatten)]
+        run: RunArgs,
+        #[arg(long = "activity", value_name = "GAIT[@T0:T1]:CYCLES_PER_YEAR")]
+        activities: Vec<String>,
+    },
+    /// Runs a grid of designs.
+    Sweep {
+        #[command(flatten)]
+        run: RunArgs,
+        /// The axes NAME=V1,V2,...
+        #[arg(value_name = "NAME=V1,V2,...")]
+        axes: Vec<String>,
+        #[arg(long, value_parser = jobs)]
+        jobs: Option<usize>,
+    },
+}
+
+/// The options `simulate` and `sweep` share.
+#[derive(Args)]
+struct RunArgs {
+    #[arg(long)]
+    json: bool,
+    #[arg(long)]
+    quiet: bool,
+    #[arg(long, value_parser = cycles)]
+    cycles: Option<f64>,
+    #[arg(long, value_parser = period, allow_negative_numbers = true)]
+    period: Option<f64>,
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[arg(long)]
+    params: Option<String>,
+    #[arg(long = "gait")]
+    csv: Option<String>,
+    #[arg(long)]
+    motion: Option<String>,
+    #[arg(long)]
+    forces: Option<String>,
+    #[arg(long = "force-columns", value_parser = force_columns)]
+    columns: Option<[String; 3]>,
+    #[arg(long = "force-frame", value_enum)]
+    frame: Option<FrameArg>,
+    #[arg(long = "force-on", value_enum)]
+    on: Option<BodyArg>,
+    #[arg(long, value_parser = time, allow_negative_numbers = true)]
+    from: Option<f64>,
+    #[arg(long, value_parser = time, allow_negative_numbers = true)]
+    to: Option<f64>,
+    #[arg(long, value_parser = strides)]
+    strides: Option<StrideChoice>,
+    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    sets: Vec<String>,
+}
+
+/// `--force-frame`.
+#[derive(Clone, Copy, ValueEnum)]
+enum FrameArg {
+    Ground,
+    Pelvis,
+    Femur,
+}
+
+/// `--force-on`.
+#[derive(Clone, Copy, ValueEnum)]
+enum BodyArg {
+    Femur,
+    Pelvis,
+}
+
+fn cycles(text: &str) -> Result<f64, String> {
+    text.parse::<f64>()
+        .ok()
+        .filter(|c| c.is_finite() && *c > 0.0 && *c <= 1e4)
+        .ok_or_else(|| format!("`--cycles` needs a number of cycles between 0 and 10000, not `{text}`"))
+}
+
+fn period(text: &str) -> Result<f64, String> {
+    text.parse::<f64>()
+        .ok()
+        .filter(|p| p.is_finite() && *p > 0.0)
+        .ok_or_else(|| format!("`--period` needs a time > 0 in s, not `{text}`"))
+}
+
+fn time(text: &str) -> Result<f64, String> {
+    text.parse::<f64>()
+        .ok()
+        .filter(|t| t.is_finite())
+        .ok_or_else(|| format!("`--from` and `--to` need a time in s, not `{text}`"))
+}
+
+fn jobs(text: &str) -> Result<usize, String> {
+    text.parse::<usize>()
+        .ok()
+        .filter(|j| (1..=256).contains(j))
+        .ok_or_else(|| format!("`--jobs` needs a number of threads from 1 to 256, not `{text}`"))
+}
+
+fn strides(text: &str) -> Result<StrideChoice, String> {
+    match text {
+        "auto" => Ok(StrideChoice::Auto),
+        n => n
+            .parse::<usize>()
+            .ok()
+            .filter(|n| (1..=100_000).contains(n))
+            .map(StrideChoice::Count)
+            .ok_or_else(|| format!("`--strides` takes auto or a number of strides from 1 to 100000, not `{text}`")),
+    }
+}
+
+fn force_columns(text: &str) -> Result<[String; 3], String> {
+    let parts: Vec<String> = text.split(',').map(|s| s.trim().to_string()).collect();
+    parts
+        .try_into()
+        .map_err(|_| format!("`--force-columns` needs three names X,Y,Z, not `{text}`"))
+}
+
+/// The first line of a clap error without its `error: ` prefix: one sentence, as the rest of
+/// the command line's messages.
+fn clap_sentence(e: &clap::Error) -> String {
+    let text = e.to_string();
+    let first = text.lines().next().unwrap_or("bad arguments");
+    let mut sentence = first.strip_prefix("error: ").unwrap_or(first).to_string();
+    for line in text.lines().skip(1).map(str::trim) {
+        if let Some(values) = line.strip_prefix("[possible values: ") {
+            sentence += &format!("; it takes one of {}", values.trim_end_matches(']'));
+        } else if let Some(tip) = line.strip_prefix("tip: ") {
+            sentence += &format!("; {tip}");
         }
-        "sweep" => {
-            let (options, axes, jobs) = parse_run(rest, true)?;
+    }
+    sentence
+}
+
+/// Parses the arguments after the program name (argument parsing by clap; the checks across
+/// options are ours, with the same sentences as before clap).
+pub fn parse(argv: &[String]) -> Result<Command, String> {
+    if argv.is_empty() {
+        return Err("no command given; use `hipwear simulate`".into());
+    }
+    let cli = match Cli::try_parse_from(std::iter::once("hipwear".to_string()).chain(argv.iter().cloned())) {
+        Ok(cli) => cli,
+        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelp => return Ok(Command::Help),
+        Err(e) if e.kind() == clap::error::ErrorKind::InvalidSubcommand => {
+            return Err(format!(
+                "unknown command `{}`; the commands are simulate, sweep, describe, cycle, help",
+                argv[0]
+            ))
+        }
+        Err(e) => return Err(clap_sentence(&e)),
+    };
+    match cli.command {
+        Sub::Help => Ok(Command::Help),
+        Sub::Describe { xml, html } => Ok(Command::Describe {
+            format: if xml {
+                DescribeFormat::Xml
+            } else if html {
+                DescribeFormat::Html
+            } else {
+                DescribeFormat::Text
+            },
+        }),
+        Sub::Cycle { .. } => Ok(Command::Cycle),
+        Sub::Simulate { run, activities } => Ok(Command::Simulate(Box::new(run_options(run, activities, None)?))),
+        Sub::Sweep { run, axes, jobs } => {
+            let options = run_options(run, Vec::new(), Some(&axes))?;
+            let axes = sweep_axes(&axes)?;
             if axes.is_empty() {
                 return Err("`sweep` needs at least one axis NAME=V1,V2,...".into());
             }
             Ok(Command::Sweep {
                 axes,
                 options: Box::new(options),
-                jobs,
+                jobs: jobs.unwrap_or(0),
             })
         }
-        other => Err(format!(
-            "unknown command `{other}`; the commands are simulate, sweep, describe, cycle, help"
-        )),
     }
 }
 
-fn choice<T: Copy>(flag: &str, text: &str, items: &[(&str, T)]) -> Result<T, String> {
-    items.iter().find(|(n, _)| *n == text).map(|(_, v)| *v).ok_or_else(|| {
-        let names: Vec<&str> = items.iter().map(|(n, _)| *n).collect();
-        format!("`{flag}` takes one of {}, not `{text}`", names.join(", "))
-    })
-}
-
-#[allow(clippy::type_complexity)]
-fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, Vec<String>)>, usize), String> {
-    let command = if sweep { "sweep" } else { "simulate" };
-    let (mut json, mut quiet, mut cycles, mut period) = (false, false, 1.0, None);
-    let (mut out, mut params_file, mut jobs) = (None, None, 0usize);
-    let (mut csv, mut motion, mut forces, mut columns) = (None, None, None, None);
-    let (mut frame, mut on) = (None, None);
-    let (mut from, mut to, mut strides) = (None, None, None);
-    let mut sets: Vec<(String, String)> = Vec::new();
-    let mut activities: Vec<(String, String, f64)> = Vec::new();
-    let mut axes: Vec<(String, Vec<String>)> = Vec::new();
-    let mut it = rest.iter();
-    while let Some(arg) = it.next() {
-        let mut value = |flag: &str| it.next().cloned().ok_or_else(|| format!("`{flag}` needs a value"));
-        match arg.as_str() {
-            "--json" => json = true,
-            "--quiet" => quiet = true,
-            "--cycles" => {
-                let text = value("--cycles")?;
-                cycles = text
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|c| c.is_finite() && *c > 0.0 && *c <= 1e4)
-                    .ok_or_else(|| format!("`--cycles` needs a number of cycles between 0 and 10000, not `{text}`"))?;
-            }
-            "--period" => {
-                let text = value("--period")?;
-                period = Some(
-                    text.parse::<f64>()
-                        .ok()
-                        .filter(|p| p.is_finite() && *p > 0.0)
-                        .ok_or_else(|| format!("`--period` needs a time > 0 in s, not `{text}`"))?,
-                );
-            }
-            "--from" | "--to" => {
-                let flag = arg.as_str();
-                let text = value(flag)?;
-                let t = text
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|t| t.is_finite())
-                    .ok_or_else(|| format!("`{flag}` needs a time in s, not `{text}`"))?;
-                if flag == "--from" {
-                    from = Some(t);
-                } else {
-                    to = Some(t);
-                }
-            }
-            "--strides" => {
-                let text = value("--strides")?;
-                strides = Some(match text.as_str() {
-                    "auto" => StrideChoice::Auto,
-                    n => StrideChoice::Count(
-                        n.parse::<usize>()
-                            .ok()
-                            .filter(|n| (1..=100_000).contains(n))
-                            .ok_or_else(|| {
-                                format!("`--strides` takes auto or a number of strides from 1 to 100000, not `{text}`")
-                            })?,
-                    ),
-                });
-            }
-            "--out" => out = Some(PathBuf::from(value("--out")?)),
-            "--params" => params_file = Some(value("--params")?),
-            "--gait" => csv = Some(value("--gait")?),
-            "--motion" => motion = Some(value("--motion")?),
-            "--forces" => forces = Some(value("--forces")?),
-            "--force-columns" => {
-                let text = value("--force-columns")?;
-                let parts: Vec<String> = text.split(',').map(|s| s.trim().to_string()).collect();
-                let [x, y, z]: [String; 3] = parts
-                    .try_into()
-                    .map_err(|_| format!("`--force-columns` needs three names X,Y,Z, not `{text}`"))?;
-                columns = Some([x, y, z]);
-            }
-            "--force-frame" => {
-                frame = Some(choice(
-                    "--force-frame",
-                    &value("--force-frame")?,
-                    &[
-                        ("ground", ForceFrame::Ground),
-                        ("pelvis", ForceFrame::Pelvis),
-                        ("femur", ForceFrame::Femur),
-                    ],
-                )?)
-            }
-            "--force-on" => {
-                on = Some(choice(
-                    "--force-on",
-                    &value("--force-on")?,
-                    &[("femur", ForceBody::Femur), ("pelvis", ForceBody::Pelvis)],
-                )?)
-            }
-            "--activity" if !sweep => {
-                let text = value("--activity")?;
-                let (gait, n) = parse_activity(&text)?;
-                activities.push((text, gait, n));
-            }
-            "--jobs" if sweep => {
-                let text = value("--jobs")?;
-                jobs = text
-                    .parse::<usize>()
-                    .ok()
-                    .filter(|j| (1..=256).contains(j))
-                    .ok_or_else(|| format!("`--jobs` needs a number of threads from 1 to 256, not `{text}`"))?;
-            }
-            "--set" => {
-                let text = value("--set")?;
-                let (name, v) = text
-                    .split_once('=')
-                    .ok_or_else(|| format!("`--set {text}` must have the form NAME=VALUE"))?;
-                sets.push((name.trim().to_string(), v.trim().to_string()));
-            }
-            axis if sweep && !axis.starts_with('-') && axis.contains('=') => {
-                let (name, values) = axis.split_once('=').expect("contains =");
-                let values: Vec<String> = values
-                    .split(',')
-                    .map(|v| v.trim().to_string())
-                    .filter(|v| !v.is_empty())
-                    .collect();
-                if values.is_empty() {
-                    return Err(format!("the sweep axis `{axis}` has no values"));
-                }
-                axes.push((name.trim().to_string(), values));
-            }
-            other => return Err(format!("unknown option `{other}` for `{command}`")),
+/// The axes `NAME=V1,V2,...` of a sweep, each value checked against its parameter.
+fn sweep_axes(texts: &[String]) -> Result<Vec<(String, Vec<String>)>, String> {
+    let mut axes = Vec::with_capacity(texts.len());
+    for axis in texts {
+        let Some((name, values)) = axis.split_once('=') else {
+            return Err(format!(
+                "unknown option `{axis}` for `sweep`; an axis has the form NAME=V1,V2,..."
+            ));
+        };
+        let values: Vec<String> = values
+            .split(',')
+            .map(|v| v.trim().to_string())
+            .filter(|v| !v.is_empty())
+            .collect();
+        if values.is_empty() {
+            return Err(format!("the sweep axis `{axis}` has no values"));
         }
+        let name = name.trim().to_string();
+        let spec = hipwear::params::ParamSpec::find(&name)
+            .ok_or_else(|| hipwear::params::ParamSpec::unknown_name_message(&name))?;
+        for v in &values {
+            spec.parse(v).map_err(|e| format!("sweep axis {name}: {e}"))?;
+        }
+        axes.push((name, values));
     }
-    let mut params = match &params_file {
+    Ok(axes)
+}
+
+/// The options of a run from the parsed arguments: the parameters (file, then `--set`), the
+/// gait or the activities, and the checks across options. `sweep_axes` is `Some` for a sweep.
+fn run_options(a: RunArgs, activity_texts: Vec<String>, sweep_axes: Option<&[String]>) -> Result<RunOptions, String> {
+    let sweep = sweep_axes.is_some();
+    let cycles = a.cycles.unwrap_or(1.0);
+    let (period, from, to, strides, columns) = (a.period, a.from, a.to, a.strides, a.columns);
+    let frame = a.frame.map(|f| match f {
+        FrameArg::Ground => ForceFrame::Ground,
+        FrameArg::Pelvis => ForceFrame::Pelvis,
+        FrameArg::Femur => ForceFrame::Femur,
+    });
+    let on = a.on.map(|b| match b {
+        BodyArg::Femur => ForceBody::Femur,
+        BodyArg::Pelvis => ForceBody::Pelvis,
+    });
+    let mut sets: Vec<(String, String)> = Vec::with_capacity(a.sets.len());
+    for text in &a.sets {
+        let (name, v) = text
+            .split_once('=')
+            .ok_or_else(|| format!("`--set {text}` must have the form NAME=VALUE"))?;
+        sets.push((name.trim().to_string(), v.trim().to_string()));
+    }
+    let mut activities: Vec<(String, String, f64)> = Vec::with_capacity(activity_texts.len());
+    for text in activity_texts {
+        let (gait, n) = parse_activity(&text)?;
+        activities.push((text, gait, n));
+    }
+    let (csv, motion, forces) = (a.csv, a.motion, a.forces);
+    let mut params = match &a.params {
         Some(path) => read_params_file(path)?,
         None => Params::default(),
     };
@@ -462,36 +465,25 @@ fn parse_run(rest: &[String], sweep: bool) -> Result<(RunOptions, Vec<(String, V
             "`--cycles {cycles}` repeats the span as one cycle; it cannot be combined with `--strides` other than 1"
         ));
     }
-    for (name, values) in &axes {
-        let spec = hipwear::params::ParamSpec::find(name)
-            .ok_or_else(|| hipwear::params::ParamSpec::unknown_name_message(name))?;
-        for v in values {
-            spec.parse(v).map_err(|e| format!("sweep axis {name}: {e}"))?;
-        }
-    }
     let kernel_threads = if sweep {
         1
     } else {
         std::thread::available_parallelism().map_or(1, |n| n.get())
     };
-    Ok((
-        RunOptions {
-            gait,
-            activities,
-            cycles,
-            period,
-            window: (from, to),
-            strides,
-            params,
-            cycle_period_given,
-            json,
-            out,
-            quiet,
-            kernel_threads,
-        },
-        axes,
-        jobs,
-    ))
+    Ok(RunOptions {
+        gait,
+        activities,
+        cycles,
+        period,
+        window: (from, to),
+        strides,
+        params,
+        cycle_period_given,
+        json: a.json,
+        out: a.out,
+        quiet: a.quiet,
+        kernel_threads,
+    })
 }
 
 /// Splits `--activity GAIT[@T0:T1]:CYCLES_PER_YEAR` at its last colon; the number must be

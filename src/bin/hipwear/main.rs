@@ -4,6 +4,7 @@ mod args;
 mod report;
 mod run;
 mod sweep;
+mod usage;
 
 use args::{Command, DescribeFormat, RunOptions};
 use hipwear::model::ModelError;
@@ -28,7 +29,7 @@ fn main() -> ExitCode {
         }
     };
     match command {
-        Command::Help => emit(args::USAGE),
+        Command::Help => emit(usage::USAGE),
         Command::Describe { format } => emit(&match format {
             DescribeFormat::Text => report::describe(),
             DescribeFormat::Xml => hipwear::fmi2::xml::model_description(),

@@ -1,6 +1,11 @@
 //! The CSV gait format: a header of names with units, e.g.
 //! `time[s],hip_force_x[N],hip_force_y[N],hip_force_z[N],hip_flexion[deg],hip_adduction[deg],hip_rotation[deg]`
 //! (forces in N or %BW, angles in deg or rad, time in s or ms), one row per sample.
+//!
+//! Read by hand rather than with the `csv` crate: the format has no quoting or embedded
+//! separators (numbers and `name[unit]` headers only), and the reader's job is the messages,
+//! which name the file, the 1-based line of the text (comment and blank lines counted) and the
+//! column for every fault; the whole reader is [`parse_table`] and [`super::parse_rows`].
 
 use super::{name_and_unit, parse_rows, read_text, ReadError, Table};
 use crate::gait::spline::Spline;
