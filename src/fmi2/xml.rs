@@ -5,7 +5,7 @@
 //! about 60 lines of fixed element order that the FMI schema prescribes, and its bytes are
 //! compared with the committed copy (`tests/it/model_description.rs`); `fmi-schema`, the one
 //! crate that models FMI 2 descriptions, writes element orders and empty lists that fail the
-//! schema. Every attribute value goes through [`escape`].
+//! schema. Every attribute value goes through `escape`.
 
 use super::variables::{variables, Causality, Role, VarType, Variability};
 use crate::params::{ParamKind, ParamValue, PARAMETERS};
