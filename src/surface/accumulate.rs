@@ -3,7 +3,7 @@
 //! over the elements of the patch only.
 //!
 //! Samples are batched ([`Batch`]) and applied row by row by the surface kernel
-//! (`surface/kernel.rs`), every sample of the batch on a chunk of a row while the chunk's sums
+//! (`surface/engine/kernel.rs`), every sample of the batch on a chunk of a row while the chunk's sums
 //! sit in registers. Rows are independent, so a batch is split between the threads by rows,
 //! each thread finding every sample's patch spans on its own rows and then applying them: one
 //! hand-over per batch. Each element still receives its samples in time order, so the sums are
@@ -11,17 +11,20 @@
 //! are reserved for the largest batch of their mesh ([`Batch::for_mesh`]): taking and applying
 //! samples allocates nothing.
 
+pub use super::cross_shear::element_tensor;
 use super::cross_shear::OrientationTensor;
-use super::kernel::{apply_rows, ElementTerms};
+pub use super::engine::batch::Batch;
+use super::engine::batch::{RowSums, SampleTerms};
+use super::engine::kernel::apply_rows;
+use super::engine::terms::ElementTerms;
+use super::engine::threads::{KernelThreads, SplitKind};
 use super::mesh::CupMesh;
 use super::patch::Patch;
-use super::threads::{KernelThreads, SplitKind};
 use super::{ContactSample, CupFrame};
 use crate::contact::ContactLaw;
 use crate::params::SlidingModel;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
-use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
@@ -111,18 +114,6 @@ fn written_zeros(len: usize) -> Vec<f64> {
     zeros
 }
 
-/// An element's orientation tensor from its sums `sum P ds`, `sum P ds dx^2` and
-/// `sum P ds dx dy` (N/m), in its own tangent frame (e_theta, e_phi): `yy` is the trace
-/// `sum P ds` less `xx` (at least 0 after round-off).
-#[inline(always)]
-pub fn element_tensor(pressure_distance: f64, xx: f64, xy: f64) -> OrientationTensor {
-    OrientationTensor {
-        xx,
-        xy,
-        yy: (pressure_distance - xx).max(0.0),
-    }
-}
-
 /// Tangential components `(v . e_theta, v . e_phi)` of a cup-frame vector at polar
 /// `(sin, cos)` and azimuth `(sin, cos)`.
 fn tangential(v: &Vector3<f64>, (st, ct): (f64, f64), (sp, cp): (f64, f64)) -> (f64, f64) {
@@ -142,315 +133,18 @@ fn angles_of(n: &Vector3<f64>) -> ((f64, f64), (f64, f64)) {
     ((s, n.z), azimuth)
 }
 
-/// Per-sample constants of the kernel, all in the cup frame.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct SampleTerms {
-    /// Contact normal `n`, 1.
-    pub(super) normal: Vector3<f64>,
-    /// Head angular velocity, rad/s.
-    pub(super) omega: Vector3<f64>,
-    /// `x' - omega x x`: the head surface velocity at `R_c u` is `R_c omega x u + offset`, m/s.
-    pub(super) offset: Vector3<f64>,
-    /// `R_c`, m.
-    pub(super) cup: f64,
-    /// Whether the sliding model is the contact path's.
-    pub(super) contact_path: bool,
-    /// The contact patch, whose spans are found when the batch is applied.
-    pub(super) patch: Patch,
-    /// The constants of the per-element arithmetic.
-    pub(super) element: ElementTerms,
-    /// The sample's weight in the contact-path tensor, `f_n |v_c| dt`, N m, and the
-    /// direction `(g1, g2)` of the contact centre's slip in (e1, e2), added when the batch is
-    /// applied.
-    path_weight: f64,
-    path_direction: (f64, f64),
-}
-
-/// One run of candidate columns of a sample's patch on one row.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Span {
-    /// Row index.
-    pub(super) row: u32,
-    /// First column.
-    pub(super) start: u32,
-    /// One past the last column.
-    pub(super) end: u32,
-}
-
-/// Samples taken but not yet applied to the sums: their constants, and the buffers their patch
-/// spans are found into when the batch is applied. [`Batch::for_mesh`] reserves every buffer
-/// for the largest batch its mesh can give, so that taking and applying samples never
-/// allocates; a clone keeps the capacities.
-#[derive(Debug)]
-pub struct Batch {
-    /// Each sample's constants.
-    pub(super) terms: Vec<SampleTerms>,
-    /// The spans of the rows the calling thread applies (reused).
-    mine: BatchSpans,
-    /// The spans of the rows the helper thread applies (reused).
-    theirs: BatchSpans,
-    /// Candidate elements per row of a few samples, to split the batch between threads
-    /// (reused).
-    row_load: Vec<usize>,
-}
-
-/// Every sample's patch spans on a range of rows, sample after sample, each sample's in
-/// increasing row order.
-#[derive(Debug, Default)]
-pub(super) struct BatchSpans {
-    spans: Vec<Span>,
-    /// `spans[bounds[k]..bounds[k + 1]]` are sample k's.
-    bounds: Vec<usize>,
-}
-
-impl BatchSpans {
-    /// Empty buffers for `samples` samples of at most `spans_per_sample` spans each.
-    fn with_capacity(samples: usize, spans_per_sample: usize) -> BatchSpans {
-        BatchSpans {
-            spans: Vec::with_capacity(samples * spans_per_sample),
-            bounds: Vec::with_capacity(samples + 1),
-        }
-    }
-
-    /// Finds the spans of `terms`' samples on the rows `rows` (replacing any held).
-    ///
-    /// The buffers are moved into locals while they fill: the two threads' `BatchSpans` sit
-    /// side by side in a [`Batch`], so that pushing through `self` wrote both threads' vector
-    /// lengths into one cache line, push after push, where both searched at once (the search's
-    /// share of a two-thread run, `perf record`, four runs each: 2.7-6.6% before, 2.6-3.1%
-    /// after); a local's length also stays in a register.
-    pub(super) fn find(&mut self, terms: &[SampleTerms], mesh: &CupMesh, rows: Range<usize>) {
-        let mut spans = std::mem::take(&mut self.spans);
-        let mut bounds = std::mem::take(&mut self.bounds);
-        spans.clear();
-        bounds.clear();
-        bounds.push(0);
-        for t in terms {
-            mesh.patch_spans_in(&t.patch, rows.clone(), |row, cols| {
-                spans.push(Span {
-                    row: row as u32,
-                    start: cols.start as u32,
-                    end: cols.end as u32,
-                })
-            });
-            bounds.push(spans.len());
-        }
-        self.spans = spans;
-        self.bounds = bounds;
-    }
-
-    /// The samples `terms` with these spans, for the kernel.
-    pub(super) fn part<'a>(&'a self, terms: &'a [SampleTerms]) -> BatchPart<'a> {
-        BatchPart {
-            terms,
-            spans: &self.spans,
-            bounds: &self.bounds,
-        }
-    }
-}
-
-/// What the kernel applies: the samples' constants and their spans on some rows.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct BatchPart<'a> {
-    /// Each sample's constants.
-    pub(super) terms: &'a [SampleTerms],
-    /// Every sample's spans on the rows, sample after sample.
-    pub(super) spans: &'a [Span],
-    /// `spans[bounds[k]..bounds[k + 1]]` are sample k's.
-    pub(super) bounds: &'a [usize],
-}
-
-impl BatchPart<'_> {
-    /// The rows the spans lie in (empty without spans).
-    pub(super) fn rows(&self) -> Range<usize> {
-        let first = self.spans.iter().map(|s| s.row as usize).min().unwrap_or(0);
-        let end = self.spans.iter().map(|s| s.row as usize + 1).max().unwrap_or(0);
-        first..end.max(first)
-    }
-}
-
-impl Clone for Batch {
-    /// The same samples, in buffers of the same capacities (the spans are found again when the
-    /// batch is applied).
-    fn clone(&self) -> Batch {
-        let mut copy = Batch {
-            terms: Vec::new(),
-            mine: BatchSpans::default(),
-            theirs: BatchSpans::default(),
-            row_load: Vec::new(),
-        };
-        copy.clone_from(self);
-        copy
-    }
-
-    /// The same samples in this batch's buffers, each reserved to at least the source's
-    /// capacity (so that applying them allocates nothing); buffers as large already are
-    /// reused, as when an FMU state is overwritten in place.
-    fn clone_from(&mut self, source: &Batch) {
-        /// Empties `v` and makes room for `capacity` elements, growing it to exactly that
-        /// where it is smaller (an amortised `reserve` could double the capacities of a state
-        /// and an instance each time one is copied into the other).
-        fn emptied_with_room<T>(v: &mut Vec<T>, capacity: usize) {
-            v.clear();
-            v.reserve_exact(capacity);
-        }
-        let Batch {
-            terms,
-            mine,
-            theirs,
-            row_load,
-        } = source;
-        emptied_with_room(&mut self.terms, terms.capacity());
-        self.terms.extend_from_slice(terms);
-        for (to, from) in [(&mut self.mine, mine), (&mut self.theirs, theirs)] {
-            emptied_with_room(&mut to.spans, from.spans.capacity());
-            emptied_with_room(&mut to.bounds, from.bounds.capacity());
-        }
-        emptied_with_room(&mut self.row_load, row_load.capacity());
-    }
-}
-
-/// Samples per batch: a row's sums are read and written once per batch.
-pub const BATCH_SAMPLES: usize = 64;
-
-impl Batch {
-    /// An empty batch for samples on `mesh`, its buffers reserved for [`BATCH_SAMPLES`]
-    /// samples whose patches cover the whole mesh: a patch gives at most two spans per row
-    /// (one row's columns wrap around at most once). The span buffers take
-    /// `2 BATCH_SAMPLES rows` spans of 12 bytes each, 276 kB at rho = 360; pages never written
-    /// to are never resident.
-    pub fn for_mesh(mesh: &CupMesh) -> Batch {
-        let spans_per_sample = 2 * mesh.rows();
-        Batch {
-            terms: Vec::with_capacity(BATCH_SAMPLES),
-            mine: BatchSpans::with_capacity(BATCH_SAMPLES, spans_per_sample),
-            theirs: BatchSpans::with_capacity(BATCH_SAMPLES, spans_per_sample),
-            row_load: Vec::with_capacity(mesh.rows()),
-        }
-    }
-
-    /// Whether the batch holds no sample.
-    pub fn is_empty(&self) -> bool {
-        self.terms.is_empty()
-    }
-
-    /// Whether the batch is full and should be applied.
-    pub fn is_full(&self) -> bool {
-        self.terms.len() >= BATCH_SAMPLES
-    }
-
-    /// The row where the batch splits between two threads: where the share `caller_share`
-    /// of the candidate elements of its first, middle and last samples lies below (the
-    /// calling thread takes the rows below, the helper the rest; the patch moves little
-    /// within a batch, and the split changes only the balance, never the sums). `None` where
-    /// the patches cover fewer than eight rows.
-    fn split_row(&mut self, mesh: &CupMesh, caller_share: f64) -> Option<usize> {
-        let n = self.terms.len();
-        let probes = [0, n / 2, n - 1];
-        let (row_load, rows) = (&mut self.row_load, mesh.rows());
-        row_load.clear();
-        row_load.resize(rows, 0);
-        let mut total = 0;
-        for k in probes {
-            mesh.patch_spans_in(&self.terms[k].patch, 0..rows, |row, cols| {
-                row_load[row] += cols.len();
-                total += cols.len();
-            });
-        }
-        let first = row_load.iter().position(|&c| c > 0)?;
-        let end = row_load.iter().rposition(|&c| c > 0)? + 1;
-        if end - first < 8 {
-            return None;
-        }
-        let wanted = caller_share * total as f64;
-        let mut running = 0;
-        let below = row_load[first..end].iter().position(|&c| {
-            running += c;
-            running as f64 >= wanted
-        })?;
-        Some((first + below + 1).clamp(first + 1, end - 1))
-    }
-}
-
-/// Mutable views of the sums of the rows `first..`, for one thread.
-pub(super) struct RowSums<'a> {
-    /// First row of the views.
-    pub(super) first: usize,
-    /// Columns per row.
-    pub(super) cols: usize,
-    /// The rows' `pressure_distance`.
-    pub(super) pressure_distance: &'a mut [f64],
-    /// The rows' `pressure_time`.
-    pub(super) pressure_time: &'a mut [f64],
-    /// The rows' `contact_time`.
-    pub(super) contact_time: &'a mut [f64],
-    /// The rows' `distance`.
-    pub(super) distance: &'a mut [f64],
-    /// The rows' `tensor_xx`.
-    pub(super) tensor_xx: &'a mut [f64],
-    /// The rows' `tensor_xy`.
-    pub(super) tensor_xy: &'a mut [f64],
-    /// Depth of each element's surface below the original sphere (wear plus creep), m; `None`
-    /// on the paper's constant geometry.
-    pub(super) depth: Option<&'a [f64]>,
-}
-
-impl<'a> RowSums<'a> {
-    /// Views of every row of `acc`.
-    pub(super) fn all(acc: &'a mut Accumulators, cols: usize, depth: Option<&'a [f64]>) -> RowSums<'a> {
-        RowSums {
-            first: 0,
-            cols,
-            depth,
-            pressure_distance: &mut acc.pressure_distance,
-            pressure_time: &mut acc.pressure_time,
-            contact_time: &mut acc.contact_time,
-            distance: &mut acc.distance,
-            tensor_xx: &mut acc.tensor_xx,
-            tensor_xy: &mut acc.tensor_xy,
-        }
-    }
-
-    /// Splits into the rows before `row` and from `row` on.
-    fn split_at_row(self, row: usize) -> (RowSums<'a>, RowSums<'a>) {
-        let at = (row - self.first) * self.cols;
-        let (a0, b0) = self.pressure_distance.split_at_mut(at);
-        let (a1, b1) = self.pressure_time.split_at_mut(at);
-        let (a2, b2) = self.contact_time.split_at_mut(at);
-        let (a3, b3) = self.distance.split_at_mut(at);
-        let (a4, b4) = self.tensor_xx.split_at_mut(at);
-        let (a5, b5) = self.tensor_xy.split_at_mut(at);
-        let (da, db) = match self.depth {
-            Some(d) => {
-                let (x, y) = d.split_at(at);
-                (Some(x), Some(y))
-            }
-            None => (None, None),
-        };
-        (
-            RowSums {
-                first: self.first,
-                cols: self.cols,
-                depth: da,
-                pressure_distance: a0,
-                pressure_time: a1,
-                contact_time: a2,
-                distance: a3,
-                tensor_xx: a4,
-                tensor_xy: a5,
-            },
-            RowSums {
-                first: row,
-                cols: self.cols,
-                depth: db,
-                pressure_distance: b0,
-                pressure_time: b1,
-                contact_time: b2,
-                distance: b3,
-                tensor_xx: b4,
-                tensor_xy: b5,
-            },
-        )
+/// Views of every row of the sums of `acc` (`cols` columns a row), for the kernel.
+pub(crate) fn row_sums<'a>(acc: &'a mut Accumulators, cols: usize, depth: Option<&'a [f64]>) -> RowSums<'a> {
+    RowSums {
+        first: 0,
+        cols,
+        depth,
+        pressure_distance: &mut acc.pressure_distance,
+        pressure_time: &mut acc.pressure_time,
+        contact_time: &mut acc.contact_time,
+        distance: &mut acc.distance,
+        tensor_xx: &mut acc.tensor_xx,
+        tensor_xy: &mut acc.tensor_xy,
     }
 }
 
@@ -543,7 +237,7 @@ fn apply_batch(
         let (gx, gy) = t.path_direction;
         acc.path_tensor.add(t.path_weight, gx, gy);
     }
-    let mut sums = RowSums::all(acc, mesh.cols(), depth);
+    let mut sums = row_sums(acc, mesh.cols(), depth);
     let kind = if run.is_some() {
         SplitKind::Overlapped
     } else {

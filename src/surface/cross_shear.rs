@@ -82,6 +82,18 @@ impl OrientationTensor {
     }
 }
 
+/// An element's orientation tensor from its sums `sum P ds`, `sum P ds dx^2` and
+/// `sum P ds dx dy` (N/m), in its own tangent frame (e_theta, e_phi): `yy` is the trace
+/// `sum P ds` less `xx` (at least 0 after round-off).
+#[inline(always)]
+pub fn element_tensor(pressure_distance: f64, xx: f64, xy: f64) -> OrientationTensor {
+    OrientationTensor {
+        xx,
+        xy,
+        yy: (pressure_distance - xx).max(0.0),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

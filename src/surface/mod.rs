@@ -2,24 +2,21 @@
 //! accumulators (docs/model.md sections 4-8).
 
 pub mod accumulate;
+pub mod activity;
 pub mod cross_shear;
 pub mod damage;
-mod damage_block;
+pub(crate) mod engine;
 pub mod evolved;
 pub mod frame;
-mod kernel;
-mod lanes;
 pub mod mesh;
 pub mod patch;
-pub mod threads;
-pub mod vecmath;
 pub mod wear;
 
 pub use accumulate::Accumulators;
 pub use damage::{DamageFigures, DamageSettings, ElementDamage};
+pub use engine::threads::KernelThreads;
 pub use frame::CupFrame;
 pub use mesh::CupMesh;
-pub use threads::KernelThreads;
 
 use nalgebra::Vector3;
 

@@ -3,7 +3,7 @@
 //! [`super::vecmath`]'s (within 1-2 ulp of the library's), so that the damage evaluation's
 //! loops over elements are vectorised; the functions are branch-free for the same reason.
 
-use super::vecmath::{exp, ln, log10};
+use super::engine::vecmath::{exp, ln, log10};
 
 /// One mm^3/(N m) in m^3/(N m): the literature's wear factor unit, converted once here.
 pub const MM3_PER_NM: f64 = 1e-9;

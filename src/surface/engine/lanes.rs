@@ -15,7 +15,7 @@
 
 /// A vector of `WIDTH` `f64` lanes and the operations of the surface kernel and the damage
 /// figures' sums.
-pub(super) trait Lanes: Copy {
+pub(crate) trait Lanes: Copy {
     /// Number of lanes.
     const WIDTH: usize;
     /// Whether masked arithmetic (`add_where`, `mul_add_where`) costs no more than unmasked:
@@ -61,7 +61,7 @@ pub(super) trait Lanes: Copy {
 /// A condition is a lane of 0.0 or 1.0, so that selecting is a product, which vectorises
 /// where a `bool` array does not.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Portable(pub(super) [f64; 4]);
+pub(crate) struct Portable(pub(crate) [f64; 4]);
 
 impl Portable {
     #[inline(always)]
@@ -140,7 +140,7 @@ impl Lanes for Portable {
 }
 
 #[cfg(target_arch = "x86_64")]
-pub(super) use x86::{Avx2, Avx512};
+pub(crate) use x86::{Avx2, Avx512};
 
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_code)]
@@ -150,7 +150,7 @@ mod x86 {
 
     /// Eight lanes in an AVX-512 register.
     #[derive(Debug, Clone, Copy)]
-    pub(in crate::surface) struct Avx512(__m512d);
+    pub(crate) struct Avx512(__m512d);
 
     /// The mask of the first `n` of eight lanes.
     #[inline(always)]
@@ -256,7 +256,7 @@ mod x86 {
 
     /// Four lanes in an AVX2 register, multiply-adds fused (FMA3).
     #[derive(Debug, Clone, Copy)]
-    pub(in crate::surface) struct Avx2(__m256d);
+    pub(crate) struct Avx2(__m256d);
 
     /// The mask of the first `n` of four lanes, for `maskload`/`maskstore` (sign bits).
     #[inline(always)]

@@ -6,10 +6,10 @@
 //! An element's year adds up over the activities of a mix in their order; each activity
 //! contributes only where the element was in contact in it.
 
-use super::accumulate::element_tensor;
-use super::damage::{law_index, Activity, ElementDamage};
-use super::wear::{creep_strain, kang2008, kang_factors};
 use crate::params::CrossShearModel;
+use crate::surface::activity::{law_index, Activity, ElementDamage};
+use crate::surface::cross_shear::element_tensor;
+use crate::surface::wear::{creep_strain, kang2008, kang_factors};
 
 /// `*sum + x` where `cond` holds, `*sum` unchanged elsewhere (a select, no branch); with
 /// `FIRST`, `*sum` is taken as zero (the first activity starts the sums).
@@ -22,41 +22,41 @@ fn add_where<const FIRST: bool>(cond: bool, sum: &mut f64, x: f64) {
 /// The damage of up to `N` consecutive elements after one year of a mix of activities, and
 /// what the surface figures need of them.
 #[derive(Debug, Clone)]
-pub(super) struct DamageBlock<const N: usize> {
+pub(crate) struct DamageBlock<const N: usize> {
     /// Each element's area, m^2, set by the caller (0 where the weighted tensor sums are not
     /// wanted).
-    pub(super) area: [f64; N],
+    pub(crate) area: [f64; N],
     /// Sine of each element's azimuth, set by the caller.
-    pub(super) sin_phi: [f64; N],
+    pub(crate) sin_phi: [f64; N],
     /// Cosine of each element's azimuth, set by the caller.
-    pub(super) cos_phi: [f64; N],
+    pub(crate) cos_phi: [f64; N],
     /// [`ElementDamage::cross_shear`], 1.
-    pub(super) cross_shear: [f64; N],
+    pub(crate) cross_shear: [f64; N],
     /// [`ElementDamage::wear_factor`], m^3/(N m).
-    pub(super) wear_factor: [f64; N],
+    pub(crate) wear_factor: [f64; N],
     /// Linear wear per year under Eq. 32, Eq. 33 and the constant law, m/yr.
-    pub(super) wear_by_law: [[f64; N]; 3],
+    pub(crate) wear_by_law: [[f64; N]; 3],
     /// Linear wear per year under the selected law, m/yr.
-    pub(super) wear: [f64; N],
+    pub(crate) wear: [f64; N],
     /// Creep after one year, m.
-    pub(super) creep: [f64; N],
+    pub(crate) creep: [f64; N],
     /// Selected wear plus creep after one year, m.
-    pub(super) total: [f64; N],
+    pub(crate) total: [f64; N],
     /// In-contact mean pressure over the year, Pa.
-    pub(super) mean_pressure: [f64; N],
+    pub(crate) mean_pressure: [f64; N],
     /// Loaded time in one year of service, s.
-    pub(super) loaded_time: [f64; N],
+    pub(crate) loaded_time: [f64; N],
     /// `sum P ds` in one year of service, N/m.
-    pub(super) work: [f64; N],
+    pub(crate) work: [f64; N],
     /// `sum ds` in one year of service, m.
-    pub(super) distance: [f64; N],
+    pub(crate) distance: [f64; N],
     /// The element's tensor in the cup frame (e1, e2), weighted by area times year factor
     /// and summed over the activities where it was loaded and slid, N m.
-    pub(super) tensor: [[f64; N]; 3],
+    pub(crate) tensor: [[f64; N]; 3],
     /// Its smaller eigenvalue, weighted and summed alike, N m.
-    pub(super) minor: [f64; N],
+    pub(crate) minor: [f64; N],
     /// Its trace, weighted and summed alike, N m.
-    pub(super) trace: [f64; N],
+    pub(crate) trace: [f64; N],
     /// `sum P dt` in one year of service, Pa s (scratch).
     pressure_time: [f64; N],
     /// Cross-shear ratio times loaded time, s (scratch).
@@ -71,7 +71,7 @@ pub(super) struct DamageBlock<const N: usize> {
 
 impl<const N: usize> DamageBlock<N> {
     /// A block with zero geometry.
-    pub(super) fn new() -> Self {
+    pub(crate) fn new() -> Self {
         let zero = [0.0; N];
         DamageBlock {
             area: zero,
@@ -102,7 +102,7 @@ impl<const N: usize> DamageBlock<N> {
     /// activities that pass [`super::damage::check_mix`], with the geometry set before.
     /// Without `EQ33`, Eq. 33's factor (its exponential) is not evaluated and its wear is 0.
     #[inline(always)]
-    pub(super) fn evaluate<const EQ33: bool>(&mut self, activities: &[Activity], start: usize, len: usize) {
+    pub(crate) fn evaluate<const EQ33: bool>(&mut self, activities: &[Activity], start: usize, len: usize) {
         assert!(len <= N);
         let (first, rest) = activities.split_first().expect("a mix has an activity");
         let (law, liner) = (first.settings.wear_law, first.settings.liner_thickness);
@@ -249,7 +249,7 @@ impl<const N: usize> DamageBlock<N> {
 
     /// Zeroes, past the first `len` elements, what the surface figures add up: area, wear,
     /// creep, total, mean pressure, work, distance and the weighted tensor sums.
-    pub(super) fn clear_tail(&mut self, len: usize) {
+    pub(crate) fn clear_tail(&mut self, len: usize) {
         let [wear08, wear09, wear_constant] = &mut self.wear_by_law;
         let [xx, xy, yy] = &mut self.tensor;
         for values in [
@@ -273,7 +273,7 @@ impl<const N: usize> DamageBlock<N> {
     }
 
     /// Element `i` of the block.
-    pub(super) fn element(&self, i: usize) -> ElementDamage {
+    pub(crate) fn element(&self, i: usize) -> ElementDamage {
         ElementDamage {
             cross_shear: self.cross_shear[i],
             wear_factor: self.wear_factor[i],
