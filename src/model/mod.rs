@@ -18,9 +18,9 @@ use crate::dynamics::{HeadBody, HeadDynamics};
 use crate::gait::conventions::resolve;
 use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
 use crate::params::{InputSource, ParamError, Params};
-use crate::surface::accumulate::{flush, flush_while, Batch};
-use crate::surface::damage::{damage_figures_threaded, selected_law_figures_threaded};
-use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh, DamageFigures, DamageSettings, KernelThreads};
+use crate::surface::{
+    Accumulators, ContactSample, CupFrame, CupMesh, DamageFigures, DamageSettings, KernelThreads, Surface,
+};
 use stepping::{contact_at, Stepping};
 
 /// Why a model could not be built or advanced.
@@ -104,17 +104,10 @@ pub struct HipModel {
     body: HeadBody,
     cup: CupFrame,
     dynamics: HeadDynamics,
-    mesh: CupMesh,
-    accumulators: Accumulators,
+    surface: Surface,
     clock: SampleClock,
     stats: RunStats,
     time: f64,
-    surface_enabled: bool,
-    batch: Batch,
-    /// The batch being applied to the sums while `batch` fills (empty between).
-    applying: Batch,
-    /// The threads of the surface kernel and the damage evaluation (a copy gets its own).
-    kernel_threads: KernelThreads,
     limits: LimitMonitor,
     warnings: Vec<String>,
 }
@@ -140,19 +133,12 @@ impl HipModel {
         let spec = signal.load_spec();
         let body = HeadBody::from_params(&params);
         let dynamics = HeadDynamics::start(&params, &body, signal.as_ref(), spec, window.start);
-        let mesh = CupMesh::new(params.mesh_resolution, params.cup_radius(), params.cup_opening_angle);
-        let (batch, applying) = (Batch::for_mesh(&mesh), Batch::for_mesh(&mesh));
         Ok(HipModel {
-            accumulators: Accumulators::new(mesh.len()),
-            mesh,
+            surface: Surface::new(&params),
             cup: CupFrame::from_params(&params),
             clock: SampleClock::new(window.start, params.wear_sample_interval, window.end),
             stats: RunStats::default(),
             time: window.start,
-            surface_enabled: true,
-            batch,
-            applying,
-            kernel_threads: KernelThreads::single(),
             limits: LimitMonitor::new(&params),
             warnings: Vec::new(),
             params,
@@ -241,18 +227,15 @@ impl HipModel {
             body,
             cup,
             dynamics,
-            mesh,
-            accumulators,
+            surface,
             clock,
             stats,
             time,
-            surface_enabled,
-            batch,
-            applying,
-            kernel_threads,
             limits,
             warnings,
         } = self;
+        let enabled = surface.enabled();
+        let (filling, mut applier) = surface.parts();
         let mut stepping = Stepping {
             params,
             signal: signal.as_ref(),
@@ -265,18 +248,16 @@ impl HipModel {
             limits,
             warnings,
             time,
-            surface_enabled: *surface_enabled,
-            batch,
+            surface_enabled: enabled,
+            batch: filling,
         };
         let mut due = stepping.run_until(t, limit)?;
         while let Some(sample) = due {
             // The batch is full and a sample is due: the full batch is applied while the
             // stepping fills the other one.
-            std::mem::swap(stepping.batch, applying);
+            applier.take(stepping.batch);
             stepping.take_sample(sample);
-            due = flush_while(applying, accumulators, mesh, kernel_threads, || {
-                stepping.run_until(t, limit)
-            })?;
+            due = applier.apply_while(|| stepping.run_until(t, limit))?;
         }
         self.time = t;
         Ok(())
@@ -285,18 +266,12 @@ impl HipModel {
     /// Adds the samples taken but not yet applied to the surface sums (see
     /// [`HipModel::advance_to_deferred`]).
     pub fn apply_pending_samples(&mut self) {
-        flush(
-            &mut self.batch,
-            &mut self.accumulators,
-            &self.mesh,
-            &self.kernel_threads,
-            None,
-        );
+        self.surface.flush();
     }
 
     /// Whether samples wait to be added to the surface sums.
     pub fn has_pending_samples(&self) -> bool {
-        !self.batch.is_empty()
+        self.surface.has_pending()
     }
 
     /// The warnings since the last call (the first sentence of each episode above
@@ -313,7 +288,7 @@ impl HipModel {
     /// The same model without the surface: dynamics and run figures only (wear and creep
     /// stay zero). For studies of the dynamics and its benchmark.
     pub fn without_surface(mut self) -> HipModel {
-        self.surface_enabled = false;
+        self.surface.disable();
         self
     }
 
@@ -321,9 +296,7 @@ impl HipModel {
     /// number). More than one keeps a helper thread (parked between batches, started at the
     /// first batch) until the model is dropped; the work is split between at most two.
     pub fn set_kernel_threads(&mut self, threads: usize) {
-        if threads.max(1) != self.kernel_threads.count() {
-            self.kernel_threads = KernelThreads::new(threads);
-        }
+        self.surface.set_threads(threads);
     }
 
     /// Start of the run window, s.
@@ -338,17 +311,17 @@ impl HipModel {
 
     /// Threads the surface kernel and the damage evaluation use.
     pub fn kernel_threads(&self) -> usize {
-        self.kernel_threads.count()
+        self.surface.threads().count()
     }
 
     /// The threads themselves, for work on this model's surface.
     pub fn threads(&self) -> &KernelThreads {
-        &self.kernel_threads
+        self.surface.threads()
     }
 
     /// The cup mesh.
     pub fn mesh(&self) -> &CupMesh {
-        &self.mesh
+        self.surface.mesh()
     }
 
     /// The per-element sums so far (of the samples applied: see
@@ -358,7 +331,7 @@ impl HipModel {
             !self.has_pending_samples(),
             "the surface sums are read with samples pending"
         );
-        &self.accumulators
+        self.surface.accumulators()
     }
 
     /// The settings that turn the sums into one year's damage (year factor of docs/model.md
@@ -370,25 +343,13 @@ impl HipModel {
     /// The surface figures after one year of service, from the samples so far (all applied:
     /// see [`HipModel::advance_to_deferred`]).
     pub fn damage(&self) -> DamageFigures {
-        debug_assert!(!self.has_pending_samples(), "the damage is read with samples pending");
-        damage_figures_threaded(
-            &self.accumulators,
-            &self.mesh,
-            &self.damage_settings(),
-            &self.kernel_threads,
-        )
+        self.surface.damage(&self.damage_settings())
     }
 
     /// [`HipModel::damage`] for the selected wear law only (what the FMU's outputs need): the
     /// other laws' `linear_wear` and `volumetric_wear` are NaN, the rest the same numbers.
     pub fn selected_law_damage(&self) -> DamageFigures {
-        debug_assert!(!self.has_pending_samples(), "the damage is read with samples pending");
-        selected_law_figures_threaded(
-            &self.accumulators,
-            &self.mesh,
-            &self.damage_settings(),
-            &self.kernel_threads,
-        )
+        self.surface.selected_law_damage(&self.damage_settings())
     }
 
     /// Changes `cycles_per_year` (a tunable parameter), 1/yr.
@@ -423,15 +384,10 @@ impl Clone for HipModel {
             body: self.body,
             cup: self.cup,
             dynamics: self.dynamics,
-            mesh: self.mesh.clone(),
-            accumulators: self.accumulators.clone(),
+            surface: self.surface.clone(),
             clock: self.clock,
             stats: self.stats,
             time: self.time,
-            surface_enabled: self.surface_enabled,
-            batch: self.batch.clone(),
-            applying: self.applying.clone(),
-            kernel_threads: self.kernel_threads.clone(),
             limits: self.limits,
             warnings: self.warnings.clone(),
         }
@@ -449,15 +405,10 @@ impl Clone for HipModel {
             body,
             cup,
             dynamics,
-            mesh,
-            accumulators,
+            surface,
             clock,
             stats,
             time,
-            surface_enabled,
-            batch,
-            applying,
-            kernel_threads,
             limits,
             warnings,
         } = source;
@@ -467,15 +418,10 @@ impl Clone for HipModel {
         self.body = *body;
         self.cup = *cup;
         self.dynamics = *dynamics;
-        self.mesh.clone_from(mesh);
-        self.accumulators.clone_from(accumulators);
+        self.surface.clone_from(surface);
         self.clock = *clock;
         self.stats = *stats;
         self.time = *time;
-        self.surface_enabled = *surface_enabled;
-        self.batch.clone_from(batch);
-        self.applying.clone_from(applying);
-        self.kernel_threads.clone_from(kernel_threads);
         self.limits = *limits;
         self.warnings.clone_from(warnings);
     }
@@ -536,19 +482,9 @@ impl HipModel {
 
     /// The whole state as bytes (a versioned binary format).
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut accumulators = self.accumulators.clone();
-        if self.has_pending_samples() {
-            // The pending samples go into the copy: the same bits as applying them here, on
-            // any number of threads. A model whose helper thread never started (an FMU state
-            // being serialized) applies them on this thread rather than start one for itself.
-            let single = KernelThreads::single();
-            let threads = if self.kernel_threads.started() {
-                &self.kernel_threads
-            } else {
-                &single
-            };
-            flush(&mut self.batch.clone(), &mut accumulators, &self.mesh, threads, None);
-        }
+        // The pending samples go into the copy: the same bits as applying them here, on any
+        // number of threads (an FMU state being serialized starts no helper for itself).
+        let accumulators = self.surface.sums_with_pending();
         let snapshot = Snapshot {
             params: self.params.clone(),
             host: self.host_input().copied(),
@@ -557,7 +493,7 @@ impl HipModel {
             clock: self.clock,
             stats: self.stats,
             time: self.time,
-            surface_enabled: self.surface_enabled,
+            surface_enabled: self.surface.enabled(),
             limits: self.limits,
         };
         let mut bytes = SNAPSHOT_MAGIC.to_vec();
@@ -578,33 +514,19 @@ impl HipModel {
                 builtin_signal(&s.params).ok_or_else(|| ModelError::BadSnapshot("it names no input signal".into()))?
             }
         };
-        let mesh = CupMesh::new(
-            s.params.mesh_resolution,
-            s.params.cup_radius(),
-            s.params.cup_opening_angle,
-        );
-        if s.accumulators.pressure_distance.len() != mesh.len() {
-            return Err(ModelError::BadSnapshot(
-                "its surface does not match its mesh resolution".into(),
-            ));
-        }
-        let (batch, applying) = (Batch::for_mesh(&mesh), Batch::for_mesh(&mesh));
+        let surface =
+            Surface::from_sums(&s.params, s.accumulators, s.surface_enabled).map_err(ModelError::BadSnapshot)?;
         Ok(HipModel {
             spec: signal.load_spec(),
             body: HeadBody::from_params(&s.params),
             cup: CupFrame::from_params(&s.params),
-            mesh,
+            surface,
             signal,
             params: s.params,
             dynamics: s.dynamics,
-            accumulators: s.accumulators,
             clock: s.clock,
             stats: s.stats,
             time: s.time,
-            surface_enabled: s.surface_enabled,
-            batch,
-            applying,
-            kernel_threads: KernelThreads::single(),
             limits: s.limits,
             warnings: Vec::new(),
         })
