@@ -125,11 +125,12 @@ class Session:
         else:
             slave.setString(ref, [str(value)])
 
-    def run(self, parameters, start, stop, step=1e-3, grid_signals=None, record=True):
+    def run(self, parameters, start, stop, step=1e-3, grid_signals=None, record=True, grid_slopes=None):
         """Runs one instance from `start` to `stop` s in steps of about `step` s with
         `parameters` (name -> value). `grid_signals` = (grid, signals[6][n]) gives the host's
         inputs (N, rad) on the communication grid; every step sets them at its start with their
-        slopes over the step (a first-order hold through `fmi2SetRealInputDerivatives`).
+        slopes (a first-order hold through `fmi2SetRealInputDerivatives`): `grid_slopes[6][n]`
+        (N/s, rad/s, e.g. the splines' derivatives) where given, else the chords over the step.
         Without it the grid is uniform and no inputs are set (the builtin cycle). Returns
         (grid, {output: values at the grid points}, {"edge_loading": bool}); with `record`
         false only the last point is read (reading a wear output evaluates the whole mesh),
@@ -142,7 +143,10 @@ class Session:
             grid, signals = start + (stop - start) * np.arange(steps + 1) / steps, None
         else:
             grid, signals = grid_signals
-        slopes = None if signals is None else np.diff(signals, axis=1) / np.diff(grid)
+        if grid_slopes is not None:
+            slopes = np.asarray(grid_slopes)
+        else:
+            slopes = None if signals is None else np.diff(signals, axis=1) / np.diff(grid)
         slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.directory,
                           modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="hip")
         messages = []
@@ -229,6 +233,68 @@ def parse_gait_csv(text, path, body_mass=None):
         raise InputError(f"{path}: the times must increase")
     signals = np.vstack([scaled(n, FORCE_UNITS) for n in INPUTS[:3]] + [scaled(n, ANGLE_UNITS) for n in INPUTS[3:]])
     return times, signals
+
+
+class NotAKnotSpline:
+    """The CLI's not-a-knot cubic spline through (t, y) (src/gait/spline.rs, the same
+    equations): `value(t)` and `derivative(t)` at arrays of times, so that a host rebuilds its
+    signals as `hipwear simulate` does (docs/coupling.md, "How a host should feed the FMU")."""
+
+    def __init__(self, t, y):
+        t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+        n = len(t)
+        if n < 2 or len(y) != n:
+            raise InputError("a spline needs two points or more")
+        h = np.diff(t)
+        s = np.diff(y) / h
+        if n == 2:
+            m = np.array([s[0], s[0]])
+        elif n == 3:
+            a = (s[1] - s[0]) / (t[2] - t[0])
+            m = np.array([s[0] - a * h[0], s[0] + a * h[0], s[1] + a * h[1]])
+        else:
+            m = self._derivatives(h, s)
+        self.t = t
+        self.a = y[:-1]
+        self.b = m[:-1]
+        self.c = (3.0 * s - 2.0 * m[:-1] - m[1:]) / h
+        self.d = (m[:-1] + m[1:] - 2.0 * s) / (h * h)
+
+    @staticmethod
+    def _derivatives(h, s):
+        n = len(h) + 1
+        lower, diag, upper, rhs = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
+        diag[0], upper[0] = h[1], h[0] + h[1]
+        rhs[0] = ((h[0] + 2.0 * (h[0] + h[1])) * h[1] * s[0] + h[0] * h[0] * s[1]) / (h[0] + h[1])
+        lower[1:n - 1] = h[1:]
+        diag[1:n - 1] = 2.0 * (h[:-1] + h[1:])
+        upper[1:n - 1] = h[:-1]
+        rhs[1:n - 1] = 3.0 * (h[1:] * s[:-1] + h[:-1] * s[1:])
+        a, b = h[n - 2], h[n - 3]
+        lower[n - 1], diag[n - 1] = a + b, b
+        rhs[n - 1] = ((a + 2.0 * (a + b)) * b * s[n - 2] + a * a * s[n - 3]) / (a + b)
+        for i in range(1, n):  # Thomas' algorithm, as the CLI's
+            w = lower[i] / diag[i - 1]
+            diag[i] -= w * upper[i - 1]
+            rhs[i] -= w * rhs[i - 1]
+        m = np.zeros(n)
+        m[n - 1] = rhs[n - 1] / diag[n - 1]
+        for i in range(n - 2, -1, -1):
+            m[i] = (rhs[i] - upper[i] * m[i + 1]) / diag[i]
+        return m
+
+    def _segment(self, t):
+        t = np.asarray(t, dtype=float)
+        i = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.a) - 1)
+        return i, t - self.t[i]
+
+    def value(self, t):
+        i, x = self._segment(t)
+        return self.a[i] + x * (self.b[i] + x * (self.c[i] + x * self.d[i]))
+
+    def derivative(self, t):
+        i, x = self._segment(t)
+        return self.b[i] + x * (2.0 * self.c[i] + 3.0 * x * self.d[i])
 
 
 def on_grid(times, signals, step):

@@ -29,7 +29,7 @@ import sys
 
 import numpy as np
 
-from hipwear_fmu import InputError, Session, parse_settings
+from hipwear_fmu import InputError, NotAKnotSpline, Session, parse_settings
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
@@ -92,7 +92,7 @@ def fmu_inputs(motion, forces, side, force_columns, frame, on):
     if frame == "ground":
         pelvis = [to_rad(column(motion_cols, f"pelvis_{n}", motion)) for n in ("tilt", "list", "rotation")]
         # The pelvis orientation at the force samples, then F_pelvis = R^T F_ground.
-        pelvis = [np.interp(t_forces, t_motion, p) for p in pelvis]
+        pelvis = [NotAKnotSpline(t_motion, p).value(t_forces) for p in pelvis]
         rotations = pelvis_rotations(*pelvis)
         force = np.einsum("kji,jk->ik", rotations, force)
         load_frame = "pelvis"
@@ -130,9 +130,14 @@ def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur
         raise InputError(f"{motion} and {forces} share only {max(stop - start, 0):.4g} s of time")
     steps = int(round((stop - start) / step))
     grid = start + (stop - start) * np.arange(steps + 1) / steps
-    signals = np.vstack([np.interp(grid, t_forces, f) for f in force] + [np.interp(grid, t_motion, a) for a in angles])
+    # Each file's signals as the CLI rebuilds them: not-a-knot splines on their own time
+    # bases, sampled at the communication points with their derivatives as the slopes.
+    splines = [NotAKnotSpline(t_forces, f) for f in force] + [NotAKnotSpline(t_motion, a) for a in angles]
+    signals = np.vstack([sp.value(grid) for sp in splines])
+    chords = np.diff(signals, axis=1) / np.diff(grid)
+    slopes = np.vstack([chords[:3], np.vstack([sp.derivative(grid[:-1]) for sp in splines[3:]])])
     values = {"cycle_period": stop - start, **parameters, **(start_values or {})}
-    return Session(fmu_path).run(values, start, stop, grid_signals=(grid, signals))
+    return Session(fmu_path).run(values, start, stop, grid_signals=(grid, signals), grid_slopes=slopes)
 
 
 def summary(outputs, flags):

@@ -76,8 +76,9 @@ def test_a_raw_trial_needs_only_its_two_files(fmu, tmp_path):
 
 
 def test_the_example_runs_a_stride_the_cli_found(fmu, tmp_path):
-    # Both at 1 kHz, so that the example's linear interpolation and the CLI's splines agree.
-    motion, forces = write_trial(fmu, tmp_path, strides=2, motion_hz=1000.0, forces_hz=1000.0, noise_n=0.0)
+    # A multi-rate trial (motion at 60 Hz, forces at 200 Hz): the example rebuilds both files'
+    # signals with the CLI's not-a-knot splines, so the two agree within 0.5%.
+    motion, forces = write_trial(fmu, tmp_path, strides=2, motion_hz=60.0, forces_hz=200.0, noise_n=0.0)
     trial = json.loads(cli("--motion", motion, "--forces", forces).stdout)
     first = trial["strides"][0]
     window = ["--from", str(first["start_s"]), "--to", str(first["start_s"] + first["duration_s"])]
@@ -94,7 +95,7 @@ def test_the_example_runs_a_stride_the_cli_found(fmu, tmp_path):
     with open(tmp_path / "example.json") as f:
         example = json.load(f)
     for key in KEYS:
-        assert rel(example[key[0]], figure(one, key)) < 0.01, key
+        assert rel(example[key[0]], figure(one, key)) < 5e-3, key
     outside = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
                               "--force-frame", "ground",
                               "--force-columns", ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz"),
