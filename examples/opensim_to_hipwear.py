@@ -153,23 +153,58 @@ def summary(outputs, flags):
     }
 
 
-def plot(times, outputs, path, title):
+def plot(times, outputs, path, title, result, strides=None):
+    """The contact force and the wear volume so far against time (or strides, when the span is
+    `strides` strides), titled with the trial, the implant and the wear law, with the year's
+    figures on it. Written to a temporary name and renamed."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    cycle = 100 * (times - times[0]) / (times[-1] - times[0])
-    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
-    top.plot(cycle, outputs["contact_force"])
+    span = times - times[0]
+    if strides:
+        x, label = span / (span[-1] / strides), "stride"
+    else:
+        x, label = span + times[0], "time [s]"
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 6.5))
+    top.plot(x, outputs["contact_force"])
     top.set_ylabel("contact force [N]")
-    bottom.plot(cycle, outputs["wear_volume"] * 1e9)
-    bottom.set_ylabel("wear volume so far [mm$^3$]")
-    bottom.set_xlabel("gait cycle [%]")
+    volume = outputs["wear_volume"] * 1e9  # mm^3
+    largest = float(np.max(np.abs(volume))) or 1.0
+    power = 3 * int(np.floor(np.log10(largest) / 3))  # a multiple of 3: readable numbers
+    bottom.plot(x, volume / 10.0**power)
+    bottom.set_ylabel(f"wear volume so far [$10^{{{power}}}$ mm$^3$]" if power else "wear volume so far [mm$^3$]")
+    bottom.ticklabel_format(axis="y", style="plain", useOffset=False)
+    bottom.set_xlabel(label)
     fig.suptitle(title)
+    bottom.text(0.02, 0.95, "per year: linear wear {:.4f} mm, volume {:.2f} mm$^3$, creep {:.4f} mm".format(
+        result["linear_wear_mm_per_year"], result["volumetric_wear_mm3_per_year"], result["creep_mm"]),
+        transform=bottom.transAxes, va="top", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    temporary = path + ".tmp.png"
+    fig.savefig(temporary, dpi=120)
     plt.close(fig)
+    os.replace(temporary, path)
+
+
+def implant_label(values):
+    """The implant and the wear law of a run, for a plot's title (the FMU's defaults where
+    `values` does not set them)."""
+    def mm(name, default, scale=1e3, unit="mm"):
+        v = values.get(name, default)
+        return f"{v * scale:g} {unit}" if isinstance(v, (int, float)) else str(v)
+    return (f"head {mm('head_diameter', 0.028)}, clearance {mm('radial_clearance', 80e-6, 1e6, 'um')}, "
+            f"liner {mm('liner_thickness', 0.008)}, wear law {values.get('wear_law', 'kang2008')}")
+
+
+def writable_folder(path, what):
+    """Refuses, before any work, a file whose folder does not exist or cannot be written."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise InputError(f"{what} {path}: the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise InputError(f"{what} {path}: the folder {folder} cannot be written")
 
 
 def main(argv=None):
@@ -202,18 +237,26 @@ def main(argv=None):
         if len(columns) != 3:
             parser.error(f"--force-columns needs three names X,Y,Z, not `{args.force_columns}`")
     try:
+        writable_folder(args.out, "--out")
+        if args.json:
+            writable_folder(args.json, "--json")
         times, outputs, flags = run(args.fmu, args.motion, args.forces, args.side, columns, args.force_frame,
                              args.force_on, args.step, start_values, (args.start, args.stop))
     except InputError as e:
-        sys.exit(f"opensim_to_hipwear: {e}")
+        print(f"opensim_to_hipwear: {e}", file=sys.stderr)
+        sys.exit(2)
     result = summary(outputs, flags)
-    plot(times, outputs, args.out, f"hipwear.fmu driven by {os.path.basename(args.motion)}")
+    # The figures first: nothing after the run can lose them.
     for key, value in result.items():
         print(f"{key:32} {value}")
-    print(f"plot: {args.out}")
+    sys.stdout.flush()
     if args.json:
-        with open(args.json, "w") as f:
+        with open(args.json + ".tmp", "w") as f:
             json.dump(result, f, indent=2)
+        os.replace(args.json + ".tmp", args.json)
+    title = f"{os.path.basename(args.motion)} + {os.path.basename(args.forces)}: {implant_label(start_values)}"
+    plot(times, outputs, args.out, title, result)
+    print(f"plot: {args.out}")
 
 
 if __name__ == "__main__":

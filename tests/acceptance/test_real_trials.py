@@ -101,9 +101,14 @@ def test_the_example_runs_a_stride_the_cli_found(fmu, tmp_path):
                               "--force-columns", ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz"),
                               "--from", "0", "--to", "99", "--out", str(tmp_path / "no.png")],
                              capture_output=True, text=True)
-    assert outside.returncode != 0
+    assert outside.returncode == 2, "bad input exits 2, as the CLI"
     assert "outside its data" in outside.stderr and "covers" in outside.stderr, outside.stderr
     assert not (tmp_path / "no.png").exists()
+    # An output folder that does not exist is refused before the run.
+    missing = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
+                              "--out", str(tmp_path / "no such folder" / "p.png")], capture_output=True, text=True)
+    assert missing.returncode == 2 and "does not exist" in missing.stderr, missing.stderr
+    assert "Traceback" not in missing.stderr
 
 
 def test_a_left_trial_with_a_short_force_file_is_refused_then_windowed(fmu, tmp_path):
