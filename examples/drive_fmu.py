@@ -40,7 +40,8 @@ def read_gait(path, fmu, body_mass):
                 text = z.read("resources/builtin_walking.csv").decode()
             times, values = parse_gait_csv(text, "the builtin cycle", body_mass)
     except InputError as e:
-        sys.exit(f"drive_fmu: {e}")
+        print(f"drive_fmu: {e}", file=sys.stderr)
+        sys.exit(2)
     signals = np.zeros(len(times), dtype=[("time", float)] + [(n, float) for n in INPUTS])
     signals["time"] = times
     for name, column in zip(INPUTS, values):

@@ -252,7 +252,29 @@ def summary_table(summary, threshold):
     return "\n".join(lines)
 
 
-def plot(rows, designs, threshold, path):
+def writable_or_creatable(folder):
+    """Refuses, before any work, an output folder that is not a writable folder and cannot be
+    made in a writable one (nothing is created here: bad input leaves nothing behind)."""
+    path = os.path.abspath(folder)
+    if os.path.exists(path):
+        if not os.path.isdir(path) or not os.access(path, os.W_OK):
+            raise InputError(f"--out {folder}: not a folder that can be written")
+        return
+    parent = os.path.dirname(path)
+    while not os.path.exists(parent):
+        parent = os.path.dirname(parent)
+    if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
+        raise InputError(f"--out {folder}: the folder cannot be made in {parent}")
+
+
+def describe_study(meta):
+    """The gait, the wear law and the seed of a study, in one line."""
+    gaits = ", ".join(f"{a['gait']} ({a['share']:g})" for a in meta["activities"])
+    laws = sorted({d.get("wear_law", meta["common"].get("wear_law", "kang2008")) for d in meta["designs"].values()})
+    return f"gait {gaits}; wear law {', '.join(laws)}; seed {meta['seed']}"
+
+
+def plot(rows, designs, threshold, path, meta):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -277,7 +299,7 @@ def plot(rows, designs, threshold, path):
         if key == "linear_wear_mm_per_year":
             ax.axvline(threshold, color="k", linestyle="--", label=f"{threshold} mm/yr")
     axes[0].legend()
-    fig.suptitle(f"HipWear population study: {len({r['patient'] for r in rows})} patients")
+    fig.suptitle(f"HipWear population study: {len({r['patient'] for r in rows})} patients; {describe_study(meta)}")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -299,12 +321,20 @@ def write_outputs(out, rows, summary, meta, designs, threshold):
             if os.path.exists(temporary):
                 os.remove(temporary)
 
+    # The inputs in the units a reader expects, named in the header (the JSON keeps SI).
+    units = {"body_mass": ("body_mass[kg]", 1.0), "cycles_per_year": ("cycles_per_year[1/yr]", 1.0),
+             "cup_inclination": ("cup_inclination[deg]", 180 / np.pi),
+             "cup_anteversion": ("cup_anteversion[deg]", 180 / np.pi),
+             "head_diameter": ("head_diameter[mm]", 1e3), "radial_clearance": ("radial_clearance[um]", 1e6)}
+
     def write_csv(path):
         with open(path, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=keys)
-            w.writeheader()
+            f.write(f"# HipWear population study: {describe_study(meta)}\n")
+            f.write("# one row per patient and design; wear and creep for one year of service\n")
+            w = csv.writer(f)
+            w.writerow([units.get(k, (k, 1.0))[0] for k in keys])
             for r in rows:
-                w.writerow({k: r[k] for k in keys})
+                w.writerow([r[k] * units[k][1] if k in units and isinstance(r[k], float) else r[k] for k in keys])
 
     def write_json(path):
         # A failed run's figures are null (JSON has no NaN).
@@ -314,7 +344,7 @@ def write_outputs(out, rows, summary, meta, designs, threshold):
 
     atomic("population.csv", write_csv)
     atomic("population.json", write_json)
-    atomic("population.png", lambda p: plot(rows, designs, threshold, p))
+    atomic("population.png", lambda p: plot(rows, designs, threshold, p, meta))
 
 
 def main(argv=None):
@@ -363,8 +393,11 @@ def main(argv=None):
         for gait, _, table in activities:
             if table is not None:
                 parse_gait_csv(table, gait, 80.0)
+        if args.out:
+            writable_or_creatable(args.out)
     except InputError as e:
-        sys.exit(f"population_study: {e}")
+        print(f"population_study: {e}", file=sys.stderr)
+        sys.exit(2)
 
     from dask.distributed import Client, LocalCluster, as_completed
     import cloudpickle
@@ -375,9 +408,12 @@ def main(argv=None):
     cluster = None
     if args.scheduler:
         try:
-            client = Client(args.scheduler, timeout="10s")
+            client = Client(args.scheduler, timeout="3s")
         except (OSError, TimeoutError) as e:
-            sys.exit(f"population_study: cannot reach the Dask scheduler at {args.scheduler} ({type(e).__name__})")
+            cause = str(e).splitlines()[0] if str(e) else type(e).__name__
+            print(f"population_study: cannot reach the Dask scheduler at {args.scheduler} within 3 s: {cause}",
+                  file=sys.stderr)
+            sys.exit(2)
     else:
         cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None)
         client = Client(cluster)

@@ -4,6 +4,7 @@ combination of the FMU's maps is the CLI's; the draws follow the stated distribu
 import json
 import os
 import subprocess
+import time
 import sys
 
 import numpy as np
@@ -73,6 +74,17 @@ def test_two_workers_give_the_single_runs(fmu, tmp_path):
     assert result["summary"]["paper"]["share_above_threshold"] == np.mean(np.array(paper) > 0.1)
     for name in ("population.csv", "population.png"):
         assert os.path.getsize(tmp_path / "out" / name) > 100
+    # The CSV names its units and the study: gait, wear law, seed.
+    with open(tmp_path / "out" / "population.csv") as f:
+        lines = f.read().splitlines()
+    assert lines[0].startswith("# HipWear population study: gait builtin_walking") and "seed" in lines[0], lines[0]
+    assert "wear law kang2008, kang2009" in lines[0], lines[0]
+    header = lines[2].split(",")
+    for name in ("cup_inclination[deg]", "radial_clearance[um]", "head_diameter[mm]", "body_mass[kg]"):
+        assert name in header, header
+    first = dict(zip(header, lines[3].split(",")))
+    patient0 = [r for r in rows if r["patient"] == int(first["patient"]) and r["design"] == first["design"]][0]
+    assert abs(float(first["cup_inclination[deg]"]) - np.degrees(patient0["cup_inclination"])) < 1e-9
 
 
 def test_an_activity_mix_gives_the_cli_mix(fmu, tmp_path):
@@ -137,12 +149,14 @@ def test_the_draws_follow_the_stated_distributions():
     (["--activity", "stairs.csv:0.1"], "stairs.csv: no such file"),
     (["--set", "cycles_per_year=5"], "set by the study itself"),
     (["--patients", "0"], "at least 1"),
-    (["--scheduler", "tcp://127.0.0.1:9"], "cannot reach the Dask scheduler at tcp://127.0.0.1:9"),
+    (["--scheduler", "tcp://127.0.0.1:9"], "cannot reach the Dask scheduler at tcp://127.0.0.1:9 within 3 s"),
 ])
 def test_bad_input_is_one_sentence_and_writes_nothing(fmu, tmp_path, args, needle):
     out = tmp_path / "out"
+    started = time.time()
     run = subprocess.run([sys.executable, STUDY, "--fmu", fmu, "--out", str(out), *args], capture_output=True, text=True)
-    assert run.returncode != 0
+    assert run.returncode == 2, "bad input exits 2, as the CLI"
+    assert time.time() - started < 30, "an unreachable scheduler is named within seconds"
     assert needle in run.stderr, run.stderr
     assert len(run.stderr.strip().splitlines()) == 1, run.stderr
     assert not out.exists()
