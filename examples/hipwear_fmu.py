@@ -125,12 +125,13 @@ class Session:
         else:
             slave.setString(ref, [str(value)])
 
-    def run(self, parameters, start, stop, step=1e-3, grid_signals=None, record=True, grid_slopes=None):
+    def run(self, parameters, start, stop, step=1e-3, grid_signals=None, record=True, grid_slopes=None, hold=False):
         """Runs one instance from `start` to `stop` s in steps of about `step` s with
         `parameters` (name -> value). `grid_signals` = (grid, signals[6][n]) gives the host's
         inputs (N, rad) on the communication grid; every step sets them at its start with their
         slopes (a first-order hold through `fmi2SetRealInputDerivatives`): `grid_slopes[6][n]`
-        (N/s, rad/s, e.g. the splines' derivatives) where given, else the chords over the step.
+        (N/s, rad/s, e.g. the splines' derivatives) where given, else the chords over the step;
+        with `hold` no derivatives (the FMU holds each input over the step).
         Without it the grid is uniform and no inputs are set (the builtin cycle). Returns
         (grid, {output: values at the grid points}, {"edge_loading": bool}); with `record`
         false only the last point is read (reading a wear output evaluates the whole mesh),
@@ -167,7 +168,8 @@ class Session:
             for k in range(len(grid) - 1):
                 if signals is not None:
                     slave.setReal(input_refs, list(signals[:, k]))
-                    slave.setRealInputDerivatives(input_refs, [1] * len(INPUTS), list(slopes[:, k]))
+                    if not hold:
+                        slave.setRealInputDerivatives(input_refs, [1] * len(INPUTS), list(slopes[:, k]))
                 slave.doStep(currentCommunicationPoint=float(grid[k]),
                              communicationStepSize=float(grid[k + 1] - grid[k]))
                 if record:
@@ -298,7 +300,15 @@ class NotAKnotSpline:
 
 
 def on_grid(times, signals, step):
-    """The signals sampled linearly on a uniform grid of about `step` s over their span."""
+    """The six signals (N, rad) rebuilt as the CLI does, on a uniform communication grid of
+    about `step` s over their span: not-a-knot splines of the samples, with input derivatives
+    for a first-order hold (the angles' spline derivatives, the forces' chords: see
+    docs/coupling.md, "How a host should feed the FMU"). Returns (grid, values[6][n],
+    slopes[6][n-1])."""
     steps = max(int(round((times[-1] - times[0]) / step)), 1)
     grid = times[0] + (times[-1] - times[0]) * np.arange(steps + 1) / steps
-    return grid, np.vstack([np.interp(grid, times, s) for s in signals])
+    splines = [NotAKnotSpline(times, s) for s in signals]
+    values = np.vstack([sp.value(grid) for sp in splines])
+    chords = np.diff(values, axis=1) / np.diff(grid)
+    angle_rates = np.vstack([sp.derivative(grid[:-1]) for sp in splines[3:]])
+    return grid, values, np.vstack([chords[:3], angle_rates])

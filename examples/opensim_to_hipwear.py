@@ -131,7 +131,8 @@ def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur
     steps = int(round((stop - start) / step))
     grid = start + (stop - start) * np.arange(steps + 1) / steps
     # Each file's signals as the CLI rebuilds them: not-a-knot splines on their own time
-    # bases, sampled at the communication points with their derivatives as the slopes.
+    # bases, sampled at the communication points, with the angles' spline derivatives and the
+    # forces' chords as the input derivatives (as `on_grid` does for one time base).
     splines = [NotAKnotSpline(t_forces, f) for f in force] + [NotAKnotSpline(t_motion, a) for a in angles]
     signals = np.vstack([sp.value(grid) for sp in splines])
     chords = np.diff(signals, axis=1) / np.diff(grid)

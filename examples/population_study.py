@@ -186,9 +186,10 @@ def year_of(session, parameters, patient, activities, step, wear_law, liner):
                 _, outputs, flags = session.run(values, 0.0, BUILTIN_PERIOD, BUILTIN_PERIOD, record=False)
             else:
                 times, signals = parse_gait_csv(table, gait, patient["body_mass"])
-                grid, signals = on_grid(times, signals, step)
+                grid, signals, slopes = on_grid(times, signals, step)
                 values["cycle_period"] = float(grid[-1] - grid[0])
-                _, outputs, flags = session.run(values, grid[0], grid[-1], step, (grid, signals), record=False)
+                _, outputs, flags = session.run(values, grid[0], grid[-1], step, (grid, signals), record=False,
+                                                grid_slopes=slopes)
             row["edge_loading"] = row.get("edge_loading", False) or flags["edge_loading"]
             if len(activities) == 1:
                 single = outputs

@@ -24,6 +24,14 @@ OpenSim JointReaction <code>hip_r_on_femur_r</code>), negated inside.
 <li>Inputs are held over a communication step, or extrapolated linearly when the host sends first
 derivatives (<code>fmi2SetRealInputDerivatives</code>, <code>canInterpolateInputs</code>). Without
 them the angle rates come from the angles of the last two communication points.</li>
+<li>Feeding recorded inputs: rebuild each signal between its samples (linear interpolation at
+least, a cubic spline as the command line does) and send its value at every communication point
+with the slope to the next one as its derivative. Holding a recorded sample until the next one
+arrives (a zero-order hold of 60-200 Hz data) over-predicts wear by 38-77% on a walking stride;
+interpolated, every rate from 60 Hz up gives the command line's figures within 0.2%
+(docs/coupling.md of the HipWear repository, "How a host should feed the FMU").</li>
+<li>Inputs that cannot be a hip's (an angle beyond pi rad, a load above 12 body weights) are
+logged as <code>fmi2Warning</code> once per episode.</li>
 <li><code>input_source = builtin_walking</code> runs the builtin walking cycle (1.1 s, 85 kg body
 mass); the inputs are then ignored. The cycle is in <code>resources/builtin_walking.csv</code>.</li>
 <li>Annual figures scale the simulated time to a year: year factor =

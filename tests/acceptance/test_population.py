@@ -103,6 +103,18 @@ def test_an_activity_mix_gives_the_cli_mix(fmu, tmp_path):
         assert rel(row["total_penetration_mm"], mix["total_penetration_mm"]) < 1e-4
 
 
+def test_a_recorded_gait_at_100_hz_gives_the_clis_figures(fmu, tmp_path):
+    # examples/gait/walking_10ms.csv: the builtin cycle sampled at 10 ms, as a recording would
+    # be. The study rebuilds it with the CLI's splines (examples/hipwear_fmu.py, on_grid).
+    gait = os.path.join(ROOT, "examples", "gait", "walking_10ms.csv")
+    result, _ = study(fmu, tmp_path / "out", "--patients", "2", "--seed", "5", "--quiet", "--activity", f"{gait}:1")
+    for row in result["patients"]:
+        single = cli(*patient_sets(row), "--gait", gait)
+        for key in FIGURES[:3]:
+            ours = single[key]["kang2008"] if isinstance(single[key], dict) else single[key]
+            assert rel(row[key], ours) < 5e-3, (key, row[key], ours)
+
+
 def test_the_combination_of_maps_is_the_clis_mix(tmp_path):
     stairs = heavier_slower_cycle(tmp_path / "stairs.csv")
     for name, args in [("walk", ["--set", "cycles_per_year=1.1e6"]), ("stairs", ["--gait", stairs, "--set", "cycles_per_year=6e4"])]:

@@ -249,6 +249,31 @@ fn choose_force_columns(forces: &Table, options: &OpenSimOptions) -> Result<[Str
     Ok(["x", "y", "z"].map(|a| format!("{stem}_f{a}")))
 }
 
+/// The option where given (`contradiction(given, told)` if the names say otherwise), else the
+/// names' word, else `default`.
+fn settle<T: PartialEq + Copy>(
+    given: Option<T>,
+    told: Option<T>,
+    default: T,
+    contradiction: impl Fn(T, T) -> ReadError,
+) -> Result<T, ReadError> {
+    match (given, told) {
+        (Some(g), Some(t)) if g != t => Err(contradiction(g, t)),
+        (Some(g), _) => Ok(g),
+        (None, Some(t)) => Ok(t),
+        (None, None) => Ok(default),
+    }
+}
+
+/// What all three column names say alike, if they do.
+fn told<T: PartialEq + Copy>(names: &[Option<ReactionName>], f: impl Fn(&ReactionName) -> Option<T>) -> Option<T> {
+    let said: Vec<Option<T>> = names.iter().map(|n| n.as_ref().and_then(&f)).collect();
+    said.iter()
+        .all(|s| s.is_some() && *s == said[0])
+        .then(|| said[0])
+        .flatten()
+}
+
 /// What the column names say of body, frame and side, checked against the options; the
 /// values to use.
 fn resolve_meaning(
@@ -267,10 +292,6 @@ fn resolve_meaning(
         }
     }
     let names: Vec<Option<ReactionName>> = columns.iter().map(|c| ReactionName::parse(c)).collect();
-    let told = |f: &dyn Fn(&ReactionName) -> Option<String>| -> Option<String> {
-        let said: Vec<Option<String>> = names.iter().map(|n| n.as_ref().and_then(f)).collect();
-        (said.iter().all(|s| s.is_some() && *s == said[0])).then(|| said[0].clone().expect("some"))
-    };
     let listed = columns.join(", ");
     let contradiction = |option: String, names_say: String| {
         forces.error(
@@ -281,46 +302,34 @@ fn resolve_meaning(
             ),
         )
     };
-    let body_told = told(&|n| n.force_body().map(|b| body_name(b).to_string()));
-    let frame_told = told(&|n| n.force_frame().map(|f| frame_name(f).to_string()));
-    let side_told = told(&|n| n.side().map(|s| side_name(s).to_string()));
-    let on = match (options.on, &body_told) {
-        (Some(on), Some(told)) if body_name(on) != told => {
-            return Err(contradiction(
-                format!("--force-on {}", body_name(on)),
-                format!("the force acts on the {told}"),
-            ))
-        }
-        (Some(on), _) => on,
-        (None, Some(told)) if told == "pelvis" => ForceBody::Pelvis,
-        (None, _) => ForceBody::Femur,
-    };
-    let frame = match (options.frame, &frame_told) {
-        (Some(frame), Some(told)) if frame_name(frame) != told => {
-            return Err(contradiction(
-                format!("--force-frame {}", frame_name(frame)),
-                format!("it is expressed in the {told} frame"),
-            ))
-        }
-        (Some(frame), _) => frame,
-        (None, Some(told)) => match told.as_str() {
-            "ground" => ForceFrame::Ground,
-            "pelvis" => ForceFrame::Pelvis,
-            _ => ForceFrame::Femur,
+    let on = settle(
+        options.on,
+        told(&names, ReactionName::force_body),
+        ForceBody::Femur,
+        |g, t| {
+            contradiction(
+                format!("--force-on {}", body_name(g)),
+                format!("the force acts on the {}", body_name(t)),
+            )
         },
-        (None, None) => ForceFrame::Femur,
-    };
-    let side = match (options.side, &side_told) {
-        (Some(side), Some(told)) if side_name(side) != told => {
-            return Err(contradiction(
-                format!("--set side={}", side_name(side)),
-                format!("they are the {told} hip's"),
-            ))
-        }
-        (Some(side), _) => side,
-        (None, Some(told)) if told == "left" => Side::Left,
-        (None, _) => Side::Right,
-    };
+    )?;
+    let frame = settle(
+        options.frame,
+        told(&names, ReactionName::force_frame),
+        ForceFrame::Femur,
+        |g, t| {
+            contradiction(
+                format!("--force-frame {}", frame_name(g)),
+                format!("it is expressed in the {} frame", frame_name(t)),
+            )
+        },
+    )?;
+    let side = settle(options.side, told(&names, ReactionName::side), Side::Right, |g, t| {
+        contradiction(
+            format!("--set side={}", side_name(g)),
+            format!("they are the {} hip's", side_name(t)),
+        )
+    })?;
     Ok((on, frame, side))
 }
 
