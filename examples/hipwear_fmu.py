@@ -299,6 +299,28 @@ class NotAKnotSpline:
         return self.b[i] + x * (2.0 * self.c[i] + 3.0 * x * self.d[i])
 
 
+def heel_strikes(times, load):
+    """The heel strikes in a load magnitude `load` (N) at `times` (s), as the CLI finds them
+    (src/gait/strides.rs): upward crossings of 40% of the way from the 5th to the 95th
+    percentile, re-armed below 20%, at least 0.35 s apart."""
+    load = np.asarray(load, dtype=float)
+    if len(load) < 3:
+        return []
+    swing, stance = np.quantile(load, 0.05, method="nearest"), np.quantile(load, 0.95, method="nearest")
+    if not stance - swing > 1e-9 * max(abs(stance), 1.0):
+        return []
+    strike, rearm = swing + 0.4 * (stance - swing), swing + 0.2 * (stance - swing)
+    strikes, armed = [], False
+    for k in range(1, len(load)):
+        armed = armed or load[k] < rearm
+        if armed and load[k - 1] < strike <= load[k]:
+            t = times[k - 1] + (strike - load[k - 1]) / (load[k] - load[k - 1]) * (times[k] - times[k - 1])
+            if not strikes or t - strikes[-1] >= 0.35:
+                strikes.append(t)
+            armed = False
+    return strikes
+
+
 def on_grid(times, signals, step):
     """The six signals (N, rad) rebuilt as the CLI does, on a uniform communication grid of
     about `step` s over their span: not-a-knot splines of the samples, with input derivatives

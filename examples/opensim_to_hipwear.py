@@ -29,7 +29,7 @@ import sys
 
 import numpy as np
 
-from hipwear_fmu import InputError, NotAKnotSpline, Session, parse_settings
+from hipwear_fmu import InputError, NotAKnotSpline, Session, heel_strikes, parse_settings
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
@@ -122,23 +122,39 @@ def window_inside(window, motion, t_motion, forces, t_forces):
 
 def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur", on="femur", step=1e-3,
         start_values=None, window=(None, None)):
-    """Drives the FMU step by step over the files' shared time, or `window` (from, to, s);
-    returns (times, outputs, flags)."""
+    """Drives the FMU step by step over the files' shared time, or `window` (from, to, s):
+    over the whole strides in it, annualised per stride, as `hipwear simulate` does (a span
+    without two heel strikes runs as one cycle). Returns (times, outputs, flags, strides)."""
     t_motion, angles, t_forces, force, parameters = fmu_inputs(motion, forces, side, force_columns, frame, on)
     start, stop = window_inside(window, motion, t_motion, forces, t_forces)
     if stop - start < 10 * step:
         raise InputError(f"{motion} and {forces} share only {max(stop - start, 0):.4g} s of time")
-    steps = int(round((stop - start) / step))
-    grid = start + (stop - start) * np.arange(steps + 1) / steps
     # Each file's signals as the CLI rebuilds them: not-a-knot splines on their own time
     # bases, sampled at the communication points, with the angles' spline derivatives and the
     # forces' chords as the input derivatives (as `on_grid` does for one time base).
     splines = [NotAKnotSpline(t_forces, f) for f in force] + [NotAKnotSpline(t_motion, a) for a in angles]
+    # The heel strikes in |F| over the files' whole shared time, at 1 ms; the whole strides
+    # inside the window are run.
+    shared = max(t_motion[0], t_forces[0]), min(t_motion[-1], t_forces[-1])
+    fine = np.arange(shared[0], shared[1], 1e-3)
+    strikes = [s for s in heel_strikes(fine, np.linalg.norm(np.vstack([sp.value(fine) for sp in splines[:3]]), axis=0))
+               if start - 1e-9 <= s <= stop + 1e-9]
+    strides = len(strikes) - 1
+    if strides >= 1:
+        if strikes[0] - start > 1e-3 or stop - strikes[-1] > 1e-3:
+            print(f"opensim_to_hipwear: note: {strides} whole stride(s) from {strikes[0]:.3f} to {strikes[-1]:.3f} s "
+                  f"are run; the partial strides at the ends are left out", file=sys.stderr)
+        start, stop = strikes[0], strikes[-1]
+    else:
+        strides = 1
+    steps = int(round((stop - start) / step))
+    grid = start + (stop - start) * np.arange(steps + 1) / steps
     signals = np.vstack([sp.value(grid) for sp in splines])
     chords = np.diff(signals, axis=1) / np.diff(grid)
     slopes = np.vstack([chords[:3], np.vstack([sp.derivative(grid[:-1]) for sp in splines[3:]])])
-    values = {"cycle_period": stop - start, **parameters, **(start_values or {})}
-    return Session(fmu_path).run(values, start, stop, grid_signals=(grid, signals), grid_slopes=slopes)
+    values = {"cycle_period": (stop - start) / strides, **parameters, **(start_values or {})}
+    times, outputs, flags = Session(fmu_path).run(values, start, stop, grid_signals=(grid, signals), grid_slopes=slopes)
+    return times, outputs, flags, strides
 
 
 def summary(outputs, flags):
@@ -154,20 +170,26 @@ def summary(outputs, flags):
     }
 
 
-def plot(times, outputs, path, title, result, strides=None):
-    """The contact force and the wear volume so far against time (or strides, when the span is
-    `strides` strides), titled with the trial, the implant and the wear law, with the year's
-    figures on it. Written to a temporary name and renamed."""
+def plot(times, outputs, path, title, result, strikes=()):
+    """The contact force and the wear volume so far against time, or against strides where the
+    span holds two heel strikes or more (`strikes`, s: stride k runs from strike k to k + 1),
+    titled with the trial, the implant and the wear law, with the year's figures on it.
+    Written to a temporary name and renamed."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    span = times - times[0]
-    if strides:
-        x, label = span / (span[-1] / strides), "stride"
+    if len(strikes) >= 2:
+        # Piecewise linear from time to strides: 0 at the first strike, k at the k-th after.
+        marks = np.asarray(strikes)
+        x = np.interp(times, marks, np.arange(len(marks)), left=np.nan, right=np.nan)
+        before, after = times < marks[0], times > marks[-1]
+        x[before] = (times[before] - marks[0]) / (marks[1] - marks[0])
+        x[after] = len(marks) - 1 + (times[after] - marks[-1]) / (marks[-1] - marks[-2])
+        label = "stride (from the first heel strike)"
     else:
-        x, label = span + times[0], "time [s]"
+        x, label = times, "time [s]"
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 6.5))
     top.plot(x, outputs["contact_force"])
     top.set_ylabel("contact force [N]")
@@ -241,7 +263,7 @@ def main(argv=None):
         writable_folder(args.out, "--out")
         if args.json:
             writable_folder(args.json, "--json")
-        times, outputs, flags = run(args.fmu, args.motion, args.forces, args.side, columns, args.force_frame,
+        times, outputs, flags, _ = run(args.fmu, args.motion, args.forces, args.side, columns, args.force_frame,
                              args.force_on, args.step, start_values, (args.start, args.stop))
     except InputError as e:
         print(f"opensim_to_hipwear: {e}", file=sys.stderr)
@@ -256,7 +278,8 @@ def main(argv=None):
             json.dump(result, f, indent=2)
         os.replace(args.json + ".tmp", args.json)
     title = f"{os.path.basename(args.motion)} + {os.path.basename(args.forces)}: {implant_label(start_values)}"
-    plot(times, outputs, args.out, title, result)
+    # The contact force follows the hip load: its heel strikes mark the strides.
+    plot(times, outputs, args.out, title, result, heel_strikes(times, outputs["contact_force"]))
     print(f"plot: {args.out}")
 
 

@@ -95,8 +95,7 @@ def test_an_activity_mix_gives_the_cli_mix(fmu, tmp_path):
         n = row["cycles_per_year"]
         mix = cli(*patient_sets(row, with_cycles=False), "--activity", f"builtin_walking:{0.95 * n!r}",
                   "--activity", f"{stairs}:{0.05 * n!r}")
-        # The FMU gets the file as a first-order hold at 1 ms, the CLI as splines: measured
-        # within 3e-6 (the maps' 7 digits and the interpolation).
+        # Both rebuild the file with the same splines; the FMU holds them linearly over 1 ms steps.
         assert rel(row["linear_wear_mm_per_year"], mix["linear_wear_mm_per_year"]["kang2008"]) < 1e-4
         assert rel(row["volumetric_wear_mm3_per_year"], mix["volumetric_wear_mm3_per_year"]["kang2008"]) < 1e-4
         assert rel(row["creep_mm"], mix["creep_mm"]) < 1e-4
