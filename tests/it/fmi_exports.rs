@@ -271,13 +271,19 @@ fn a_failed_step_is_discarded_with_its_last_successful_time() {
     assert_eq!(fmu.step(t, 1e-3), ERROR, "no stepping after a discard");
 }
 
-#[test]
-fn host_inputs_drive_the_head_into_equilibrium() {
+/// A host-driven instance without gravity, initialized under a 2000 N superior load.
+fn host_driven_under_2000_n() -> Fmu {
     let fmu = Fmu::ours();
     assert_eq!(fmu.set_real("gravity", 0.0), OK);
     unsafe { assert_eq!(fmi2EnterInitializationMode(fmu.c), OK) };
     assert_eq!(fmu.set_real("hip_force_y", 2000.0), OK);
     unsafe { assert_eq!(fmi2ExitInitializationMode(fmu.c), OK) };
+    fmu
+}
+
+#[test]
+fn host_inputs_drive_the_head_into_equilibrium() {
+    let fmu = host_driven_under_2000_n();
     for k in 0..10 {
         assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
     }
@@ -294,11 +300,7 @@ fn host_inputs_drive_the_head_into_equilibrium() {
 
 #[test]
 fn implausible_host_inputs_warn_once_per_episode() {
-    let fmu = Fmu::ours();
-    assert_eq!(fmu.set_real("gravity", 0.0), OK);
-    unsafe { assert_eq!(fmi2EnterInitializationMode(fmu.c), OK) };
-    assert_eq!(fmu.set_real("hip_force_y", 2000.0), OK);
-    unsafe { assert_eq!(fmi2ExitInitializationMode(fmu.c), OK) };
+    let fmu = host_driven_under_2000_n();
     let warnings = |fmu: &Fmu| {
         fmu.messages
             .lock()
