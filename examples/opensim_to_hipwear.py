@@ -120,7 +120,7 @@ def window_inside(window, motion, t_motion, forces, t_forces):
     return (start if low is None else low), (stop if high is None else high)
 
 
-def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur", on="femur", step=1e-3,
+def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur", on="femur", step=2.5e-4,
         start_values=None, window=(None, None)):
     """Drives the FMU step by step over the files' shared time, or `window` (from, to, s):
     over the whole strides in it, annualised per stride, as `hipwear simulate` does (a span
@@ -241,7 +241,8 @@ def main(argv=None):
     parser.add_argument("--force-on", choices=["femur", "pelvis"], default="femur",
                         help="body the force acts on (default femur: the joint reaction on the femur)")
     parser.add_argument("--fmu", default=DEFAULT_FMU, help="hipwear.fmu (default target/fmu/hipwear.fmu)")
-    parser.add_argument("--step", type=float, default=1e-3, help="communication step, s (default 1e-3)")
+    parser.add_argument("--step", type=float, default=2.5e-4,
+                        help="communication step, s (default 2.5e-4: recorded forces with noise need it, docs/coupling.md)")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="an FMU parameter, SI units or an item name (repeatable)")
     parser.add_argument("--out", default="opensim_to_hipwear.png", help="plot file")

@@ -126,3 +126,20 @@ def test_a_left_trial_with_a_short_force_file_is_refused_then_windowed(fmu, tmp_
     out = cli("--motion", motion, "--forces", short, "--from", "0", "--to", "1.25")
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["parameters"]["side"] == "left"
+
+
+def test_noisy_forces_agree_at_the_examples_default_step(fmu, tmp_path):
+    # 15 N of noise on 200 Hz forces: at 1 ms steps the FMU wears 7% more than the CLI on the
+    # same splines (docs/coupling.md); the example's default 0.25 ms steps agree.
+    motion, forces = write_trial(fmu, tmp_path, strides=1, motion_hz=60.0, forces_hz=200.0, noise_n=15.0)
+    cli_run = json.loads(cli("--motion", motion, "--forces", forces).stdout)
+    out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
+                          "--force-frame", "ground", "--force-on", "femur",
+                          "--force-columns", ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz"),
+                          "--set", "mesh_resolution=90", "--out", str(tmp_path / "plot.png"),
+                          "--json", str(tmp_path / "example.json")], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    with open(tmp_path / "example.json") as f:
+        example = json.load(f)
+    for key in KEYS:
+        assert rel(example[key[0]], figure(cli_run, key)) < 5e-3, (key, example[key[0]], figure(cli_run, key))
