@@ -43,6 +43,16 @@ if ! command -v wine >/dev/null; then
   $sudo apt-get install -y -qq --no-install-recommends wine64 wine >/dev/null
 fi
 
+# Headless Chromium checks the FMU's documentation page (tests/acceptance/test_documentation_page.py).
+if ! command -v chromium >/dev/null; then
+  echo "== installing Debian's chromium for the documentation page's test"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends chromium >/dev/null
+fi
+
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy -D warnings"

@@ -56,19 +56,33 @@ print(result['annual_wear_depth'][-1] * 1e3, 'mm/yr')
 </pre>
 "#;
 
+/// `r` to six significant digits, in exponent form where it is very small or large (the
+/// page's start column; the model description has every digit).
+fn short_number(r: f64) -> String {
+    let rounded: f64 = format!("{r:.5e}").parse().unwrap_or(r);
+    if rounded != 0.0 && (rounded.abs() < 1e-3 || rounded.abs() >= 1e6) {
+        format!("{rounded:e}")
+    } else {
+        format!("{rounded}")
+    }
+}
+
 /// The documentation page.
 pub fn documentation_html() -> String {
     let defaults = fmu_defaults();
     let mut x = String::new();
     x.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hipwear.fmu</title>\n");
-    x.push_str("<style>body{font-family:sans-serif;max-width:72em;margin:2em auto}td,th{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left}code{background:#f4f4f4}</style></head><body>\n");
+    // The variable table fills the page and no more: every column but the description as
+    // narrow as its contents (causality, variability and type in one, starts to six digits),
+    // the description taking the rest of the width and wrapping.
+    x.push_str("<style>body{font-family:sans-serif;max-width:72em;margin:2em auto;padding:0 1em;box-sizing:border-box}table{border-collapse:collapse;width:100%}td,th{padding:2px 6px;border-bottom:1px solid #ddd;text-align:left;vertical-align:top;width:1%}td:not(:last-child){white-space:nowrap}td:last-child,th:last-child{width:auto}pre{overflow-x:auto}code{background:#f4f4f4}</style></head><body>\n");
     x.push_str("<h1>hipwear.fmu</h1>\n<p>Wear and creep of the polyethylene liner of a metal-on-polyethylene hip implant, after Askari &amp; Andersen, Multibody System Dynamics 45 (2019) 403-429. FMI 2.0 Co-Simulation; the head moves in the cup under the hip load held off by an elastic-foundation contact law; the hip rotations make it slide; a mesh of the cup surface accumulates pressure, sliding and cross-shear into Archard wear and Lee-Pienkowski creep.</p>\n");
     x.push_str(CONVENTIONS);
-    x.push_str("<h2>Variables</h2>\n<table><tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>type</th><th>unit</th><th>display</th><th>start</th><th>description</th></tr>\n");
+    x.push_str("<h2>Variables</h2>\n<table><tr><th>name</th><th>vr</th><th>kind</th><th>unit (display)</th><th>start</th><th>description</th></tr>\n");
     for v in variables() {
         let start = match v.role {
             Role::Parameter(spec) => match (spec.get)(&defaults) {
-                ParamValue::Real(r) => format!("{r}"),
+                ParamValue::Real(r) => short_number(r),
                 ParamValue::Integer(i) => i.to_string(),
                 ParamValue::Enum(_) | ParamValue::Text(_) => spec.format(&defaults),
             },
@@ -95,11 +109,13 @@ pub fn documentation_html() -> String {
         };
         let _ = writeln!(
             x,
-            "<tr><td><code>{}</code></td><td>{}</td><td>{causality}</td><td>{variability}</td><td>{ty}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            "<tr><td><code>{}</code></td><td>{}</td><td>{causality} {variability}<br>{ty}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
             v.name,
             v.value_reference,
-            escape(v.unit),
-            v.display_unit.unwrap_or(""),
+            match v.display_unit {
+                Some(display) => format!("{} ({display})", escape(v.unit)),
+                None => escape(v.unit),
+            },
             escape(&start),
             escape(v.description)
         );
