@@ -9,9 +9,9 @@
 //! never mark a second strike. Strikes closer than [`MIN_STRIDE`] to the one before are
 //! ignored. |F| does not depend on the frame or the sign convention of the force columns.
 
-use super::tabulated::TabulatedGait;
+use super::tabulated::{millisecond_times, TabulatedGait};
 
-/// Spacing of the load samples the detector looks at, s.
+/// Largest spacing of the load samples the detector looks at ([`millisecond_times`]), s.
 pub const SAMPLE_INTERVAL: f64 = 1e-3;
 /// Shortest stride the detector accepts (a fast run's stride is about 0.6 s), s.
 pub const MIN_STRIDE: f64 = 0.35;
@@ -88,20 +88,8 @@ pub fn strikes_of_load(times: &[f64], load: &[f64]) -> Strikes {
 
 /// The heel strikes of a tabulated trial over its whole data span.
 pub fn strikes(gait: &TabulatedGait) -> Strikes {
-    let (a, b) = gait.span;
-    let n = ((b - a) / SAMPLE_INTERVAL).ceil().max(1.0) as usize;
-    let times: Vec<f64> = (0..=n).map(|k| a + (b - a) * k as f64 / n as f64).collect();
-    let load: Vec<f64> = times
-        .iter()
-        .map(|&t| {
-            let f = [
-                gait.forces[0].value(t),
-                gait.forces[1].value(t),
-                gait.forces[2].value(t),
-            ];
-            (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt()
-        })
-        .collect();
+    let times: Vec<f64> = millisecond_times(gait.span.0, gait.span.1).collect();
+    let load: Vec<f64> = times.iter().map(|&t| gait.load_magnitude(t)).collect();
     strikes_of_load(&times, &load)
 }
 

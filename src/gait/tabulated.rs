@@ -21,6 +21,13 @@ pub struct TabulatedGait {
     pub period: Option<f64>,
 }
 
+/// Times from `a` to `b` (s, both included) at most 1 ms apart, evenly spaced: where the
+/// trial checks look at a gait.
+pub fn millisecond_times(a: f64, b: f64) -> impl Iterator<Item = f64> {
+    let n = ((b - a) / 1e-3).ceil().max(1.0) as usize;
+    (0..=n).map(move |k| a + (b - a) * k as f64 / n as f64)
+}
+
 impl TabulatedGait {
     /// Time inside the data: shifted into the first period when the gait repeats.
     fn local_time(&self, t: f64) -> f64 {
@@ -28,6 +35,17 @@ impl TabulatedGait {
             Some(p) => self.span.0 + (t - self.span.0).rem_euclid(p),
             None => t,
         }
+    }
+
+    /// The load magnitude |F| at `t` (inside the data), N: the same in every frame and sign
+    /// convention.
+    pub fn load_magnitude(&self, t: f64) -> f64 {
+        let f = [
+            self.forces[0].value(t),
+            self.forces[1].value(t),
+            self.forces[2].value(t),
+        ];
+        (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt()
     }
 
     /// Duration of the data, s.

@@ -3,7 +3,7 @@
 //! stop a run on input that cannot be right (docs/studies.md, "Running a raw trial").
 
 use super::strides::strikes;
-use super::tabulated::TabulatedGait;
+use super::tabulated::{millisecond_times, TabulatedGait};
 
 /// A time window asked for, `(from, to)` in s of the trial's own time; `None` ends take the
 /// data's.
@@ -110,22 +110,13 @@ pub fn plan(gait: &TabulatedGait, window: (f64, f64), choice: StrideChoice) -> P
 
 /// Samples of `f` every millisecond over `(a, b)`, s.
 fn sampled(a: f64, b: f64, f: impl Fn(f64) -> f64) -> impl Iterator<Item = f64> {
-    let n = ((b - a) / 1e-3).ceil().max(1.0) as usize;
-    (0..=n).map(move |k| f(a + (b - a) * k as f64 / n as f64))
+    millisecond_times(a, b).map(f)
 }
 
 /// An error when the hip load over `run` (s) peaks below [`PEAK_LOAD_MIN_BW`] body weights
 /// (`body_weight`, N); `label` names the files.
 pub fn check_peak_load(gait: &TabulatedGait, run: (f64, f64), body_weight: f64, label: &str) -> Result<(), String> {
-    let peak = sampled(run.0, run.1, |t| {
-        let f = [
-            gait.forces[0].value(t),
-            gait.forces[1].value(t),
-            gait.forces[2].value(t),
-        ];
-        (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt()
-    })
-    .fold(0.0, f64::max);
+    let peak = sampled(run.0, run.1, |t| gait.load_magnitude(t)).fold(0.0, f64::max);
     if peak < PEAK_LOAD_MIN_BW * body_weight {
         return Err(format!(
             "{label}: the hip load peaks at {peak:.1} N from {:.3} to {:.3} s, {:.2} body weights (walking peaks at 2.5 to 5): the force columns look like moments, another joint's or in other units",

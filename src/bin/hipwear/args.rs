@@ -266,8 +266,8 @@ fn clap_sentence(e: &clap::Error) -> String {
     sentence
 }
 
-/// Parses the arguments after the program name (argument parsing by clap; the checks across
-/// options are ours, with the same sentences as before clap).
+/// Parses the arguments after the program name: clap reads them, and the checks across
+/// options are [`run_options`]'s.
 pub fn parse(argv: &[String]) -> Result<Command, String> {
     if argv.is_empty() {
         return Err("no command given; use `hipwear simulate`".into());

@@ -226,35 +226,14 @@ fn simulate(o: &RunOptions) -> ExitCode {
 
 /// Each stride of a prepared trial simulated on its own, on all cores (one stride a core).
 fn each_stride(p: &run::Prepared, quiet: bool) -> Vec<Result<hipwear::summary::StrideFigures, ModelError>> {
-    let jobs = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(p.strides.len());
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let done = std::sync::Mutex::new(run::Progress::new(!quiet));
-    let results: Vec<std::sync::Mutex<Option<Result<hipwear::summary::StrideFigures, ModelError>>>> =
-        p.strides.iter().map(|_| std::sync::Mutex::new(None)).collect();
-    let finished = std::sync::atomic::AtomicUsize::new(0);
-    std::thread::scope(|scope| {
-        for _ in 0..jobs {
-            scope.spawn(|| loop {
-                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some(stride) = p.strides.get(k) else { break };
-                let figures = run::stride_figures(p, *stride);
-                *results[k].lock().expect("a stride's slot") = Some(figures);
-                let n = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                done.lock().expect("the progress bar").show(
-                    n as f64,
-                    p.strides.len() as f64,
-                    "strides, each on its own",
-                );
-            });
-        }
-    });
-    done.into_inner().expect("the progress bar").finish();
-    results
-        .into_iter()
-        .map(|r| r.into_inner().expect("a stride's slot").expect("every stride ran"))
-        .collect()
+    let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
+    run::in_parallel(
+        &p.strides,
+        jobs,
+        quiet,
+        |_, _| "strides, each on its own".into(),
+        |stride| run::stride_figures(p, *stride),
+    )
 }
 
 /// Writes the output folder (if asked) and prints the summary as JSON or as the table.

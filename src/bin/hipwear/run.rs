@@ -218,6 +218,42 @@ pub fn stride_figures(p: &Prepared, stride: (f64, f64)) -> Result<hipwear::summa
     ))
 }
 
+/// `f` of every item on `jobs` threads (at most one an item), in the items' order, with a
+/// progress bar labelled `label(done, total)` unless `quiet`: the sweep's designs and a
+/// trial's strides.
+pub fn in_parallel<T: Sync, R: Send>(
+    items: &[T],
+    jobs: usize,
+    quiet: bool,
+    label: impl Fn(usize, usize) -> String + Sync,
+    f: impl Fn(&T) -> R + Sync,
+) -> Vec<R> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let results: Vec<std::sync::Mutex<Option<R>>> = items.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    let progress = std::sync::Mutex::new(Progress::new(!quiet));
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.max(1).min(items.len()) {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(item) = items.get(k) else { break };
+                let result = f(item);
+                *results[k].lock().expect("a result's slot") = Some(result);
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress
+                    .lock()
+                    .expect("the progress bar")
+                    .show(n as f64, items.len() as f64, &label(n, items.len()));
+            });
+        }
+    });
+    progress.into_inner().expect("the progress bar").finish();
+    results
+        .into_iter()
+        .map(|r| r.into_inner().expect("a result's slot").expect("every item ran"))
+        .collect()
+}
+
 /// A progress bar on standard error, shown only on a terminal and unless quiet.
 pub struct Progress {
     shown: bool,

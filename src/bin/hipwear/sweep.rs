@@ -2,12 +2,10 @@
 //! design in the layout of the paper's Tables 4 and 5.
 
 use crate::args::RunOptions;
-use crate::run::{prepare, run, Progress};
+use crate::run::{in_parallel, prepare, run, Progress};
 use hipwear::params::ParamSpec;
 use hipwear::summary::Summary;
 use std::fmt::Write;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 /// One design: its axis values (as written) and its options.
 pub struct Design {
@@ -62,47 +60,26 @@ pub type Failure = (u8, String);
 
 /// Runs every design on `jobs` threads; results in grid order.
 pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summary>, Failure> {
-    let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<Summary, Failure>>>> = Mutex::new((0..designs.len()).map(|_| None).collect());
-    let progress = Mutex::new(Progress::new(!quiet));
-    std::thread::scope(|scope| {
-        for _ in 0..jobs.max(1).min(designs.len()) {
-            scope.spawn(|| loop {
-                let k = next.fetch_add(1, Ordering::Relaxed);
-                let Some(design) = designs.get(k) else { break };
-                let started = std::time::Instant::now();
-                let result = prepare(&design.options).map_err(|e| (2, e)).and_then(|mut p| {
-                    run(&mut p, false, &mut Progress::new(false)).map_err(|e| {
-                        let status = if matches!(e, hipwear::model::ModelError::Limit(_)) {
-                            3
-                        } else {
-                            1
-                        };
-                        (status, format!("design {}: {e}", describe(&design.values)))
-                    })?;
-                    let mut summary = crate::run::summarize(&p.model, started)
-                        .map_err(|e| (1, format!("design {}: {e}", describe(&design.values))))?;
-                    summary.warnings = p.model.take_warnings();
-                    Ok(crate::run::with_span(summary, &p))
-                });
-                results.lock().expect("no poisoned lock")[k] = Some(result);
-                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                progress.lock().expect("no poisoned lock").show(
-                    n as f64,
-                    designs.len() as f64,
-                    &format!("{n}/{} designs", designs.len()),
-                );
-            });
-        }
-    });
-    progress.lock().expect("no poisoned lock").finish();
-    results
-        .into_inner()
-        .expect("no poisoned lock")
-        .into_iter()
-        .map(|r| r.expect("every design ran"))
-        .collect()
+    let label = |n: usize, total: usize| format!("{n}/{total} designs");
+    in_parallel(designs, jobs, quiet, label, |design| {
+        let started = std::time::Instant::now();
+        prepare(&design.options).map_err(|e| (2, e)).and_then(|mut p| {
+            run(&mut p, false, &mut Progress::new(false)).map_err(|e| {
+                let status = if matches!(e, hipwear::model::ModelError::Limit(_)) {
+                    3
+                } else {
+                    1
+                };
+                (status, format!("design {}: {e}", describe(&design.values)))
+            })?;
+            let mut summary = crate::run::summarize(&p.model, started)
+                .map_err(|e| (1, format!("design {}: {e}", describe(&design.values))))?;
+            summary.warnings = p.model.take_warnings();
+            Ok(crate::run::with_span(summary, &p))
+        })
+    })
+    .into_iter()
+    .collect()
 }
 
 /// The table in the layout of the paper's Tables 4 and 5.

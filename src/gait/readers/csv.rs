@@ -94,10 +94,10 @@ pub fn gait_from_table(table: &Table, body_weight: f64, spec: LoadSpec) -> Resul
     for (k, name) in SIGNALS.iter().enumerate() {
         let column = table.column(name)?;
         let s = unit_of(column, if k < 3 { "force" } else { "angle" })?;
-        let values: Vec<f64> = table.values(column).iter().map(|v| v * s).collect();
         if k >= 3 {
-            check_angle_units(table, column, &values)?;
+            table.check_radians(column, s, &format!("the header says [{}]", table.units[column]))?;
         }
+        let values: Vec<f64> = table.values(column).iter().map(|v| v * s).collect();
         splines.push(Spline::not_a_knot(&t, &values));
     }
     let mut it = splines.into_iter();
@@ -109,29 +109,6 @@ pub fn gait_from_table(table: &Table, body_weight: f64, spec: LoadSpec) -> Resul
         span: (t[0], t[t.len() - 1]),
         period: None,
     })
-}
-
-/// Hip angles beyond pi rad after the column's unit are degrees labelled `[rad]`: an error
-/// naming the line and the column.
-fn check_angle_units(table: &Table, column: usize, radians: &[f64]) -> Result<(), ReadError> {
-    let Some((row, value)) = radians
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-    else {
-        return Ok(());
-    };
-    if value.abs() > std::f64::consts::PI {
-        return Err(table.error(
-            Some(table.lines[row]),
-            Some(&table.names[column]),
-            format!(
-                "the hip angle reaches {value:.3} rad, beyond pi: the values look like degrees, but the header says [{}]",
-                table.units[column]
-            ),
-        ));
-    }
-    Ok(())
 }
 
 /// Reads a CSV gait file; `window` (`--from`, `--to`, s) must lie inside its data.

@@ -84,6 +84,28 @@ impl Table {
         (b - a) / (self.rows.len() - 1) as f64
     }
 
+    /// An error when column `k`, times `scale` (to rad), reaches beyond pi anywhere: degrees
+    /// read as radians, `header` saying what the file's header claims.
+    pub fn check_radians(&self, k: usize, scale: f64, header: &str) -> Result<(), ReadError> {
+        let Some((row, value)) = self
+            .rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (i, r[k] * scale))
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        else {
+            return Ok(());
+        };
+        if value.abs() > std::f64::consts::PI {
+            return Err(self.error(
+                Some(self.lines[row]),
+                Some(&self.names[k]),
+                format!("the hip angle reaches {value:.3} rad, beyond pi: the values look like degrees, but {header}"),
+            ));
+        }
+        Ok(())
+    }
+
     /// Line of the header (the line before the first data row).
     pub fn header_line(&self) -> usize {
         self.lines.first().map_or(1, |l| l - 1)

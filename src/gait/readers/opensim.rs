@@ -406,29 +406,13 @@ fn splines_of(table: &Table, columns: &[&str], scale: f64) -> Result<Vec<Spline>
 /// Hip angles beyond pi rad (after units) are degrees read as radians: an error naming the
 /// column, the line and the header's word.
 fn check_angle_units(motion: &Table, columns: &[String], scale: f64, degrees: bool) -> Result<(), ReadError> {
+    let header = if degrees {
+        "the header says inDegrees=yes, so they are degrees beyond 180"
+    } else {
+        "the header does not say inDegrees=yes"
+    };
     for c in columns {
-        let k = motion.column(c)?;
-        let Some((row, value)) = motion
-            .rows
-            .iter()
-            .enumerate()
-            .map(|(i, r)| (i, r[k] * scale))
-            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-        else {
-            continue;
-        };
-        if value.abs() > std::f64::consts::PI {
-            let header = if degrees {
-                "the header says inDegrees=yes, so they are degrees beyond 180"
-            } else {
-                "the header does not say inDegrees=yes"
-            };
-            return Err(motion.error(
-                Some(motion.lines[row]),
-                Some(c),
-                format!("the hip angle reaches {value:.3} rad, beyond pi: the values look like degrees, but {header}"),
-            ));
-        }
+        motion.check_radians(motion.column(c)?, scale, header)?;
     }
     Ok(())
 }
