@@ -329,8 +329,15 @@ def on_grid(times, signals, step):
     slopes[6][n-1])."""
     steps = max(int(round((times[-1] - times[0]) / step)), 1)
     grid = times[0] + (times[-1] - times[0]) * np.arange(steps + 1) / steps
-    splines = [NotAKnotSpline(times, s) for s in signals]
+    return (grid, *on_grid_from_splines([NotAKnotSpline(times, s) for s in signals], grid))
+
+
+def on_grid_from_splines(splines, grid):
+    """The six inputs' splines (forces, then angles) at the communication points `grid`, with
+    the input derivatives of a first-order hold: the forces' chords to the next point (the held
+    load stays continuous) and the angles' spline derivatives (the angular velocity is the
+    CLI's). Returns (values[6][n], slopes[6][n-1])."""
     values = np.vstack([sp.value(grid) for sp in splines])
     chords = np.diff(values, axis=1) / np.diff(grid)
     angle_rates = np.vstack([sp.derivative(grid[:-1]) for sp in splines[3:]])
-    return grid, values, np.vstack([chords[:3], angle_rates])
+    return values, np.vstack([chords[:3], angle_rates])

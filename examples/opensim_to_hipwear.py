@@ -29,7 +29,7 @@ import sys
 
 import numpy as np
 
-from hipwear_fmu import InputError, NotAKnotSpline, Session, heel_strikes, parse_settings
+from hipwear_fmu import InputError, NotAKnotSpline, Session, heel_strikes, on_grid_from_splines, parse_settings
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
@@ -130,8 +130,7 @@ def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur
     if stop - start < 10 * step:
         raise InputError(f"{motion} and {forces} share only {max(stop - start, 0):.4g} s of time")
     # Each file's signals as the CLI rebuilds them: not-a-knot splines on their own time
-    # bases, sampled at the communication points, with the angles' spline derivatives and the
-    # forces' chords as the input derivatives (as `on_grid` does for one time base).
+    # bases, sampled at the communication points with their input derivatives.
     splines = [NotAKnotSpline(t_forces, f) for f in force] + [NotAKnotSpline(t_motion, a) for a in angles]
     # The heel strikes in |F| over the files' whole shared time, at 1 ms; the whole strides
     # inside the window are run.
@@ -149,9 +148,7 @@ def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur
         strides = 1
     steps = int(round((stop - start) / step))
     grid = start + (stop - start) * np.arange(steps + 1) / steps
-    signals = np.vstack([sp.value(grid) for sp in splines])
-    chords = np.diff(signals, axis=1) / np.diff(grid)
-    slopes = np.vstack([chords[:3], np.vstack([sp.derivative(grid[:-1]) for sp in splines[3:]])])
+    signals, slopes = on_grid_from_splines(splines, grid)
     values = {"cycle_period": (stop - start) / strides, **parameters, **(start_values or {})}
     times, outputs, flags = Session(fmu_path).run(values, start, stop, grid_signals=(grid, signals), grid_slopes=slopes)
     return times, outputs, flags, strides

@@ -28,7 +28,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "examples"))
 sys.path.insert(0, os.path.join(ROOT, "tests", "acceptance"))
 
-from hipwear_fmu import NotAKnotSpline, Session  # noqa: E402
+from hipwear_fmu import NotAKnotSpline, Session, on_grid_from_splines  # noqa: E402
 
 RATES = [1000, 200, 100, 60]
 WAYS = ["hold", "linear", "linear+d", "cubic+d"]
@@ -45,11 +45,7 @@ def rebuilt(way, t_samples, samples, grid):
         if way == "linear":
             return values, None
         return values, np.diff(values, axis=1) / np.diff(grid)
-    splines = [NotAKnotSpline(t_samples, s) for s in samples]
-    values = np.vstack([sp.value(grid) for sp in splines])
-    chords = np.diff(values, axis=1) / np.diff(grid)
-    angles = np.vstack([sp.derivative(grid[:-1]) for sp in splines[3:]])
-    return values, np.vstack([chords[:3], angles])
+    return on_grid_from_splines([NotAKnotSpline(t_samples, s) for s in samples], grid)
 
 
 def main():
