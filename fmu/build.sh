@@ -12,14 +12,8 @@ if ! rustup target list --installed 2>/dev/null | grep -qx "$WINDOWS"; then
   echo "== rustup target add $WINDOWS" >&2
   rustup target add "$WINDOWS" >&2
 fi
-if ! command -v x86_64-w64-mingw32-gcc >/dev/null; then
-  echo "== installing Debian's mingw-w64 (the win64 linker)" >&2
-  sudo=""
-  [ "$(id -u)" -eq 0 ] || sudo="sudo"
-  export DEBIAN_FRONTEND=noninteractive
-  $sudo apt-get update -qq
-  $sudo apt-get install -y -qq --no-install-recommends gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64 >/dev/null
-fi
+command -v x86_64-w64-mingw32-gcc >/dev/null ||
+  bash scripts/apt-install.sh "Debian's mingw-w64 (the win64 linker)" gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64
 
 cargo build --release --lib --bin hipwear
 # The linker is named here rather than in .cargo/config.toml so that a plain `cargo build` for

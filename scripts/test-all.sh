@@ -23,35 +23,16 @@ have_libclang() {
   return 1
 }
 if ! have_libclang; then
-  echo "== installing libclang-dev (Debian) for fmi-sys's bindgen"
-  sudo=""
-  [ "$(id -u)" -eq 0 ] || sudo="sudo"
-  export DEBIAN_FRONTEND=noninteractive
-  $sudo apt-get update -qq
-  $sudo apt-get install -y -qq --no-install-recommends libclang-dev >/dev/null
+  bash scripts/apt-install.sh "libclang-dev (Debian) for fmi-sys's bindgen" libclang-dev
   have_libclang || { echo "libclang-dev is installed but no libclang.so was found" >&2; exit 1; }
 fi
 
 # Wine runs the FMU's win64 binaries in tests/acceptance/test_windows.py (fmu/build.sh installs
 # the rustup target and mingw-w64 it builds them with).
-if ! command -v wine >/dev/null; then
-  echo "== installing Debian's wine64 for the win64 tests"
-  sudo=""
-  [ "$(id -u)" -eq 0 ] || sudo="sudo"
-  export DEBIAN_FRONTEND=noninteractive
-  $sudo apt-get update -qq
-  $sudo apt-get install -y -qq --no-install-recommends wine64 wine >/dev/null
-fi
+command -v wine >/dev/null || bash scripts/apt-install.sh "Debian's wine64 for the win64 tests" wine64 wine
 
 # Headless Chromium checks the FMU's documentation page (tests/acceptance/test_documentation_page.py).
-if ! command -v chromium >/dev/null; then
-  echo "== installing Debian's chromium for the documentation page's test"
-  sudo=""
-  [ "$(id -u)" -eq 0 ] || sudo="sudo"
-  export DEBIAN_FRONTEND=noninteractive
-  $sudo apt-get update -qq
-  $sudo apt-get install -y -qq --no-install-recommends chromium >/dev/null
-fi
+command -v chromium >/dev/null || bash scripts/apt-install.sh "Debian's chromium for the documentation page's test" chromium
 
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
