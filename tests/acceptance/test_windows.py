@@ -3,7 +3,7 @@
 A small C host (`wine/fmi_host.c`), built with mingw for Windows and with gcc for Linux, runs
 each case on both binaries; every printed output must be equal to the last digit. The FMU is
 extracted to a Windows path with a space and a non-ASCII letter, and reached through a
-`file:///C:/...` resource location, as a Windows tool would. Each test session makes its own
+`file:///C:/...` resource location, as a Windows tool would. Each run of the tests makes its own
 Wine prefix; under Wine 8, which lacks `ProcessPrng`, a mingw-built `bcryptprimitives.dll`
 (`wine/bcryptprimitives_shim.c`) goes into that prefix's system32, never into the FMU.
 """

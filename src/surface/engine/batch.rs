@@ -81,9 +81,9 @@ impl BatchSpans {
     ///
     /// The buffers are moved into locals while they fill: the two threads' `BatchSpans` sit
     /// side by side in a [`Batch`], so that pushing through `self` wrote both threads' vector
-    /// lengths into one cache line, push after push, where both searched at once (the search's
-    /// share of a two-thread run, `perf record`, four runs each: 2.7-6.6% before, 2.6-3.1%
-    /// after); a local's length also stays in a register.
+    /// lengths into one cache line, push after push, where both search at once (with locals
+    /// the search is 2.6-3.1% of a two-thread run, `perf record`, against 2.7-6.6% through
+    /// `self`); a local's length also stays in a register.
     pub(crate) fn find(&mut self, terms: &[SampleTerms], mesh: &CupMesh, rows: Range<usize>) {
         let mut spans = std::mem::take(&mut self.spans);
         let mut bounds = std::mem::take(&mut self.bounds);
