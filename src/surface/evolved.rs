@@ -3,6 +3,7 @@
 //! is the spherical one minus the depth, and the force on the head is the sum over the patch
 //! `F = -sum_j P_j A_j u_j` instead of the closed form of Eq. 15.
 
+use super::engine::evolved_patch::{patch_sums, HeadPlacement, PatchSums};
 use super::mesh::CupMesh;
 use super::patch::Patch;
 use crate::contact::ContactLaw;
@@ -24,8 +25,8 @@ pub struct SurfaceContact {
 /// summed over the elements of the spherical patch only (a depth only removes contact, so an
 /// element outside it never touches). An element of direction `u` is compressed by the head's
 /// surface along the ray, `x.u + sqrt(R_h^2 - |x|^2 + (x.u)^2)`, less the cup radius and its
-/// depth (Eq. 11 for a sphere), with `x.u` from the row's trigonometry; the sums are taken per
-/// row before its area multiplies them.
+/// depth (Eq. 11 for a sphere); the sums are taken in vector lanes
+/// ([`super::engine::evolved_patch`]).
 pub fn surface_contact(mesh: &CupMesh, law: &ContactLaw, depth: &[f64], x: &Vector3<f64>) -> SurfaceContact {
     let mut c = SurfaceContact {
         force: Vector3::zeros(),
@@ -42,41 +43,16 @@ pub fn surface_contact(mesh: &CupMesh, law: &ContactLaw, depth: &[f64], x: &Vect
         half_angle: law.half_angle(delta),
         chord2_limit: 2.0 * law.one_minus_cos_half_angle(delta),
     };
-    // sum A s u and sum A u u^T (its six entries), s the compression.
-    let (mut f, mut k) = ([0.0f64; 3], [0.0f64; 6]);
-    let mut largest = 0.0f64;
-    let reach2 = law.head_radius * law.head_radius - e * e;
-    let cols = mesh.cols();
-    mesh.patch_spans(&patch, |row, span| {
-        let (st, ct) = mesh.row_trig[row];
-        let (ax, ay, az) = (x.x * st, x.y * st, x.z * ct);
-        let (mut rf, mut rk) = ([0.0f64; 3], [0.0f64; 6]);
-        for col in span {
-            let (sp, cp) = mesh.col_trig[col];
-            let xu = ax * cp + ay * sp + az;
-            let s = xu + (reach2 + xu * xu).max(0.0).sqrt() - law.cup_radius - depth[row * cols + col];
-            if s > 0.0 {
-                let (ux, uy, uz) = (st * cp, st * sp, ct);
-                rf[0] += s * ux;
-                rf[1] += s * uy;
-                rf[2] += s * uz;
-                rk[0] += ux * ux;
-                rk[1] += ux * uy;
-                rk[2] += ux * uz;
-                rk[3] += uy * uy;
-                rk[4] += uy * uz;
-                rk[5] += uz * uz;
-                largest = largest.max(s);
-            }
-        }
-        let area = mesh.row_area[row];
-        for (total, part) in f.iter_mut().zip(rf) {
-            *total += area * part;
-        }
-        for (total, part) in k.iter_mut().zip(rk) {
-            *total += area * part;
-        }
-    });
+    let head = HeadPlacement {
+        centre: *x,
+        reach2: law.head_radius * law.head_radius - e * e,
+        cup_radius: law.cup_radius,
+    };
+    let PatchSums {
+        compression: f,
+        area_tensor: k,
+        largest,
+    } = patch_sums(mesh, &patch, &head, depth);
     let stiffness = law.stiffness;
     c.force = -Vector3::new(f[0], f[1], f[2]) * stiffness;
     c.stiffness = Matrix3::new(k[0], k[1], k[2], k[1], k[3], k[4], k[2], k[4], k[5]) * stiffness;

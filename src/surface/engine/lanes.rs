@@ -55,6 +55,8 @@ pub(crate) trait Lanes: Copy {
     }
     /// `1 / sqrt(self)` to a few units in the last place, for `self > 0`.
     fn recip_sqrt(self) -> Self;
+    /// `sqrt(self)`, correctly rounded (IEEE 754) on every instruction set.
+    fn sqrt(self) -> Self;
 }
 
 /// The portable lanes: plain arrays the compiler vectorises (SSE2, NEON), unfused arithmetic.
@@ -136,6 +138,11 @@ impl Lanes for Portable {
     #[inline(always)]
     fn recip_sqrt(self) -> Portable {
         Portable(self.0.map(|x| 1.0 / x.sqrt()))
+    }
+
+    #[inline(always)]
+    fn sqrt(self) -> Portable {
+        Portable(self.0.map(f64::sqrt))
     }
 }
 
@@ -252,6 +259,11 @@ mod x86 {
                 Avx512(_mm512_fmadd_pd(_mm512_mul_pd(y, e), p, y))
             }
         }
+
+        #[inline(always)]
+        fn sqrt(self) -> Avx512 {
+            unsafe { Avx512(_mm512_sqrt_pd(self.0)) }
+        }
     }
 
     /// Four lanes in an AVX2 register, multiply-adds fused (FMA3).
@@ -342,6 +354,11 @@ mod x86 {
         #[inline(always)]
         fn recip_sqrt(self) -> Avx2 {
             unsafe { Avx2(_mm256_div_pd(_mm256_set1_pd(1.0), _mm256_sqrt_pd(self.0))) }
+        }
+
+        #[inline(always)]
+        fn sqrt(self) -> Avx2 {
+            unsafe { Avx2(_mm256_sqrt_pd(self.0)) }
         }
     }
 }
