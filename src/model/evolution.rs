@@ -29,7 +29,7 @@ use crate::gait::conventions::resolve;
 use crate::gait::{GaitSignal, LoadSpec};
 use crate::model::clock::SampleClock;
 use crate::params::Params;
-use crate::surface::accumulate::{accumulate, flush, Batch};
+use crate::surface::accumulate::{accumulate, flush, flush_while, Batch};
 use crate::surface::damage::{element_damage, Activity, DamageSettings, YearFigures};
 use crate::surface::evolved::equilibrium;
 use crate::surface::wear::creep_strain;
@@ -129,61 +129,109 @@ pub struct PlacementFailure {
 }
 
 /// One cycle `[start, start + cycle_period]` on the surface of depth `depth` (m per element),
-/// the head in quasi-static equilibrium at every wear sample.
+/// the head in quasi-static equilibrium at every wear sample. One batch of samples is placed
+/// while the one before it is applied to the sums (the kernel's helper thread taking the
+/// larger share of its rows); the sums are the same as applying each batch in turn.
 pub fn cycle_on_surface(s: &Setting, depth: &[f64]) -> Result<SurfaceCycle, PlacementFailure> {
-    let p = s.params;
-    let body = HeadBody::from_params(p);
-    let cup = CupFrame::from_params(p);
     let mut acc = Accumulators::new(s.mesh.len());
-    let mut batch = Batch::for_mesh(s.mesh);
-    let mut clock = SampleClock::new(s.start, p.wear_sample_interval, Some(s.start + p.cycle_period));
-    // The last two placements (cup frame), for a linearly extrapolated start.
-    let (mut x_cup, mut x_before): (Vector3<f64>, Option<Vector3<f64>>) = (Vector3::zeros(), None);
-    let mut previous: Option<(f64, Vector3<f64>)> = None;
-    let (mut peak, mut sampled) = (0.0f64, 0.0);
-    while let Some(sample) = clock.next_until(f64::INFINITY) {
-        let drive = resolve(&s.signal.sample(sample.time), s.spec, p.side);
-        let load = cup.to_cup(&(drive.force + body.gravity * body.mass));
-        let guess = x_before.map_or(x_cup, |b| 2.0 * x_cup - b);
-        let (x, contact) = equilibrium(s.mesh, &body.law, depth, &load, &guess).map_err(|e| PlacementFailure {
-            time: sample.time,
-            residual: e.residual,
+    let mut placer = Placer::new(s, depth);
+    let (mut filling, mut applying) = (Batch::for_mesh(s.mesh), Batch::for_mesh(s.mesh));
+    let mut done = placer.fill(&mut filling)?;
+    while !done {
+        std::mem::swap(&mut filling, &mut applying);
+        done = flush_while(&mut applying, &mut acc, s.mesh, s.threads, Some(depth), || {
+            placer.fill(&mut filling)
         })?;
-        x_before = Some(x_cup).filter(|b| b.norm() > 0.0);
-        x_cup = x;
-        let position = cup.to_pelvis(&x);
-        let velocity = previous.map_or(Vector3::zeros(), |(t, xp)| (position - xp) / (sample.time - t));
-        previous = Some((sample.time, position));
-        let e = position.norm();
-        let normal = if e > 0.0 { position / e } else { Vector3::zeros() };
-        let force = cup.to_pelvis(&contact.force);
-        let state = ContactSample {
-            time: sample.time,
-            weight: sample.weight,
-            position,
-            velocity,
-            omega: drive.omega,
-            penetration: e - body.law.clearance,
-            normal,
-            normal_force: force.norm(),
-            slip_velocity: slip_velocity(&drive.omega, &position, &velocity, &(normal * body.law.cup_radius)),
-            drive: drive.force,
-            force,
-            friction_moment: Vector3::zeros(),
-        };
-        peak = peak.max(contact.peak_pressure);
-        sampled += sample.weight;
-        if batch.is_full() {
-            flush(&mut batch, &mut acc, s.mesh, s.threads, Some(depth));
-        }
-        accumulate(&mut batch, &cup, &body.law, p.sliding_model, &state);
     }
-    flush(&mut batch, &mut acc, s.mesh, s.threads, Some(depth));
+    flush(&mut filling, &mut acc, s.mesh, s.threads, Some(depth));
     Ok(SurfaceCycle {
         accumulators: acc,
-        peak_pressure: peak,
-        sampled_time: sampled,
+        peak_pressure: placer.peak,
+        sampled_time: placer.sampled,
     })
+}
+
+/// The quasi-static placement of a cycle's samples on an evolved surface.
+struct Placer<'a> {
+    setting: &'a Setting<'a>,
+    depth: &'a [f64],
+    body: HeadBody,
+    cup: CupFrame,
+    clock: SampleClock,
+    /// The last two placements (cup frame), for a linearly extrapolated start.
+    x_cup: Vector3<f64>,
+    x_before: Option<Vector3<f64>>,
+    /// The last sample's time, s, and head centre (pelvis frame), m.
+    previous: Option<(f64, Vector3<f64>)>,
+    /// Peak element pressure so far, Pa.
+    peak: f64,
+    /// Time covered by the samples so far, s.
+    sampled: f64,
+}
+
+impl<'a> Placer<'a> {
+    fn new(s: &'a Setting<'a>, depth: &'a [f64]) -> Placer<'a> {
+        let p = s.params;
+        Placer {
+            setting: s,
+            depth,
+            body: HeadBody::from_params(p),
+            cup: CupFrame::from_params(p),
+            clock: SampleClock::new(s.start, p.wear_sample_interval, Some(s.start + p.cycle_period)),
+            x_cup: Vector3::zeros(),
+            x_before: None,
+            previous: None,
+            peak: 0.0,
+            sampled: 0.0,
+        }
+    }
+
+    /// Places samples into `batch` until it is full; true when the cycle's samples are done.
+    fn fill(&mut self, batch: &mut Batch) -> Result<bool, PlacementFailure> {
+        let (s, body, cup) = (self.setting, &self.body, &self.cup);
+        let p = s.params;
+        while !batch.is_full() {
+            let Some(sample) = self.clock.next_until(f64::INFINITY) else {
+                return Ok(true);
+            };
+            let drive = resolve(&s.signal.sample(sample.time), s.spec, p.side);
+            let load = cup.to_cup(&(drive.force + body.gravity * body.mass));
+            let guess = self.x_before.map_or(self.x_cup, |b| 2.0 * self.x_cup - b);
+            let (x, contact) =
+                equilibrium(s.mesh, &body.law, self.depth, &load, &guess).map_err(|e| PlacementFailure {
+                    time: sample.time,
+                    residual: e.residual,
+                })?;
+            self.x_before = Some(self.x_cup).filter(|b| b.norm() > 0.0);
+            self.x_cup = x;
+            let position = cup.to_pelvis(&x);
+            let velocity = self
+                .previous
+                .map_or(Vector3::zeros(), |(t, xp)| (position - xp) / (sample.time - t));
+            self.previous = Some((sample.time, position));
+            let e = position.norm();
+            let normal = if e > 0.0 { position / e } else { Vector3::zeros() };
+            let force = cup.to_pelvis(&contact.force);
+            let state = ContactSample {
+                time: sample.time,
+                weight: sample.weight,
+                position,
+                velocity,
+                omega: drive.omega,
+                penetration: e - body.law.clearance,
+                normal,
+                normal_force: force.norm(),
+                slip_velocity: slip_velocity(&drive.omega, &position, &velocity, &(normal * body.law.cup_radius)),
+                drive: drive.force,
+                force,
+                friction_moment: Vector3::zeros(),
+            };
+            self.peak = self.peak.max(contact.peak_pressure);
+            self.sampled += sample.weight;
+            accumulate(batch, cup, &body.law, p.sliding_model, &state);
+        }
+        Ok(false)
+    }
 }
 
 /// The state of the surface in service: per element, m, s and Pa s.

@@ -201,19 +201,20 @@ pub fn flush(
     apply_batch(batch, acc, mesh, threads, depth, None::<fn()>);
 }
 
-/// [`flush`] (without an evolved surface) while `run` runs on the calling thread before its
-/// share of the rows: the helper takes the larger share that keeps the two threads busy
-/// alike ([`KernelThreads::helper_share`]). Returns what `run` returns. With one thread the
-/// batch is applied first.
+/// [`flush`] while `run` runs on the calling thread before its share of the rows: the helper
+/// takes the larger share that keeps the two threads busy alike
+/// ([`KernelThreads::helper_share`]). Returns what `run` returns. With one thread the batch
+/// is applied first.
 pub fn flush_while<R>(
     batch: &mut Batch,
     acc: &mut Accumulators,
     mesh: &CupMesh,
     threads: &KernelThreads,
+    depth: Option<&[f64]>,
     run: impl FnOnce() -> R,
 ) -> R {
     let mut result = None;
-    apply_batch(batch, acc, mesh, threads, None, Some(|| result = Some(run())));
+    apply_batch(batch, acc, mesh, threads, depth, Some(|| result = Some(run())));
     result.expect("apply_batch calls `run` once")
 }
 

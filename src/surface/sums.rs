@@ -42,7 +42,7 @@ impl Applier<'_> {
     /// Applies the batch taken while `run` runs on the calling thread; returns what `run`
     /// returns.
     pub fn apply_while<R>(&mut self, run: impl FnOnce() -> R) -> R {
-        flush_while(self.applying, self.accumulators, self.mesh, self.threads, run)
+        flush_while(self.applying, self.accumulators, self.mesh, self.threads, None, run)
     }
 }
 
