@@ -158,9 +158,12 @@ struct Placer<'a> {
     body: HeadBody,
     cup: CupFrame,
     clock: SampleClock,
-    /// The last two placements (cup frame), for a linearly extrapolated start.
+    /// The last three placements (cup frame), for a start extrapolated quadratically
+    /// (3.5 patch sums a sample with a linear start, 2.7 with this one, over the ten years of
+    /// `scripts/bench-multiyear.sh`).
     x_cup: Vector3<f64>,
     x_before: Option<Vector3<f64>>,
+    x_earlier: Option<Vector3<f64>>,
     /// The last sample's time, s, and head centre (pelvis frame), m.
     previous: Option<(f64, Vector3<f64>)>,
     /// Peak element pressure so far, Pa.
@@ -180,6 +183,7 @@ impl<'a> Placer<'a> {
             clock: SampleClock::new(s.start, p.wear_sample_interval, Some(s.start + p.cycle_period)),
             x_cup: Vector3::zeros(),
             x_before: None,
+            x_earlier: None,
             previous: None,
             peak: 0.0,
             sampled: 0.0,
@@ -196,12 +200,17 @@ impl<'a> Placer<'a> {
             };
             let drive = resolve(&s.signal.sample(sample.time), s.spec, p.side);
             let load = cup.to_cup(&(drive.force + body.gravity * body.mass));
-            let guess = self.x_before.map_or(self.x_cup, |b| 2.0 * self.x_cup - b);
+            let guess = match (self.x_before, self.x_earlier) {
+                (Some(b), Some(c)) => 3.0 * self.x_cup - 3.0 * b + c,
+                (Some(b), None) => 2.0 * self.x_cup - b,
+                _ => self.x_cup,
+            };
             let (x, contact) =
                 equilibrium(s.mesh, &body.law, self.depth, &load, &guess).map_err(|e| PlacementFailure {
                     time: sample.time,
                     residual: e.residual,
                 })?;
+            self.x_earlier = self.x_before;
             self.x_before = Some(self.x_cup).filter(|b| b.norm() > 0.0);
             self.x_cup = x;
             let position = cup.to_pelvis(&x);
