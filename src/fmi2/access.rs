@@ -4,6 +4,7 @@
 use super::instance::Instance;
 use super::state::{allowed, FmiState, Status};
 use super::variables::{by_reference, DamageOutput, NowOutput, Output, Role, VarType, Variable};
+use crate::gait::host::MAX_INPUT_ORDER;
 use crate::model::HipModel;
 use crate::params::{ParamValue, WearLaw};
 use crate::surface::damage::law_index;
@@ -383,14 +384,15 @@ impl Instance {
         })
     }
 
-    /// `fmi2SetRealInputDerivatives`: first derivatives of inputs for the next step.
+    /// `fmi2SetRealInputDerivatives`: time derivatives of inputs, orders 1 to
+    /// [`MAX_INPUT_ORDER`], for the next step.
     pub fn set_real_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Status {
         const NAME: &str = "fmi2SetRealInputDerivatives";
         if let Err(s) = self.check_state(NAME, allowed::SET) {
             return s;
         }
-        // All or none: the slopes are written once every value passed.
-        let mut slopes = self.current.input_slopes;
+        // All or none: the derivatives are written once every value passed.
+        let mut derivatives = self.current.input_derivatives;
         for (k, vr) in vrs.iter().enumerate() {
             let var = match self.lookup(NAME, Access::Real, *vr) {
                 Ok(v) => v,
@@ -399,22 +401,25 @@ impl Instance {
             let Role::Input(index) = var.role else {
                 return self.fail(Status::Error, &format!("{NAME}: `{}` is not an input", var.name));
             };
-            if orders[k] != 1 {
+            let Some(order) = usize::try_from(orders[k])
+                .ok()
+                .filter(|o| (1..=MAX_INPUT_ORDER).contains(o))
+            else {
                 let text = format!(
-                    "{NAME}: derivative order {} of `{}` is not supported (only 1: canInterpolateInputs)",
+                    "{NAME}: derivative order {} of `{}` is not supported (orders 1 to {MAX_INPUT_ORDER})",
                     orders[k], var.name
                 );
                 return self.fail(Status::Error, &text);
-            }
+            };
             if !values[k].is_finite() {
                 return self.fail(
                     Status::Error,
                     &format!("{NAME}: the derivative of `{}` = {} is not finite", var.name, values[k]),
                 );
             }
-            slopes[index] = Some(values[k]);
+            derivatives[index][order - 1] = Some(values[k]);
         }
-        self.current.input_slopes = slopes;
+        self.current.input_derivatives = derivatives;
         Status::Ok
     }
 

@@ -4,9 +4,10 @@
 //! [`super::access`]; the C boundary is in [`super::exports`].
 
 use super::logging::{status_category, HostLogger, Log};
-use super::snapshot::{kernel_threads, Experiment, Snapshot};
+use super::snapshot::{kernel_threads, Experiment, InputDerivativesSet, Snapshot};
 use super::state::{allowed, FmiState, Status};
 use super::variables::fmu_defaults;
+use crate::gait::host::{InputDerivatives, HOST_INPUTS, MAX_INPUT_ORDER};
 use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
 use crate::model::{HipModel, ModelError, RunWindow, Violation};
 use crate::params::{InputSource, Params};
@@ -27,15 +28,19 @@ pub struct Instance {
     pub(super) panic_armed: bool,
 }
 
-/// The host's input derivatives for the next step: all six (unset ones 0) if any was set, and
-/// whether the three angles' were all set (then they are the angle rates).
-fn host_slopes(set: &[Option<f64>; 6]) -> (Option<[f64; 6]>, bool) {
-    let any = set.iter().any(Option::is_some);
+/// The host's input derivatives for the next step: every order of all six (unset ones 0) if
+/// any was set, and whether the three angles' first derivatives were all set (then the angle
+/// rates are the derivatives of the angles' polynomials).
+fn host_derivatives(set: &InputDerivativesSet) -> (Option<InputDerivatives>, bool) {
+    let any = set.iter().flatten().any(Option::is_some);
     (
-        any.then(|| set.map(|s| s.unwrap_or(0.0))),
-        set[3..].iter().all(Option::is_some),
+        any.then(|| set.map(|orders| orders.map(|d| d.unwrap_or(0.0)))),
+        set[3..].iter().all(|orders| orders[0].is_some()),
     )
 }
+
+/// No input derivatives set.
+const NO_DERIVATIVES: InputDerivativesSet = [[None; MAX_INPUT_ORDER]; HOST_INPUTS];
 
 /// Tolerance on the communication point: `fmi2DoStep`'s `currentCommunicationPoint` must be
 /// the instance's time within this fraction of max(|t|, h), s/s.
@@ -51,7 +56,7 @@ impl Instance {
                 state: FmiState::Instantiated,
                 params: fmu_defaults(),
                 inputs: [0.0; 6],
-                input_slopes: [None; 6],
+                input_derivatives: NO_DERIVATIVES,
                 experiment: Experiment {
                     start: 0.0,
                     stop: None,
@@ -228,8 +233,8 @@ impl Instance {
                     frame: params.load_frame,
                 };
                 let mut host = HostInput::new(window.start, spec);
-                let (slopes, angle_rates) = host_slopes(&c.input_slopes);
-                host.advance(window.start, c.inputs, slopes, angle_rates);
+                let (derivatives, angle_rates) = host_derivatives(&c.input_derivatives);
+                host.advance(window.start, c.inputs, derivatives, angle_rates);
                 Box::new(host)
             }
         };
@@ -250,7 +255,7 @@ impl Instance {
         }
         let host_driven = self.current.model.as_ref().is_some_and(|m| m.host_input().is_some());
         self.started_unloaded = host_driven && self.current.inputs[..3].iter().all(|f| *f == 0.0);
-        self.current.input_slopes = [None; 6];
+        self.current.input_derivatives = NO_DERIVATIVES;
         self.current.state = FmiState::StepComplete;
         Status::Ok
     }
@@ -275,12 +280,12 @@ impl Instance {
             return self.fail(Status::Error, &text);
         }
         if model.host_input().is_some() {
-            let (slopes, angle_rates) = host_slopes(&self.current.input_slopes);
-            if let Err(e) = model.set_host_input(self.current.inputs, slopes, angle_rates) {
+            let (derivatives, angle_rates) = host_derivatives(&self.current.input_derivatives);
+            if let Err(e) = model.set_host_input(self.current.inputs, derivatives, angle_rates) {
                 return self.fail(Status::Error, &format!("fmi2DoStep: {e}"));
             }
         }
-        self.current.input_slopes = [None; 6];
+        self.current.input_derivatives = NO_DERIVATIVES;
         let started = std::time::Instant::now();
         let target = now + h;
         let (impacts, edge) = (model.dynamics().impacts, model.stats().edge_loading);

@@ -3,8 +3,13 @@
 //! inputs, experiment and model, so that a restored instance continues bit for bit.
 
 use super::state::FmiState;
+use crate::gait::host::{HOST_INPUTS, MAX_INPUT_ORDER};
 use crate::model::HipModel;
 use crate::params::Params;
+
+/// The input derivatives a host set for the next step, `[input][order - 1]`: orders 1 to
+/// [`MAX_INPUT_ORDER`] of the six inputs, `None` where not set.
+pub type InputDerivativesSet = [[Option<f64>; MAX_INPUT_ORDER]; HOST_INPUTS];
 
 /// The threads an instance's surface kernel uses: every core of the machine (the sums are
 /// bit-identical for any thread count).
@@ -17,7 +22,7 @@ pub struct Snapshot {
     pub(super) state: FmiState,
     pub(super) params: Params,
     pub(super) inputs: [f64; 6],
-    pub(super) input_slopes: [Option<f64>; 6],
+    pub(super) input_derivatives: InputDerivativesSet,
     pub(super) experiment: Experiment,
     pub(super) model: Option<HipModel>,
     pub(super) last_successful_time: f64,
@@ -30,7 +35,7 @@ impl Clone for Snapshot {
             state: self.state,
             params: self.params.clone(),
             inputs: self.inputs,
-            input_slopes: self.input_slopes,
+            input_derivatives: self.input_derivatives,
             experiment: self.experiment,
             model: self.model.clone(),
             last_successful_time: self.last_successful_time,
@@ -45,7 +50,7 @@ impl Clone for Snapshot {
             state,
             params,
             inputs,
-            input_slopes,
+            input_derivatives,
             experiment,
             model,
             last_successful_time,
@@ -54,7 +59,7 @@ impl Clone for Snapshot {
         self.state = *state;
         self.params.clone_from(params);
         self.inputs = *inputs;
-        self.input_slopes = *input_slopes;
+        self.input_derivatives = *input_derivatives;
         self.experiment = *experiment;
         self.model.clone_from(model);
         self.last_successful_time = *last_successful_time;
@@ -79,14 +84,14 @@ struct SerialSnapshot {
     state: FmiState,
     params: Params,
     inputs: [f64; 6],
-    input_slopes: [Option<f64>; 6],
+    input_derivatives: InputDerivativesSet,
     experiment: Experiment,
     model: Option<Vec<u8>>,
     last_successful_time: f64,
     run_time: f64,
 }
 
-const SERIAL_MAGIC: &[u8; 8] = b"HWFMU2S1";
+const SERIAL_MAGIC: &[u8; 8] = b"HWFMU2S2";
 
 impl Snapshot {
     /// The snapshot as bytes (`fmi2SerializeFMUstate`).
@@ -95,7 +100,7 @@ impl Snapshot {
             state: self.state,
             params: self.params.clone(),
             inputs: self.inputs,
-            input_slopes: self.input_slopes,
+            input_derivatives: self.input_derivatives,
             experiment: self.experiment,
             model: self.model.as_ref().map(HipModel::to_bytes),
             last_successful_time: self.last_successful_time,
@@ -129,7 +134,7 @@ impl Snapshot {
             state: s.state,
             params: s.params,
             inputs: s.inputs,
-            input_slopes: s.input_slopes,
+            input_derivatives: s.input_derivatives,
             experiment: s.experiment,
             model,
             last_successful_time: s.last_successful_time,

@@ -1,5 +1,6 @@
 //! Inputs set by a host at communication points (the FMU's six inputs): held over a step, or
-//! extrapolated linearly when the host gives first derivatives (docs/interface.md).
+//! extrapolated by the Taylor polynomial of the time derivatives the host gives, orders 1 to 3
+//! (docs/interface.md; docs/coupling.md, "How a host should feed the FMU").
 
 use super::{GaitSample, GaitSignal, LoadSpec};
 use nalgebra::Vector3;
@@ -8,6 +9,15 @@ use serde::{Deserialize, Serialize};
 /// Number of host inputs: three load components (N) and three hip angles (rad).
 pub const HOST_INPUTS: usize = 6;
 
+/// Highest order of the input derivatives a host may give (`fmi2SetRealInputDerivatives`):
+/// a cubic over the step, so that a host can hand over its spline's piece, value and slope
+/// continuous at communication points.
+pub const MAX_INPUT_ORDER: usize = 3;
+
+/// Time derivatives of the six inputs at a communication point, `[input][order - 1]`, orders 1
+/// to [`MAX_INPUT_ORDER`] (N/s^k for the loads, rad/s^k for the angles).
+pub type InputDerivatives = [[f64; MAX_INPUT_ORDER]; HOST_INPUTS];
+
 /// The host's inputs from the last communication point on.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct HostInput {
@@ -15,8 +25,8 @@ pub struct HostInput {
     pub time: f64,
     /// `hip_force_x/y/z` (N) and `hip_flexion/adduction/rotation` (rad) at `time`.
     pub values: [f64; HOST_INPUTS],
-    /// First time derivatives given by the host (N/s, rad/s); zero where none was given.
-    pub slopes: [f64; HOST_INPUTS],
+    /// Time derivatives given by the host, orders 1 to 3; zero where none was given.
+    pub derivatives: InputDerivatives,
     /// Whether the host gave the angles' derivatives (then they are the angle rates).
     pub angle_rates_given: bool,
     /// Angle rates from the last two communication points, rad/s (used without derivatives).
@@ -40,7 +50,7 @@ impl HostInput {
         HostInput {
             time,
             values: [0.0; HOST_INPUTS],
-            slopes: [0.0; HOST_INPUTS],
+            derivatives: [[0.0; MAX_INPUT_ORDER]; HOST_INPUTS],
             angle_rates_given: false,
             history_rates: [0.0; 3],
             spec,
@@ -78,14 +88,15 @@ impl HostInput {
         warnings
     }
 
-    /// Moves to a new communication point `time` with new `values` and optional derivatives.
+    /// Moves to a new communication point `time` with new `values` and optional derivatives
+    /// (orders 1 to 3).
     /// Without angle derivatives the angle rates come from the rotation between this point
     /// and the previous one (finite difference of the angles).
     pub fn advance(
         &mut self,
         time: f64,
         values: [f64; HOST_INPUTS],
-        slopes: Option<[f64; HOST_INPUTS]>,
+        derivatives: Option<InputDerivatives>,
         angle_rates_given: bool,
     ) {
         let dt = time - self.time;
@@ -96,20 +107,28 @@ impl HostInput {
         }
         self.time = time;
         self.values = values;
-        self.slopes = slopes.unwrap_or([0.0; HOST_INPUTS]);
-        self.angle_rates_given = angle_rates_given && slopes.is_some();
+        self.derivatives = derivatives.unwrap_or([[0.0; MAX_INPUT_ORDER]; HOST_INPUTS]);
+        self.angle_rates_given = angle_rates_given && derivatives.is_some();
     }
 }
 
 impl GaitSignal for HostInput {
     fn sample(&self, t: f64) -> GaitSample {
         let dt = t - self.time;
-        let v: [f64; HOST_INPUTS] = std::array::from_fn(|k| self.values[k] + self.slopes[k] * dt);
+        // u(t0 + dt) = u + u' dt + u'' dt^2/2 + u''' dt^3/6, and its derivative for the rates.
+        let value = |k: usize| {
+            let [d1, d2, d3] = self.derivatives[k];
+            self.values[k] + dt * (d1 + dt * (0.5 * d2 + dt * (d3 / 6.0)))
+        };
+        let rate = |k: usize| {
+            let [d1, d2, d3] = self.derivatives[k];
+            d1 + dt * (d2 + dt * (0.5 * d3))
+        };
         GaitSample {
-            load: Vector3::new(v[0], v[1], v[2]),
-            angles: [v[3], v[4], v[5]],
+            load: Vector3::new(value(0), value(1), value(2)),
+            angles: [value(3), value(4), value(5)],
             rates: if self.angle_rates_given {
-                [self.slopes[3], self.slopes[4], self.slopes[5]]
+                [rate(3), rate(4), rate(5)]
             } else {
                 self.history_rates
             },
@@ -137,6 +156,48 @@ impl GaitSignal for HostInput {
 mod tests {
     use super::*;
     use crate::params::{LoadConvention, LoadFrame};
+
+    /// With derivatives of orders 1 to 3 the input over the step is the Taylor cubic, and the
+    /// angle rates are its derivative, to round-off.
+    #[test]
+    fn derivatives_make_each_input_the_taylor_cubic() {
+        let spec = LoadSpec {
+            convention: LoadConvention::Drive,
+            frame: LoadFrame::Pelvis,
+        };
+        let mut host = HostInput::new(0.0, spec);
+        let values = [100.0, 2000.0, -300.0, 0.4, 0.05, -0.1];
+        let derivatives: InputDerivatives = std::array::from_fn(|k| {
+            let k = k as f64;
+            [10.0 * (k + 1.0), -40.0 * k, 300.0 + k]
+        });
+        host.advance(0.5, values, Some(derivatives), true);
+        for step in [0.0, 1e-4, 3e-4, 1e-3] {
+            let t: f64 = 0.5 + step;
+            let (sample, dt) = (host.sample(t), t - 0.5);
+            let got = [
+                sample.load.x,
+                sample.load.y,
+                sample.load.z,
+                sample.angles[0],
+                sample.angles[1],
+                sample.angles[2],
+            ];
+            for k in 0..HOST_INPUTS {
+                let [a, b, c] = derivatives[k];
+                let expected = values[k] + a * dt + b * dt * dt / 2.0 + c * dt * dt * dt / 6.0;
+                assert!(
+                    (got[k] - expected).abs() <= 1e-15 * values[k].abs().max(1.0),
+                    "{k} at {dt}: {} against {expected}",
+                    got[k]
+                );
+                if k >= 3 {
+                    let rate = a + b * dt + c * dt * dt / 2.0;
+                    assert!((sample.rates[k - 3] - rate).abs() <= 1e-14 * rate.abs().max(1.0), "{k}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn implausible_host_values_are_warned_of_once_per_episode() {

@@ -16,6 +16,7 @@ pub use stats::RunStats;
 use crate::dynamics::stepper::StepError;
 use crate::dynamics::{HeadBody, HeadDynamics};
 use crate::gait::conventions::resolve;
+use crate::gait::host::InputDerivatives;
 use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
 use crate::params::{GridChosenBy, InputSource, ParamError, Params};
 use crate::surface::{
@@ -457,7 +458,7 @@ struct Snapshot {
 }
 
 /// Magic bytes and format version at the head of a serialized model.
-const SNAPSHOT_MAGIC: &[u8; 8] = b"HIPWEAR3";
+const SNAPSHOT_MAGIC: &[u8; 8] = b"HIPWEAR4";
 
 impl HipModel {
     /// The host input, if the model is driven by a host.
@@ -466,19 +467,20 @@ impl HipModel {
     }
 
     /// Sets the host's inputs at the current time (a communication point): the values, and
-    /// optionally their first derivatives (`angle_rates_given` when those of the angles were
-    /// given). The integrator's derivative is re-evaluated with them.
+    /// optionally their time derivatives of orders 1 to 3 (`angle_rates_given` when the first
+    /// derivatives of the angles were given). The integrator's derivative is re-evaluated with
+    /// them.
     pub fn set_host_input(
         &mut self,
         values: [f64; 6],
-        slopes: Option<[f64; 6]>,
+        derivatives: Option<InputDerivatives>,
         angle_rates_given: bool,
     ) -> Result<(), ModelError> {
         let time = self.time;
         let host = (self.signal.as_mut() as &mut dyn std::any::Any)
             .downcast_mut::<HostInput>()
             .ok_or(ModelError::NotHostDriven)?;
-        host.advance(time, values, slopes, angle_rates_given);
+        host.advance(time, values, derivatives, angle_rates_given);
         let implausible = host.implausible_values(self.params.body_weight());
         self.warnings.extend(implausible);
         let system = self.dynamics.system(&self.body, self.signal.as_ref(), self.spec);

@@ -300,6 +300,40 @@ fn host_inputs_drive_the_head_into_equilibrium() {
     assert_eq!(in_contact, 1);
 }
 
+/// Input derivatives of orders 1 to 3 make the host's load the cubic
+/// `F + F' t + F'' t^2/2 + F''' t^3/6` over the step: a slow cubic ramp of 0.1 s from 2000 N
+/// (1000 N/s, 2000 N/s^2, 6000 N/s^3) is followed quasi-statically to 2111 N, and to 2100 N
+/// with the first derivative alone. Orders 0 and 4 are refused with a sentence.
+#[test]
+fn input_derivatives_up_to_order_3_make_the_load_a_cubic() {
+    let ramp = |orders: &[i32], values: &[f64]| {
+        let fmu = host_driven_under_2000_n();
+        for k in 0..10 {
+            assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
+        }
+        let refs = vec![vr("hip_force_y"); orders.len()];
+        let status =
+            unsafe { fmi2SetRealInputDerivatives(fmu.c, refs.as_ptr(), refs.len(), orders.as_ptr(), values.as_ptr()) };
+        assert_eq!(status, OK);
+        assert_eq!(fmu.step(0.01, 0.1), OK);
+        fmu.real("contact_force")
+    };
+    let cubic = ramp(&[1, 2, 3], &[1000.0, 2000.0, 6000.0]);
+    assert!((cubic - 2111.0).abs() < 0.05, "{cubic}");
+    let linear = ramp(&[1], &[1000.0]);
+    assert!((linear - 2100.0).abs() < 0.05, "{linear}");
+    for order in [0, 4] {
+        let fmu = host_driven_under_2000_n();
+        let status = unsafe { fmi2SetRealInputDerivatives(fmu.c, &vr("hip_force_y"), 1, &order, &1.0) };
+        assert_eq!(status, ERROR, "order {order}");
+        let errors = fmu.errors();
+        assert!(
+            errors.len() == 1 && errors[0].contains(&format!("order {order}")) && errors[0].contains("orders 1 to 3"),
+            "{errors:?}"
+        );
+    }
+}
+
 #[test]
 fn implausible_host_inputs_warn_once_per_episode() {
     let fmu = host_driven_under_2000_n();
