@@ -50,6 +50,10 @@ pub struct Summary {
     /// Share of the simulated time with the patch cut by the rim (above the dislocation
     /// threshold), 1.
     pub rim_time_share: f64,
+    /// The head centre's path across the contact normal as a share of the sliding path, 1:
+    /// its swing in the cup (below 0.5% on a smooth gait; warned of above
+    /// [`crate::model::stats::SWING_SHARE_WARNING`]).
+    pub swing_share: f64,
     /// Gait cycles per year, 1/yr.
     pub cycles_per_year: f64,
     /// Period of one cycle, s.
@@ -343,6 +347,15 @@ impl Summary {
                 stats.iter().map(|s| s.rim_time).sum::<f64>() / sampled_time
             } else {
                 0.0
+            },
+            swing_share: {
+                let swing: f64 = stats.iter().map(|s| s.swing_path_length).sum();
+                let path: f64 = stats.iter().map(|s| s.contact_path_length).sum();
+                if path > 0.0 {
+                    swing / path
+                } else {
+                    0.0
+                }
             },
             cycles_per_year,
             cycle_period_s: mean_period,

@@ -21,15 +21,22 @@ the way in and on the way out; hip angles are anatomical on both sides and used 
 &amp; Andersen 2019); <code>joint_reaction</code>: the force of the pelvis on the femur (OrthoLoad,
 OpenSim JointReaction <code>hip_r_on_femur_r</code>), negated inside.
 <code>load_frame = femur</code> rotates the vector with R into the pelvis frame.</li>
-<li>Inputs are held over a communication step, or extrapolated linearly when the host sends first
-derivatives (<code>fmi2SetRealInputDerivatives</code>, <code>canInterpolateInputs</code>). Without
-them the angle rates come from the angles of the last two communication points.</li>
-<li>Feeding recorded inputs: rebuild each signal between its samples (linear interpolation at
-least, a cubic spline as the command line does) and send its value at every communication point
-with the slope to the next one as its derivative. Holding a recorded sample until the next one
-arrives (a zero-order hold of 60-200 Hz data) over-predicts wear by 38-77% on a walking stride;
-interpolated, every rate from 60 Hz up gives the command line's figures within 0.2%
-(docs/coupling.md of the HipWear repository, "How a host should feed the FMU").</li>
+<li>Inputs are held over a communication step, or follow their Taylor polynomial when the host
+sends time derivatives of orders 1 to 3 (<code>fmi2SetRealInputDerivatives</code>,
+<code>canInterpolateInputs</code>). Without them the angle rates come from the angles of the last
+two communication points.</li>
+<li>Feeding recorded inputs: rebuild each signal between its samples with a cubic spline, as the
+command line does, and send at every communication point its value and the derivatives of
+orders 1 to 3 of the spline's piece over the step (the cubic with the spline's values and slopes
+at both ends). Holding a recorded sample until the next one arrives (a zero-order hold of
+60-200 Hz data) over-predicts wear by 38-77% on a walking stride. With 15 N of noise on 200 Hz
+forces, a first-order hold (the slope to the next point) wears up to 19% more than the command
+line, and the spline's pieces give its figures (docs/coupling.md of the HipWear repository, "How
+a host should feed the FMU").</li>
+<li>The head swings in the cup undamped (near 2 kHz for the paper's implant): forces with
+high-frequency content (noise recorded above about 200 Hz, the corners of a first-order hold)
+drive the swing, and the wear follows it. <code>fmi2Terminate</code> warns where the swing
+exceeds 5% of the sliding path; low-pass filter such forces.</li>
 <li>Inputs that cannot be a hip's (an angle beyond pi rad, a load above 12 body weights) are
 logged as <code>fmi2Warning</code> once per episode.</li>
 <li><code>input_source = builtin_walking</code> runs the builtin walking cycle (1.1 s, 85 kg body

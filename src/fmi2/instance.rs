@@ -338,19 +338,28 @@ impl Instance {
             return s;
         }
         self.current.state = FmiState::Terminated;
+        let swing = self.current.model.as_ref().and_then(|m| m.stats().swing_warning());
+        let done = match &swing {
+            Some(w) => {
+                self.log
+                    .message(Status::Warning, "logStatusWarning", &format!("fmi2Terminate: {w}"));
+                Status::Warning
+            }
+            None => Status::Ok,
+        };
         let dir = self.current.params.results_dir.clone();
         if dir.is_empty() {
-            return Status::Ok;
+            return done;
         }
         let Some(model) = self.current.model.as_mut() else {
-            return Status::Ok;
+            return done;
         };
         model.apply_pending_samples();
         let model = &*model;
         match crate::report::write_results(std::path::Path::new(&dir), model, self.current.run_time) {
             Ok(()) => {
                 self.event(&format!("results written to {dir}"));
-                Status::Ok
+                done
             }
             Err(e) => {
                 let text = format!("fmi2Terminate: could not write the results to {dir}: {e}");

@@ -5,6 +5,13 @@ use crate::contact::ContactLaw;
 use crate::surface::{ContactSample, CupFrame};
 use serde::{Deserialize, Serialize};
 
+/// Share of the sliding path above which the head's swing across the contact normal is warned
+/// of, 1: on a smooth gait it is below 0.6% (0.43% on the builtin cycle); three strides with
+/// forces recorded at 1 kHz bring it to 22% with 1 N of noise (linear wear +6%) and 79% with
+/// 5 N (2.3 times the wear), at 200 Hz with 15 N to 10% (+0.5%; docs/coupling.md, "The head's
+/// swing in the cup").
+pub const SWING_SHARE_WARNING: f64 = 0.05;
+
 /// Figures over the samples so far.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RunStats {
@@ -31,6 +38,9 @@ pub struct RunStats {
     pub contact_time: f64,
     /// Time with the patch cut by the rim at samples above the dislocation threshold, s.
     pub rim_time: f64,
+    /// The head centre's path across the contact normal, `sum |v - (v.n) n| dt` over samples
+    /// in contact, m: the head's swing in the cup, against [`RunStats::contact_path_length`].
+    pub swing_path_length: f64,
 }
 
 impl Default for RunStats {
@@ -47,11 +57,36 @@ impl Default for RunStats {
             edge_loading: false,
             contact_time: 0.0,
             rim_time: 0.0,
+            swing_path_length: 0.0,
         }
     }
 }
 
 impl RunStats {
+    /// The head's swing across the contact normal as a share of the sliding path,
+    /// `swing_path_length / contact_path_length`, 1 (0 before any sliding).
+    pub fn swing_share(&self) -> f64 {
+        if self.contact_path_length > 0.0 {
+            self.swing_path_length / self.contact_path_length
+        } else {
+            0.0
+        }
+    }
+
+    /// The warning of a swing above [`SWING_SHARE_WARNING`] of the sliding path: the forces'
+    /// high-frequency content then drives the head's undamped swing in the cup, and the wear
+    /// and cross-shear follow the swing rather than the gait.
+    pub fn swing_warning(&self) -> Option<String> {
+        let share = self.swing_share();
+        (share > SWING_SHARE_WARNING).then(|| {
+            format!(
+                "the head swings across the contact normal over {:.0}% of its sliding path (above {:.0}%): high-frequency content of the forces (noise recorded above about 200 Hz, or noisy forces held linearly between communication points) drives its undamped swing in the cup, and the wear and cross-shear figures follow that swing; low-pass filter the forces (docs/coupling.md, \"The head's swing in the cup\")",
+                100.0 * share,
+                100.0 * SWING_SHARE_WARNING
+            )
+        })
+    }
+
     /// Adds one sample.
     pub fn add(&mut self, s: &ContactSample, law: &ContactLaw, cup: &CupFrame, force_threshold: f64) {
         self.sampled_time += s.weight;
@@ -73,6 +108,8 @@ impl RunStats {
         self.contact_radius_min = self.contact_radius_min.min(radius);
         self.contact_radius_max = self.contact_radius_max.max(radius);
         self.contact_path_length += s.slip_velocity.norm() * s.weight;
+        let across = s.velocity - s.normal * s.velocity.dot(&s.normal);
+        self.swing_path_length += across.norm() * s.weight;
         if s.normal_force > force_threshold {
             let rim = polar + law.half_angle(s.penetration);
             self.rim_angle_max = self.rim_angle_max.max(rim);

@@ -456,3 +456,40 @@ fn copies_of_the_builtin_cycle_give_its_annual_figures() {
         }
     }
 }
+
+/// Forces recorded at 1 kHz with noise drive the head's undamped swing in the cup
+/// (docs/coupling.md, "The head's swing in the cup"): the summary's `swing_share` rises from
+/// below 1% without noise to far above the 5% warning, the run warns with the share, and the
+/// wear follows the swing; the same noise at 200 Hz stays below the warning.
+#[test]
+fn noisy_forces_at_1_khz_drive_the_swing_and_are_warned_of() {
+    let swing = |name: &str, forces_hz: f64, noise: f64| {
+        let spec = TrialSpec {
+            forces_hz,
+            noise,
+            ..TrialSpec::default()
+        };
+        json(&run(&spec.write(&scratch(name), GROUND_R), &[]))
+    };
+    let quiet = swing("swing-quiet", 1000.0, 0.0);
+    let noisy = swing("swing-noisy", 1000.0, 20.0);
+    let slower = swing("swing-slower", 200.0, 20.0);
+    let share = |s: &serde_json::Value| s["swing_share"].as_f64().unwrap();
+    let warned = |s: &serde_json::Value| {
+        s["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("swings across the contact normal"))
+    };
+    assert!(share(&quiet) < 0.01 && !warned(&quiet), "{}", quiet["swing_share"]);
+    assert!(share(&noisy) > 0.2 && warned(&noisy), "{}", noisy["swing_share"]);
+    assert!(share(&slower) < 0.05 && !warned(&slower), "{}", slower["swing_share"]);
+    let wear = |s: &serde_json::Value| figure(s, KEYS[0]);
+    assert!(
+        wear(&noisy) > 1.1 * wear(&quiet),
+        "{} against {}",
+        wear(&noisy),
+        wear(&quiet)
+    );
+}

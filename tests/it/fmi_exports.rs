@@ -300,6 +300,51 @@ fn host_inputs_drive_the_head_into_equilibrium() {
     assert_eq!(in_contact, 1);
 }
 
+/// The head swings in the cup as a pendulum whose "gravity" is the load: tilted from under a
+/// steady 2000 N load by 0.01 rad, its centre swings about the new load direction with the
+/// period `2 pi sqrt(m e / F)` (head mass `m`, eccentricity `e`), 0.52 ms (1.9 kHz) for the
+/// paper's implant, and the swing is not damped: Eq. 17's hysteresis acts on the approach
+/// speed along `n`, which the swing leaves unchanged. This is the mode that a host's input
+/// corners excite (docs/coupling.md, "How a host should feed the FMU").
+#[test]
+fn the_head_swings_in_the_cup_undamped_at_the_pendulum_period() {
+    let fmu = host_driven_under_2000_n();
+    for k in 0..10 {
+        assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
+    }
+    let (force, tilt) = (2000.0, 0.01f64);
+    assert_eq!(fmu.set_real("hip_force_x", force * tilt.sin()), OK);
+    assert_eq!(fmu.set_real("hip_force_y", force * tilt.cos()), OK);
+    let h = 1e-5;
+    let (mut angles, mut eccentricity) = (Vec::new(), 0.0);
+    for k in 0..600 {
+        assert_eq!(fmu.step(0.01 + k as f64 * h, h), OK);
+        let (x, y) = (fmu.real("eccentricity_x"), fmu.real("eccentricity_y"));
+        angles.push(x.atan2(y) - tilt);
+        eccentricity += x.hypot(y) / 600.0;
+    }
+    // Upward crossings of the new load direction, interpolated within a step.
+    let crossings: Vec<f64> = (1..angles.len())
+        .filter(|&k| angles[k - 1] < 0.0 && angles[k] >= 0.0)
+        .map(|k| (k as f64 - angles[k] / (angles[k] - angles[k - 1])) * h)
+        .collect();
+    let period = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let head_radius = 0.014;
+    let mass = 8330.0 * 4.0 / 3.0 * std::f64::consts::PI * head_radius * head_radius * head_radius;
+    let expected = 2.0 * std::f64::consts::PI * (mass * eccentricity / force).sqrt();
+    assert!(crossings.len() >= 10, "{crossings:?}");
+    assert!(
+        (period / expected - 1.0).abs() < 1e-4,
+        "period {period:e} s against {expected:e} s"
+    );
+    let swing = |part: &[f64]| part.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    let (first, last) = (swing(&angles[..100]), swing(&angles[500..]));
+    assert!(
+        first > 0.9 * tilt && last > 0.98 * first,
+        "swing {first:e} then {last:e} rad"
+    );
+}
+
 /// Input derivatives of orders 1 to 3 make the host's load the cubic
 /// `F + F' t + F'' t^2/2 + F''' t^3/6` over the step: a slow cubic ramp of 0.1 s from 2000 N
 /// (1000 N/s, 2000 N/s^2, 6000 N/s^3) is followed quasi-statically to 2111 N, and to 2100 N
