@@ -62,21 +62,52 @@ def extracted(fmu_bytes):
     return folder
 
 
-def collecting_callbacks(messages):
+class _ProcessLogger:
+    """The one Python logger of a process (see `collecting_callbacks`), never freed, and where
+    it puts the FMU's messages: the lists of the latest run. Pickled (this module travels to
+    Dask workers by value) as an empty holder, so each process makes its own."""
+
+    def __init__(self):
+        self.function = None
+        self.messages, self.warnings = [], None
+
+    def __reduce__(self):
+        return _ProcessLogger, ()
+
+
+_PROCESS_LOGGER = _ProcessLogger()
+
+
+def collecting_callbacks(messages, warnings=None):
     """FMI 2.0 callbacks whose logger appends the FMU's discard, error and fatal messages to
-    `messages` (the caller keeps the returned structure alive while the instance lives)."""
+    `messages`, and its warnings to `warnings` (the caller keeps the returned structure alive
+    while the instance lives).
+
+    FMPy's logger proxy (`addLoggerProxy`, which formats the FMU's variadic message) keeps one
+    Python logger for the whole process, the last one registered, also for the instances FMPy
+    creates with its default callbacks. The logger registered here is therefore one function
+    that lives as long as the process, writing into the lists of the latest call: a logger
+    freed after its run would crash the next instance that logs (docs/coupling.md, "FMPy's
+    logger")."""
     from fmpy import calloc, free
     from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
                            fmi2CallbackLoggerTYPE)
     from fmpy.logging import addLoggerProxy
     from ctypes import byref
 
-    def logger(component, instance, status, category, message):
-        if status >= 2:  # fmi2Discard (a validity limit), fmi2Error, fmi2Fatal
-            messages.append(message.decode("utf-8", "replace"))
+    sink = _PROCESS_LOGGER
+    if sink.function is None:
+        def logger(component, instance, status, category, message):
+            text = message.decode("utf-8", "replace")
+            if status >= 2:  # fmi2Discard (a validity limit), fmi2Error, fmi2Fatal
+                sink.messages.append(text)
+            elif status == 1 and sink.warnings is not None:  # fmi2Warning
+                sink.warnings.append(text)
 
+        sink.function = fmi2CallbackLoggerTYPE(logger)
+    sink.messages, sink.warnings = messages, warnings
     callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.logger = sink.function
     callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
     addLoggerProxy(byref(callbacks))
@@ -129,12 +160,13 @@ class Session:
         """Runs one instance from `start` to `stop` s in steps of about `step` s with
         `parameters` (name -> value). `grid_signals` = (grid, signals[6][n]) gives the host's
         inputs (N, rad) on the communication grid; every step sets them at its start with their
-        slopes (a first-order hold through `fmi2SetRealInputDerivatives`): `grid_slopes[6][n]`
-        (N/s, rad/s, e.g. the splines' derivatives) where given, else the chords over the step;
-        with `hold` no derivatives (the FMU holds each input over the step).
+        time derivatives (`fmi2SetRealInputDerivatives`): `grid_slopes`, either [6][n-1] first
+        derivatives (N/s, rad/s) or [k][6][n-1] derivatives of orders 1 to k (k <= 3, as
+        `on_grid_from_splines` gives them), where given, else the chords over the step; with
+        `hold` no derivatives (the FMU holds each input over the step).
         Without it the grid is uniform and no inputs are set (the builtin cycle). Returns
-        (grid, {output: values at the grid points}, {"edge_loading": bool}); with `record`
-        false only the last point is read (reading a wear output evaluates the whole mesh),
+        (grid, {output: values at the grid points}, {"edge_loading": bool, "warnings": [the FMU's
+        warning sentences]}); with `record` false only the last point is read (reading a wear output evaluates the whole mesh),
         and the values are (start, end) pairs."""
         from fmpy.fmi1 import FMICallException
         from fmpy.fmi2 import FMU2Slave
@@ -145,13 +177,15 @@ class Session:
         else:
             grid, signals = grid_signals
         if grid_slopes is not None:
-            slopes = np.asarray(grid_slopes)
+            slopes = np.asarray(grid_slopes, dtype=float)
         else:
             slopes = None if signals is None else np.diff(signals, axis=1) / np.diff(grid)
+        if slopes is not None and slopes.ndim == 2:
+            slopes = slopes[np.newaxis]  # first derivatives only
         slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.directory,
                           modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="hip")
-        messages = []
-        callbacks = collecting_callbacks(messages)
+        messages, warnings = [], []
+        callbacks = collecting_callbacks(messages, warnings)
         slave.instantiate(callbacks=callbacks)
         try:
             slave.setupExperiment(startTime=float(grid[0]))
@@ -169,7 +203,10 @@ class Session:
                 if signals is not None:
                     slave.setReal(input_refs, list(signals[:, k]))
                     if not hold:
-                        slave.setRealInputDerivatives(input_refs, [1] * len(INPUTS), list(slopes[:, k]))
+                        orders = len(slopes)
+                        slave.setRealInputDerivatives(input_refs * orders,
+                                                      [o + 1 for o in range(orders) for _ in INPUTS],
+                                                      list(slopes[:, :, k].ravel()))
                 slave.doStep(currentCommunicationPoint=float(grid[k]),
                              communicationStepSize=float(grid[k + 1] - grid[k]))
                 if record:
@@ -178,6 +215,7 @@ class Session:
                 history[1] = slave.getReal(refs)
             flags = {"edge_loading": bool(slave.getBoolean([self.variables["edge_loading"].valueReference])[0])}
             slave.terminate()
+            flags["warnings"] = warnings
         except FMICallException as e:
             raise InputError(messages[-1] if messages else f"the FMU refused the run: {e}") from None
         finally:
@@ -323,21 +361,53 @@ def heel_strikes(times, load):
 
 def on_grid(times, signals, step):
     """The six signals (N, rad) rebuilt as the CLI does, on a uniform communication grid of
-    about `step` s over their span: not-a-knot splines of the samples, with input derivatives
-    for a first-order hold (the angles' spline derivatives, the forces' chords: see
+    about `step` s over their span: not-a-knot splines of the samples, with the input
+    derivatives that make the FMU follow them (see `on_grid_from_splines` and
     docs/coupling.md, "How a host should feed the FMU"). Returns (grid, values[6][n],
-    slopes[6][n-1])."""
-    steps = max(int(round((times[-1] - times[0]) / step)), 1)
-    grid = times[0] + (times[-1] - times[0]) * np.arange(steps + 1) / steps
-    return (grid, *on_grid_from_splines([NotAKnotSpline(times, s) for s in signals], grid))
+    derivatives[3][6][n-1])."""
+    return trial_on_grid([NotAKnotSpline(times, s) for s in signals], times[0], times[-1], step)
 
 
 def on_grid_from_splines(splines, grid):
     """The six inputs' splines (forces, then angles) at the communication points `grid`, with
-    the input derivatives of a first-order hold: the forces' chords to the next point (the held
-    load stays continuous) and the angles' spline derivatives (the angular velocity is the
-    CLI's). Returns (values[6][n], slopes[6][n-1])."""
+    the input derivatives of orders 1 to 3 of the cubic Hermite piece over each step: the one
+    cubic with the splines' values and slopes at both ends of the step, so that the FMU's inputs
+    are continuous in value and slope at every communication point, as the CLI's splines are
+    (a first-order hold has a corner there, which excites the head's swing in the cup:
+    docs/coupling.md). Returns (values[6][n], derivatives[3][6][n-1])."""
     values = np.vstack([sp.value(grid) for sp in splines])
-    chords = np.diff(values, axis=1) / np.diff(grid)
-    angle_rates = np.vstack([sp.derivative(grid[:-1]) for sp in splines[3:]])
-    return values, np.vstack([chords[:3], angle_rates])
+    slopes = np.vstack([sp.derivative(grid) for sp in splines])
+    h = np.diff(grid)
+    chords = np.diff(values, axis=1) / h
+    d0, d1 = slopes[:, :-1], slopes[:, 1:]
+    second = 2.0 * (3.0 * chords - 2.0 * d0 - d1) / h
+    third = 6.0 * (d0 + d1 - 2.0 * chords) / h**2
+    return values, np.stack([d0, second, third])
+
+def whole_strides(splines, shared, window):
+    """The whole strides of a trial, as `hipwear simulate` runs them: the heel strikes of the
+    load magnitude of the force splines (the first three of `splines`) over the files' shared
+    time `shared` (t0, t1), at 1 ms, and the strides between those inside `window` (t0, t1).
+    Returns (start, stop, strides, note): a span without two heel strikes is one cycle over
+    the whole window (note None); otherwise the note names the partial strides left out, if
+    any."""
+    fine = np.arange(shared[0], shared[1], 1e-3)
+    load = np.linalg.norm(np.vstack([sp.value(fine) for sp in splines[:3]]), axis=0)
+    start, stop = window
+    strikes = [s for s in heel_strikes(fine, load) if start - 1e-9 <= s <= stop + 1e-9]
+    if len(strikes) < 2:
+        return start, stop, 1, None
+    note = None
+    if strikes[0] - start > 1e-3 or stop - strikes[-1] > 1e-3:
+        note = (f"{len(strikes) - 1} whole stride(s) from {strikes[0]:.3f} to {strikes[-1]:.3f} s are run; "
+                f"the partial strides at the ends are left out")
+    return strikes[0], strikes[-1], len(strikes) - 1, note
+
+
+def trial_on_grid(splines, start, stop, step):
+    """A trial's six splines (forces, then angles) on a uniform communication grid of about
+    `step` s from `start` to `stop`, with the input derivatives of `on_grid_from_splines`.
+    Returns (grid, values[6][n], derivatives[3][6][n-1])."""
+    steps = max(int(round((stop - start) / step)), 1)
+    grid = start + (stop - start) * np.arange(steps + 1) / steps
+    return (grid, *on_grid_from_splines(splines, grid))

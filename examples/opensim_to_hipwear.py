@@ -11,12 +11,13 @@ with the pelvis orientation of the motion (`pelvis_tilt`, `pelvis_list`, `pelvis
 a body-fixed Z-X-Y `Rotation`, as OpenSim's gait models define the pelvis). The six FMU inputs
 are then the hip angles `hip_flexion_<s>`, `hip_adduction_<s>`, `hip_rotation_<s>` (rad) and
 the force in the pelvis or femur frame; a force on the femur is a joint reaction
-(`load_convention = joint_reaction`), a force on the pelvis the drive (`drive`). Both files are
-sampled on the communication grid (linear between their own samples, each on its own time
-base), and every step sets the inputs at its start with their slopes over the step
-(`fmi2SetRealInputDerivatives`), so the FMU sees the same piecewise-linear gait as a
-first-order hold. The run covers the time both files share, as one cycle of that span
-(`cycle_period`), like `hipwear simulate --motion ... --forces ...`.
+(`load_convention = joint_reaction`), a force on the pelvis the drive (`drive`). Each file's
+signals are rebuilt as the CLI rebuilds them (not-a-knot splines on the file's own time base),
+and every step hands the FMU the splines' piece over the step: the inputs at its start and
+their time derivatives of orders 1 to 3 (`fmi2SetRealInputDerivatives`), so that the FMU's
+inputs are continuous in value and slope, as the CLI's are (docs/coupling.md, "How a host should
+feed the FMU"). The run covers the whole strides inside the time both files share, annualised
+per stride, like `hipwear simulate --motion ... --forces ...`; the FMU's warnings are printed.
 
 The plot shows the contact force and the wear volume accumulated so far against the gait
 cycle; the summary (annual linear and volumetric wear, creep after a year) is printed, and
@@ -29,7 +30,8 @@ import sys
 
 import numpy as np
 
-from hipwear_fmu import InputError, NotAKnotSpline, Session, heel_strikes, on_grid_from_splines, parse_settings
+from hipwear_fmu import (InputError, NotAKnotSpline, Session, heel_strikes, parse_settings, trial_on_grid,
+                         whole_strides)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
@@ -120,7 +122,7 @@ def window_inside(window, motion, t_motion, forces, t_forces):
     return (start if low is None else low), (stop if high is None else high)
 
 
-def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur", on="femur", step=2.5e-4,
+def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur", on="femur", step=1e-3,
         start_values=None, window=(None, None)):
     """Drives the FMU step by step over the files' shared time, or `window` (from, to, s):
     over the whole strides in it, annualised per stride, as `hipwear simulate` does (a span
@@ -131,27 +133,24 @@ def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur
         raise InputError(f"{motion} and {forces} share only {max(stop - start, 0):.4g} s of time")
     # Each file's signals as the CLI rebuilds them: not-a-knot splines on their own time
     # bases, sampled at the communication points with their input derivatives.
-    splines = [NotAKnotSpline(t_forces, f) for f in force] + [NotAKnotSpline(t_motion, a) for a in angles]
-    # The heel strikes in |F| over the files' whole shared time, at 1 ms; the whole strides
-    # inside the window are run.
+    splines = trial_splines(t_motion, angles, t_forces, force)
+    # The heel strikes in |F| over the files' whole shared time; the whole strides inside the
+    # window are run.
     shared = max(t_motion[0], t_forces[0]), min(t_motion[-1], t_forces[-1])
-    fine = np.arange(shared[0], shared[1], 1e-3)
-    strikes = [s for s in heel_strikes(fine, np.linalg.norm(np.vstack([sp.value(fine) for sp in splines[:3]]), axis=0))
-               if start - 1e-9 <= s <= stop + 1e-9]
-    strides = len(strikes) - 1
-    if strides >= 1:
-        if strikes[0] - start > 1e-3 or stop - strikes[-1] > 1e-3:
-            print(f"opensim_to_hipwear: note: {strides} whole stride(s) from {strikes[0]:.3f} to {strikes[-1]:.3f} s "
-                  f"are run; the partial strides at the ends are left out", file=sys.stderr)
-        start, stop = strikes[0], strikes[-1]
-    else:
-        strides = 1
-    steps = int(round((stop - start) / step))
-    grid = start + (stop - start) * np.arange(steps + 1) / steps
-    signals, slopes = on_grid_from_splines(splines, grid)
+    start, stop, strides, note = whole_strides(splines, shared, (start, stop))
+    if note:
+        print(f"opensim_to_hipwear: note: {note}", file=sys.stderr)
+    grid, signals, derivatives = trial_on_grid(splines, start, stop, step)
     values = {"cycle_period": (stop - start) / strides, **parameters, **(start_values or {})}
-    times, outputs, flags = Session(fmu_path).run(values, start, stop, grid_signals=(grid, signals), grid_slopes=slopes)
+    times, outputs, flags = Session(fmu_path).run(values, start, stop, grid_signals=(grid, signals),
+                                                  grid_slopes=derivatives)
     return times, outputs, flags, strides
+
+
+def trial_splines(t_motion, angles, t_forces, force):
+    """Each file's signals as the CLI rebuilds them: not-a-knot splines on their own time
+    bases, the three forces then the three angles."""
+    return [NotAKnotSpline(t_forces, f) for f in force] + [NotAKnotSpline(t_motion, a) for a in angles]
 
 
 def summary(outputs, flags):
@@ -238,8 +237,7 @@ def main(argv=None):
     parser.add_argument("--force-on", choices=["femur", "pelvis"], default="femur",
                         help="body the force acts on (default femur: the joint reaction on the femur)")
     parser.add_argument("--fmu", default=DEFAULT_FMU, help="hipwear.fmu (default target/fmu/hipwear.fmu)")
-    parser.add_argument("--step", type=float, default=2.5e-4,
-                        help="communication step, s (default 2.5e-4: recorded forces with noise need it, docs/coupling.md)")
+    parser.add_argument("--step", type=float, default=1e-3, help="communication step, s (default 1e-3)")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="an FMU parameter, SI units or an item name (repeatable)")
     parser.add_argument("--out", default="opensim_to_hipwear.png", help="plot file")
@@ -266,6 +264,8 @@ def main(argv=None):
     except InputError as e:
         print(f"opensim_to_hipwear: {e}", file=sys.stderr)
         sys.exit(2)
+    for w in flags["warnings"]:
+        print(f"opensim_to_hipwear: warning: {w}", file=sys.stderr)
     result = summary(outputs, flags)
     # The figures first: nothing after the run can lose them.
     for key, value in result.items():

@@ -9,8 +9,13 @@
 Each virtual patient is drawn, from `--seed`, from the distributions below; every patient is
 run with every design (`--design LABEL:NAME=VALUE,...`, FMU parameters in SI units or item
 names; default one design `paper` with the paper's implant). A patient's year is the mix of
-`--activity GAIT:SHARE` (GAIT `builtin_walking` or a CSV gait, SHARE its part of the patient's
-cycles per year; default all walking). One Dask task is one patient with one design: it runs
+`--activity GAIT:SHARE` (GAIT `builtin_walking`, a CSV gait or a recorded OpenSim trial
+`MOTION.mot+FORCES.sto`, SHARE its part of the patient's cycles per year; default all walking).
+A recorded gait is rebuilt as `hipwear simulate` rebuilds it: not-a-knot splines of each file
+on its own time base, handed to the FMU piece by piece (input derivatives of orders 1 to 3),
+and the whole strides between its heel strikes, annualised per stride (a span without two heel
+strikes is one cycle). The trial options `--side`, `--force-columns`, `--force-frame` and
+`--force-on` are those of examples/opensim_to_hipwear.py and apply to every trial. One Dask task is one patient with one design: it runs
 the FMU once per activity and combines the activities as `hipwear simulate --activity` does
 (docs/coupling.md): wear adds up element by element, creep is Eq. 34 of the year's total loaded
 time at the time-weighted mean pressure, from the maps the FMU writes at fmi2Terminate.
@@ -48,7 +53,8 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import hipwear_fmu  # noqa: E402
-from hipwear_fmu import InputError, Session, on_grid, parse_gait_csv, parse_settings  # noqa: E402
+from hipwear_fmu import (InputError, NotAKnotSpline, Session, parse_gait_csv, parse_settings,  # noqa: E402
+                         trial_on_grid, whole_strides)
 
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
 BUILTIN = "builtin_walking"
@@ -92,24 +98,55 @@ def parse_activity(text):
         share = -1.0
     if not sep or not gait or not (share > 0 and np.isfinite(share)):
         raise InputError(f"--activity {text} must have the form GAIT:SHARE with a share > 0 (e.g. builtin_walking:0.95)")
-    if gait != BUILTIN and not gait.endswith(".csv"):
-        raise InputError(f"--activity {text}: the gait must be {BUILTIN} or a CSV file")
+    if gait != BUILTIN and not gait.endswith(".csv") and trial_files(gait) is None:
+        raise InputError(f"--activity {text}: the gait must be {BUILTIN}, a CSV file or MOTION.mot+FORCES.sto")
     return gait, share
 
 
-def load_activities(specs):
-    """The activities as (name, share, gait table or None for the builtin cycle); shares are
-    normalised to sum 1. Gait files are read here, once, and sent to the workers."""
+def trial_files(gait):
+    """`MOTION.mot+FORCES.sto` -> (motion, forces), else None."""
+    motion, plus, forces = gait.partition("+")
+    if plus and motion.endswith(".mot") and forces.endswith((".sto", ".mot")):
+        return motion, forces
+    return None
+
+
+def load_activities(specs, trial_options, step):
+    """The activities as (name, share, gait); shares are normalised to sum 1. The gait is None
+    for the builtin cycle; for a CSV gait {"csv": its text, "start", "stop" (s), "strides"},
+    the whole strides the patient's run covers (the text is parsed per patient, whose body
+    mass a %BW force needs); for a recorded trial {"grid", "values", "derivatives",
+    "parameters", "strides"}, its inputs on the communication grid of `step` s. Files are read
+    here, once, and sent to the workers; a note names the partial strides left out."""
+    from opensim_to_hipwear import fmu_inputs, trial_splines
+
     parsed = [parse_activity(s) for s in specs] or [(BUILTIN, 1.0)]
     total = sum(share for _, share in parsed)
     activities = []
     for gait, share in parsed:
-        table = None
-        if gait != BUILTIN:
+        table, note = None, None
+        files = trial_files(gait)
+        if files is not None:
+            t_motion, angles, t_forces, force, parameters = fmu_inputs(*files, *trial_options)
+            splines = trial_splines(t_motion, angles, t_forces, force)
+            shared = max(t_motion[0], t_forces[0]), min(t_motion[-1], t_forces[-1])
+            if shared[1] - shared[0] < 10 * step:
+                raise InputError(f"{files[0]} and {files[1]} share only {max(shared[1] - shared[0], 0):.4g} s of time")
+            start, stop, strides, note = whole_strides(splines, shared, shared)
+            grid, values, derivatives = trial_on_grid(splines, start, stop, step)
+            table = {"grid": grid, "values": values, "derivatives": derivatives, "parameters": parameters,
+                     "strides": strides}
+        elif gait != BUILTIN:
             if not os.path.isfile(gait):
                 raise InputError(f"{gait}: no such file")
             with open(gait) as f:
-                table = f.read()
+                text = f.read()
+            times, signals = parse_gait_csv(text, gait, 80.0)  # the strikes do not depend on the scale
+            splines = [NotAKnotSpline(times, s) for s in signals]
+            start, stop, strides, note = whole_strides(splines, (times[0], times[-1]), (times[0], times[-1]))
+            table = {"csv": text, "start": start, "stop": stop, "strides": strides}
+        if note:
+            print(f"population_study: note: {gait}: {note}", file=sys.stderr)
         activities.append((gait, share / total, table))
     return activities
 
@@ -219,11 +256,16 @@ def year_of(session, parameters, patient, activities, step, wear_law, liner):
                 # No host inputs: the whole cycle is one communication step.
                 _, outputs, flags = session.run(values, 0.0, BUILTIN_PERIOD, BUILTIN_PERIOD, record=False)
             else:
-                times, signals = parse_gait_csv(table, gait, patient["body_mass"])
-                grid, signals, slopes = on_grid(times, signals, step)
-                values["cycle_period"] = float(grid[-1] - grid[0])
+                if "csv" in table:
+                    times, signals = parse_gait_csv(table["csv"], gait, patient["body_mass"])
+                    splines = [NotAKnotSpline(times, s) for s in signals]
+                    grid, signals, derivatives = trial_on_grid(splines, table["start"], table["stop"], step)
+                else:
+                    grid, signals, derivatives = table["grid"], table["values"], table["derivatives"]
+                    values |= table["parameters"]
+                values["cycle_period"] = float(grid[-1] - grid[0]) / table["strides"]
                 _, outputs, flags = session.run(values, grid[0], grid[-1], step, (grid, signals), record=False,
-                                                grid_slopes=slopes)
+                                                grid_slopes=derivatives)
             row["edge_loading"] = row.get("edge_loading", False) or flags["edge_loading"]
             if len(activities) == 1:
                 single = outputs
@@ -402,6 +444,12 @@ def main(argv=None):
     parser.add_argument("--threshold", type=float, default=0.1, help="clinical threshold, mm/yr (default 0.1)")
     parser.add_argument("--fmu", default=DEFAULT_FMU, help="hipwear.fmu (default target/fmu/hipwear.fmu)")
     parser.add_argument("--step", type=float, default=1e-3, help="communication step, s (default 1e-3)")
+    parser.add_argument("--side", choices=["right", "left"], default="right", help="hip of the recorded trials (default right)")
+    parser.add_argument("--force-columns", help="X,Y,Z force columns of the trials (default hip_r_on_femur_r_in_femur_r_fx,...)")
+    parser.add_argument("--force-frame", choices=["ground", "pelvis", "femur"], default="femur",
+                        help="frame of the trials' force columns (default femur)")
+    parser.add_argument("--force-on", choices=["femur", "pelvis"], default="femur",
+                        help="body the trials' force acts on (default femur: the joint reaction on the femur)")
     parser.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a LocalCluster)")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                         help="workers of the LocalCluster (default: the number of cores)")
@@ -421,7 +469,12 @@ def main(argv=None):
         for name in ("cycles_per_year", "input_source", "results_dir", "cycle_period"):
             if name in common or any(name in d for _, d in designs):
                 raise InputError(f"{name} is set by the study itself; drop it from --set and --design")
-        activities = load_activities(args.activity)
+        columns = None
+        if args.force_columns:
+            columns = [c.strip() for c in args.force_columns.split(",")]
+            if len(columns) != 3:
+                raise InputError(f"--force-columns needs three names X,Y,Z, not `{args.force_columns}`")
+        activities = load_activities(args.activity, (args.side, columns, args.force_frame, args.force_on), args.step)
         if not os.path.isfile(args.fmu):
             raise InputError(f"{args.fmu}: no such FMU (build it with `bash fmu/build.sh`)")
         with open(args.fmu, "rb") as f:
@@ -430,9 +483,6 @@ def main(argv=None):
         for _, overrides in designs:
             check = {"input_source": BUILTIN} | common | overrides
             Session(fmu_bytes).run(check, 0.0, 2 * args.step, args.step)
-        for gait, _, table in activities:
-            if table is not None:
-                parse_gait_csv(table, gait, 80.0)
         if args.out:
             writable_or_creatable(args.out)
     except InputError as e:

@@ -1,7 +1,10 @@
 """FMPy on the packaged FMU: validation, the builtin cycle, host inputs with and without
 derivatives, several instances, reset, serialized states, errors as exceptions, logging."""
 import logging
+import os
 import shutil
+import subprocess
+import sys
 import threading
 
 import numpy as np
@@ -11,6 +14,10 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
 from conftest import INPUTS, builtin_table, cli_summary, rel
+
+EXAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples")
+sys.path.insert(0, EXAMPLES)
+from hipwear_fmu import collecting_callbacks  # noqa: E402
 
 OUTPUTS = ["annual_wear_volume", "annual_wear_depth", "annual_creep_depth", "sliding_distance"]
 
@@ -154,6 +161,40 @@ def test_log_messages_reach_pythons_logger(fmu, caplog):
     text = "\n".join(r.getMessage() for r in caplog.records)
     assert "[logEvents]" in text and "impact" in text, text
     assert "[logStatusError]" in text and "could not write the results" in text, text
+    # FMPy's logger proxy still points at `logger`'s freed wrapper: give it a logger that
+    # lives as long as the process before later tests log through FMPy's default callbacks.
+    collecting_callbacks([], [])
+
+
+FMPY_LOGGER_SCRIPT = """
+import sys
+sys.path[:0] = [{examples!r}, {acceptance!r}]
+from conftest import builtin_table
+from fmpy import simulate_fmu
+from hipwear_fmu import Session
+fmu = {fmu!r}
+table = builtin_table(fmu)
+def run_with_its_own_logger():
+    simulate_fmu(fmu, stop_time=0.02, step_size=1e-3, input=table[:30], start_values={{"mesh_resolution": 16}},
+                 logger=lambda *args: None)
+run_with_its_own_logger()
+Session(fmu).run({{"mesh_resolution": 16, "input_source": "builtin_walking"}}, 0.0, 0.01, 1e-3, record=False)
+# The builtin table held over 1 ms steps: the FMU warns of the head's swing at fmi2Terminate.
+simulate_fmu(fmu, stop_time=1.1, step_size=1e-3, input=table, start_values={{"mesh_resolution": 16}})
+import hipwear_fmu
+print("survived", *hipwear_fmu._PROCESS_LOGGER.warnings)
+"""
+
+
+def test_fmpys_default_logger_survives_a_run_with_its_own_logger(fmu, tmp_path):
+    # FMPy keeps one Python logger per process for its proxy; `simulate_fmu(logger=...)` leaves
+    # it pointing at a freed function, and the next instance that logs through FMPy's default
+    # callbacks would crash the process. A `Session` run registers a logger that lives as long
+    # as the process (docs/coupling.md, "FMPy's logger").
+    script = FMPY_LOGGER_SCRIPT.format(examples=EXAMPLES, acceptance=os.path.dirname(__file__), fmu=fmu)
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and "survived" in out.stdout, (out.returncode, out.stderr[-2000:])
+    assert "swings across the contact normal" in out.stdout, "the last run logged through the proxy"
 
 
 def _one_run(fmu, rho=16):
