@@ -388,20 +388,21 @@ def whole_strides(splines, shared, window):
     """The whole strides of a trial, as `hipwear simulate` runs them: the heel strikes of the
     load magnitude of the force splines (the first three of `splines`) over the files' shared
     time `shared` (t0, t1), at 1 ms, and the strides between those inside `window` (t0, t1).
-    Returns (start, stop, strides, note): a span without two heel strikes is one cycle over
-    the whole window (note None); otherwise the note names the partial strides left out, if
-    any."""
+    Returns (start, stop, strikes, note): the heel strikes that bound the whole strides (s),
+    or [] for a span without two heel strikes, which is one cycle over the whole window (note
+    None); otherwise the note names the partial strides left out, if any. The run has
+    `max(len(strikes) - 1, 1)` strides."""
     fine = np.arange(shared[0], shared[1], 1e-3)
     load = np.linalg.norm(np.vstack([sp.value(fine) for sp in splines[:3]]), axis=0)
     start, stop = window
     strikes = [s for s in heel_strikes(fine, load) if start - 1e-9 <= s <= stop + 1e-9]
     if len(strikes) < 2:
-        return start, stop, 1, None
+        return start, stop, [], None
     note = None
     if strikes[0] - start > 1e-3 or stop - strikes[-1] > 1e-3:
         note = (f"{len(strikes) - 1} whole stride(s) from {strikes[0]:.3f} to {strikes[-1]:.3f} s are run; "
                 f"the partial strides at the ends are left out")
-    return strikes[0], strikes[-1], len(strikes) - 1, note
+    return strikes[0], strikes[-1], strikes, note
 
 
 def trial_on_grid(splines, start, stop, step):

@@ -30,7 +30,7 @@ import sys
 
 import numpy as np
 
-from hipwear_fmu import (InputError, NotAKnotSpline, Session, heel_strikes, parse_settings, trial_on_grid,
+from hipwear_fmu import (InputError, NotAKnotSpline, Session, parse_settings, trial_on_grid,
                          whole_strides)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -126,7 +126,8 @@ def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur
         start_values=None, window=(None, None)):
     """Drives the FMU step by step over the files' shared time, or `window` (from, to, s):
     over the whole strides in it, annualised per stride, as `hipwear simulate` does (a span
-    without two heel strikes runs as one cycle). Returns (times, outputs, flags, strides)."""
+    without two heel strikes runs as one cycle). Returns (times, outputs, flags, strikes): the
+    heel strikes that bound the strides run, s ([] for one cycle)."""
     t_motion, angles, t_forces, force, parameters = fmu_inputs(motion, forces, side, force_columns, frame, on)
     start, stop = window_inside(window, motion, t_motion, forces, t_forces)
     if stop - start < 10 * step:
@@ -137,14 +138,15 @@ def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur
     # The heel strikes in |F| over the files' whole shared time; the whole strides inside the
     # window are run.
     shared = max(t_motion[0], t_forces[0]), min(t_motion[-1], t_forces[-1])
-    start, stop, strides, note = whole_strides(splines, shared, (start, stop))
+    start, stop, strikes, note = whole_strides(splines, shared, (start, stop))
+    strides = max(len(strikes) - 1, 1)
     if note:
         print(f"opensim_to_hipwear: note: {note}", file=sys.stderr)
     grid, signals, derivatives = trial_on_grid(splines, start, stop, step)
     values = {"cycle_period": (stop - start) / strides, **parameters, **(start_values or {})}
     times, outputs, flags = Session(fmu_path).run(values, start, stop, grid_signals=(grid, signals),
                                                   grid_slopes=derivatives)
-    return times, outputs, flags, strides
+    return times, outputs, flags, strikes
 
 
 def trial_splines(t_motion, angles, t_forces, force):
@@ -259,7 +261,7 @@ def main(argv=None):
         writable_folder(args.out, "--out")
         if args.json:
             writable_folder(args.json, "--json")
-        times, outputs, flags, _ = run(args.fmu, args.motion, args.forces, args.side, columns, args.force_frame,
+        times, outputs, flags, strikes = run(args.fmu, args.motion, args.forces, args.side, columns, args.force_frame,
                              args.force_on, args.step, start_values, (args.start, args.stop))
     except InputError as e:
         print(f"opensim_to_hipwear: {e}", file=sys.stderr)
@@ -276,8 +278,7 @@ def main(argv=None):
             json.dump(result, f, indent=2)
         os.replace(args.json + ".tmp", args.json)
     title = f"{os.path.basename(args.motion)} + {os.path.basename(args.forces)}: {implant_label(start_values)}"
-    # The contact force follows the hip load: its heel strikes mark the strides.
-    plot(times, outputs, args.out, title, result, heel_strikes(times, outputs["contact_force"]))
+    plot(times, outputs, args.out, title, result, strikes)
     print(f"plot: {args.out}")
 
 

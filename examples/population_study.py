@@ -132,7 +132,8 @@ def load_activities(specs, trial_options, step):
             shared = max(t_motion[0], t_forces[0]), min(t_motion[-1], t_forces[-1])
             if shared[1] - shared[0] < 10 * step:
                 raise InputError(f"{files[0]} and {files[1]} share only {max(shared[1] - shared[0], 0):.4g} s of time")
-            start, stop, strides, note = whole_strides(splines, shared, shared)
+            start, stop, strikes, note = whole_strides(splines, shared, shared)
+            strides = max(len(strikes) - 1, 1)
             grid, values, derivatives = trial_on_grid(splines, start, stop, step)
             table = {"grid": grid, "values": values, "derivatives": derivatives, "parameters": parameters,
                      "strides": strides}
@@ -143,7 +144,8 @@ def load_activities(specs, trial_options, step):
                 text = f.read()
             times, signals = parse_gait_csv(text, gait, 80.0)  # the strikes do not depend on the scale
             splines = [NotAKnotSpline(times, s) for s in signals]
-            start, stop, strides, note = whole_strides(splines, (times[0], times[-1]), (times[0], times[-1]))
+            start, stop, strikes, note = whole_strides(splines, (times[0], times[-1]), (times[0], times[-1]))
+            strides = max(len(strikes) - 1, 1)
             table = {"csv": text, "start": start, "stop": stop, "strides": strides}
         if note:
             print(f"population_study: note: {gait}: {note}", file=sys.stderr)
