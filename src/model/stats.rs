@@ -80,7 +80,7 @@ impl RunStats {
         let share = self.swing_share();
         (share > SWING_SHARE_WARNING).then(|| {
             format!(
-                "the head swings across the contact normal over {:.0}% of its sliding path (above {:.0}%): high-frequency content of the forces (noise recorded above about 200 Hz, or noisy forces held linearly between communication points) drives its undamped swing in the cup, and the wear and cross-shear figures follow that swing; low-pass filter the forces (docs/coupling.md, \"The head's swing in the cup\")",
+                "the head swings across the contact normal over {:.0}% of its sliding path (above {:.0}%): high-frequency content of the forces (noise recorded above about 200 Hz, or the corners of noisy forces held linearly between communication points) drives its undamped swing in the cup, which adds sliding and cross-shear (about +1% volume at 10% of the path, +10% at 20%); low-pass filter the forces (docs/coupling.md, \"The head's swing in the cup\")",
                 100.0 * share,
                 100.0 * SWING_SHARE_WARNING
             )
