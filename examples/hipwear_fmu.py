@@ -412,3 +412,24 @@ def trial_on_grid(splines, start, stop, step):
     steps = max(int(round((stop - start) / step)), 1)
     grid = start + (stop - start) * np.arange(steps + 1) / steps
     return (grid, *on_grid_from_splines(splines, grid))
+
+
+def add_trial_options(parser, of=""):
+    """The options that say how to read a recorded OpenSim trial (`fmu_inputs` of
+    examples/opensim_to_hipwear.py); `of` ends their help texts' subject (" of the trials")."""
+    parser.add_argument("--side", choices=["right", "left"], default="right", help=f"hip{of} (default right)")
+    parser.add_argument("--force-columns", help=f"X,Y,Z force columns{of} (default hip_r_on_femur_r_in_femur_r_fx,...)")
+    parser.add_argument("--force-frame", choices=["ground", "pelvis", "femur"], default="femur",
+                        help=f"frame of the force columns{of} (default femur)")
+    parser.add_argument("--force-on", choices=["femur", "pelvis"], default="femur",
+                        help=f"body the force{of} acts on (default femur: the joint reaction on the femur)")
+
+
+def trial_options(args):
+    """The trial options of `add_trial_options` as (side, force columns or None, frame, on)."""
+    columns = None
+    if args.force_columns:
+        columns = [c.strip() for c in args.force_columns.split(",")]
+        if len(columns) != 3:
+            raise InputError(f"--force-columns needs three names X,Y,Z, not `{args.force_columns}`")
+    return args.side, columns, args.force_frame, args.force_on

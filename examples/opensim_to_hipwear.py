@@ -30,8 +30,8 @@ import sys
 
 import numpy as np
 
-from hipwear_fmu import (InputError, NotAKnotSpline, Session, parse_settings, trial_on_grid,
-                         whole_strides)
+from hipwear_fmu import (InputError, NotAKnotSpline, Session, add_trial_options, parse_settings, trial_on_grid,
+                         trial_options, whole_strides)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
@@ -232,12 +232,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--motion", required=True, help="OpenSim inverse-kinematics motion (.mot)")
     parser.add_argument("--forces", required=True, help="OpenSim JointReaction storage (.sto)")
-    parser.add_argument("--side", choices=["right", "left"], default="right", help="which hip (default right)")
-    parser.add_argument("--force-columns", help="X,Y,Z force columns (default hip_r_on_femur_r_in_femur_r_fx,...)")
-    parser.add_argument("--force-frame", choices=["ground", "pelvis", "femur"], default="femur",
-                        help="frame of the force columns (default femur)")
-    parser.add_argument("--force-on", choices=["femur", "pelvis"], default="femur",
-                        help="body the force acts on (default femur: the joint reaction on the femur)")
+    add_trial_options(parser)
     parser.add_argument("--fmu", default=DEFAULT_FMU, help="hipwear.fmu (default target/fmu/hipwear.fmu)")
     parser.add_argument("--step", type=float, default=1e-3, help="communication step, s (default 1e-3)")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
@@ -252,17 +247,13 @@ def main(argv=None):
         start_values = parse_settings(args.set, "--set")
     except InputError as e:
         parser.error(str(e))
-    columns = None
-    if args.force_columns:
-        columns = [c.strip() for c in args.force_columns.split(",")]
-        if len(columns) != 3:
-            parser.error(f"--force-columns needs three names X,Y,Z, not `{args.force_columns}`")
     try:
+        side, columns, force_frame, force_on = trial_options(args)
         writable_folder(args.out, "--out")
         if args.json:
             writable_folder(args.json, "--json")
-        times, outputs, flags, strikes = run(args.fmu, args.motion, args.forces, args.side, columns, args.force_frame,
-                             args.force_on, args.step, start_values, (args.start, args.stop))
+        times, outputs, flags, strikes = run(args.fmu, args.motion, args.forces, side, columns, force_frame, force_on,
+                                             args.step, start_values, (args.start, args.stop))
     except InputError as e:
         print(f"opensim_to_hipwear: {e}", file=sys.stderr)
         sys.exit(2)

@@ -53,8 +53,8 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import hipwear_fmu  # noqa: E402
-from hipwear_fmu import (InputError, NotAKnotSpline, Session, parse_gait_csv, parse_settings,  # noqa: E402
-                         trial_on_grid, whole_strides)
+from hipwear_fmu import (InputError, NotAKnotSpline, Session, add_trial_options, parse_gait_csv,  # noqa: E402
+                         parse_settings, trial_on_grid, trial_options, whole_strides)
 
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
 BUILTIN = "builtin_walking"
@@ -446,12 +446,7 @@ def main(argv=None):
     parser.add_argument("--threshold", type=float, default=0.1, help="clinical threshold, mm/yr (default 0.1)")
     parser.add_argument("--fmu", default=DEFAULT_FMU, help="hipwear.fmu (default target/fmu/hipwear.fmu)")
     parser.add_argument("--step", type=float, default=1e-3, help="communication step, s (default 1e-3)")
-    parser.add_argument("--side", choices=["right", "left"], default="right", help="hip of the recorded trials (default right)")
-    parser.add_argument("--force-columns", help="X,Y,Z force columns of the trials (default hip_r_on_femur_r_in_femur_r_fx,...)")
-    parser.add_argument("--force-frame", choices=["ground", "pelvis", "femur"], default="femur",
-                        help="frame of the trials' force columns (default femur)")
-    parser.add_argument("--force-on", choices=["femur", "pelvis"], default="femur",
-                        help="body the trials' force acts on (default femur: the joint reaction on the femur)")
+    add_trial_options(parser, of=" of the recorded trials")
     parser.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a LocalCluster)")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                         help="workers of the LocalCluster (default: the number of cores)")
@@ -471,12 +466,7 @@ def main(argv=None):
         for name in ("cycles_per_year", "input_source", "results_dir", "cycle_period"):
             if name in common or any(name in d for _, d in designs):
                 raise InputError(f"{name} is set by the study itself; drop it from --set and --design")
-        columns = None
-        if args.force_columns:
-            columns = [c.strip() for c in args.force_columns.split(",")]
-            if len(columns) != 3:
-                raise InputError(f"--force-columns needs three names X,Y,Z, not `{args.force_columns}`")
-        activities = load_activities(args.activity, (args.side, columns, args.force_frame, args.force_on), args.step)
+        activities = load_activities(args.activity, trial_options(args), args.step)
         if not os.path.isfile(args.fmu):
             raise InputError(f"{args.fmu}: no such FMU (build it with `bash fmu/build.sh`)")
         with open(args.fmu, "rb") as f:
