@@ -294,7 +294,7 @@ impl Sequence {
                 }
                 21 => {
                     let refs = self.references();
-                    let orders: Vec<i32> = refs.iter().map(|_| self.rng.pick(&[1, 1, 2, 0])).collect();
+                    let orders: Vec<i32> = refs.iter().map(|_| self.rng.pick(&[1, 1, 2, 3, 4, 0])).collect();
                     let values: Vec<f64> = refs.iter().map(|_| self.rng.real()).collect();
                     (
                         fmi2SetRealInputDerivatives(c, refs.as_ptr(), refs.len(), orders.as_ptr(), values.as_ptr()),
