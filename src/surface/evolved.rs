@@ -26,7 +26,7 @@ pub struct SurfaceContact {
 /// element outside it never touches). An element of direction `u` is compressed by the head's
 /// surface along the ray, `x.u + sqrt(R_h^2 - |x|^2 + (x.u)^2)`, less the cup radius and its
 /// depth (Eq. 11 for a sphere); the sums are taken in vector lanes
-/// ([`super::engine::evolved_patch`]).
+/// (`src/surface/engine/evolved_patch.rs`).
 pub fn surface_contact(mesh: &CupMesh, law: &ContactLaw, depth: &[f64], x: &Vector3<f64>) -> SurfaceContact {
     let mut c = SurfaceContact {
         force: Vector3::zeros(),
