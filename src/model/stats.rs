@@ -12,6 +12,10 @@ use serde::{Deserialize, Serialize};
 /// swing in the cup").
 pub const SWING_SHARE_WARNING: f64 = 0.05;
 
+/// Share of the simulated time with the patch cut by the rim above which the swing warning
+/// names the rim as a cause, 1.
+pub const RIM_SHARE_FOR_SWING: f64 = 0.1;
+
 /// Figures over the samples so far.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RunStats {
@@ -78,9 +82,24 @@ impl RunStats {
     /// and cross-shear follow the swing rather than the gait.
     pub fn swing_warning(&self) -> Option<String> {
         let share = self.swing_share();
+        let rim = if self.sampled_time > 0.0 {
+            self.rim_time / self.sampled_time
+        } else {
+            0.0
+        };
+        // On a smooth gait a steep cup drives the swing too: 4.4% at 70/40 deg, the patch cut
+        // all cycle, against 0.43% for the default cup.
+        let rim_cause = if rim > RIM_SHARE_FOR_SWING {
+            format!(
+                ", or the rim, which cuts the patch over {:.0}% of the time,",
+                100.0 * rim
+            )
+        } else {
+            String::new()
+        };
         (share > SWING_SHARE_WARNING).then(|| {
             format!(
-                "the head swings across the contact normal over {:.0}% of its sliding path (above {:.0}%): high-frequency content of the forces (noise recorded above about 200 Hz, or the corners of noisy forces held linearly between communication points) drives its undamped swing in the cup, which adds sliding and cross-shear (about +1% volume at 10% of the path, +10% at 20%); low-pass filter the forces (docs/coupling.md, \"The head's swing in the cup\")",
+                "the head swings across the contact normal over {:.0}% of its sliding path (above {:.0}%): high-frequency content of the forces (noise recorded above about 200 Hz, or the corners of noisy forces held linearly between communication points){rim_cause} drives its undamped swing in the cup, which adds sliding and cross-shear (about +1% volume at 10% of the path, +10% at 20%); low-pass filter the forces (docs/coupling.md, \"The head's swing in the cup\")",
                 100.0 * share,
                 100.0 * SWING_SHARE_WARNING
             )
@@ -118,5 +137,35 @@ impl RunStats {
                 self.rim_time += s.weight;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The warning starts above 5% of the sliding path, states the share, and names the rim
+    /// only where the patch was cut for more than a tenth of the time.
+    #[test]
+    fn the_swing_is_warned_of_above_5_percent_and_names_the_rim_where_it_cuts() {
+        let stats = |swing: f64, rim_time: f64| RunStats {
+            sampled_time: 1.0,
+            contact_path_length: 0.02,
+            swing_path_length: swing * 0.02,
+            rim_time,
+            ..RunStats::default()
+        };
+        assert_eq!(stats(0.049, 0.0).swing_warning(), None);
+        let plain = stats(0.2, 0.05).swing_warning().expect("a swing of 20%");
+        assert!(
+            plain.contains("over 20% of its sliding path") && !plain.contains("rim"),
+            "{plain}"
+        );
+        let steep = stats(0.07, 0.9).swing_warning().expect("a swing of 7%");
+        assert!(
+            steep.contains("the rim, which cuts the patch over 90% of the time"),
+            "{steep}"
+        );
+        assert_eq!(RunStats::default().swing_share(), 0.0);
     }
 }
