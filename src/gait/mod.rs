@@ -8,6 +8,7 @@ pub mod constant;
 pub mod conventions;
 pub mod host;
 pub mod kinematics;
+pub mod lowpass;
 pub mod readers;
 pub mod spline;
 pub mod strides;

@@ -67,6 +67,18 @@ impl Spline {
     pub fn span(&self) -> (f64, f64) {
         (self.knots[0], self.knots[self.knots.len() - 1])
     }
+
+    /// The knots `t_i`, s.
+    pub fn knots(&self) -> &[f64] {
+        &self.knots
+    }
+
+    /// The values at the knots, `y_i` (the last one from its segment's cubic, to round-off).
+    pub fn knot_values(&self) -> Vec<f64> {
+        let mut values: Vec<f64> = self.coefficients.iter().map(|c| c[0]).collect();
+        values.push(self.value(self.knots[self.knots.len() - 1]));
+        values
+    }
 }
 
 /// Knot derivatives of the not-a-knot spline: the tridiagonal system of the C2 conditions with

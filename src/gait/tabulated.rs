@@ -2,6 +2,7 @@
 //! spline over its own time base, so files with different time bases merge by interpolation;
 //! angle rates are the splines' derivatives. One pass, or repeated as a periodic cycle.
 
+use super::lowpass::{even_interval, zero_lag_lowpass};
 use super::spline::Spline;
 use super::{GaitSample, GaitSignal, LoadSpec};
 use nalgebra::Vector3;
@@ -29,6 +30,29 @@ pub fn millisecond_times(a: f64, b: f64) -> impl Iterator<Item = f64> {
 }
 
 impl TabulatedGait {
+    /// The three loads low-pass filtered at `cutoff` Hz without lag (`--lowpass-forces`,
+    /// [`super::lowpass`]) and splined again on their knots. The load samples must be evenly
+    /// spaced and the cutoff below half their rate; the error says which is not.
+    pub fn lowpass_forces(&mut self, cutoff: f64) -> Result<(), String> {
+        for spline in &mut self.forces {
+            let knots = spline.knots().to_vec();
+            let interval = even_interval(&knots).map_err(|(low, high)| {
+                format!(
+                    "--lowpass-forces needs evenly spaced force samples; their intervals run from {low} to {high} s"
+                )
+            })?;
+            let rate = 1.0 / interval;
+            if !(cutoff > 0.0 && cutoff < 0.5 * rate) {
+                return Err(format!(
+                    "--lowpass-forces {cutoff} Hz must lie between 0 and half the force samples' rate, {} Hz",
+                    0.5 * rate
+                ));
+            }
+            *spline = Spline::not_a_knot(&knots, &zero_lag_lowpass(&spline.knot_values(), interval, cutoff));
+        }
+        Ok(())
+    }
+
     /// Time inside the data: shifted into the first period when the gait repeats.
     fn local_time(&self, t: f64) -> f64 {
         match self.period {

@@ -99,7 +99,7 @@ impl RunStats {
         };
         (share > SWING_SHARE_WARNING).then(|| {
             format!(
-                "the head swings across the contact normal over {:.0}% of its sliding path (above {:.0}%): high-frequency content of the forces (noise recorded above about 200 Hz, or the corners of noisy forces held linearly between communication points){rim_cause} drives its undamped swing in the cup, which adds sliding and cross-shear (about +1% volume at 10% of the path, +10% at 20%); low-pass filter the forces (docs/coupling.md, \"The head's swing in the cup\")",
+                "the head swings across the contact normal over {:.0}% of its sliding path (above {:.0}%): high-frequency content of the forces (noise recorded above about 200 Hz, or the corners of noisy forces held linearly between communication points){rim_cause} drives its undamped swing in the cup, which adds sliding and cross-shear (about +1% volume at 10% of the path, +10% at 20%); low-pass filter the forces, e.g. at 30 Hz (the CLI's --lowpass-forces 30; docs/coupling.md, \"The head's swing in the cup\")",
                 100.0 * share,
                 100.0 * SWING_SHARE_WARNING
             )

@@ -493,3 +493,51 @@ fn noisy_forces_at_1_khz_drive_the_swing_and_are_warned_of() {
         wear(&quiet)
     );
 }
+
+/// `--lowpass-forces 30` takes the noise out of forces recorded at 1 kHz: the swing is back
+/// below 1% with no warning and every annual figure within 0.5% of the noise-free trial's,
+/// while the noise-free trial itself is unchanged to 1e-4 (walking has nothing above 30 Hz
+/// that the figures feel). A cutoff at or above half the samples' rate, or on the builtin
+/// cycle, is exit 2 with its sentence.
+#[test]
+fn a_low_pass_on_the_forces_gives_the_noise_free_figures() {
+    let trial = |name: &str, noise: f64| {
+        let spec = TrialSpec {
+            forces_hz: 1000.0,
+            noise,
+            ..TrialSpec::default()
+        };
+        spec.write(&scratch(name), GROUND_R)
+    };
+    let (quiet, noisy) = (trial("lowpass-quiet", 0.0), trial("lowpass-noisy", 20.0));
+    let reference = json(&run(&quiet, &[]));
+    let filtered = json(&run(&noisy, &["--lowpass-forces", "30"]));
+    let quiet_filtered = json(&run(&quiet, &["--lowpass-forces", "30"]));
+    assert!(
+        filtered["swing_share"].as_f64().unwrap() < 0.01,
+        "{}",
+        filtered["swing_share"]
+    );
+    assert_eq!(
+        filtered["warnings"].as_array().map(Vec::len),
+        Some(0),
+        "{}",
+        filtered["warnings"]
+    );
+    for key in KEYS {
+        assert!(rel(figure(&filtered, key), figure(&reference, key)) < 5e-3, "{key:?}");
+        assert!(
+            rel(figure(&quiet_filtered, key), figure(&reference, key)) < 1e-4,
+            "{key:?}"
+        );
+    }
+    let (code, stderr) = failure(&noisy, &["--lowpass-forces", "600"]);
+    assert!(
+        code == 2 && stderr.contains("half the force samples' rate, 500 Hz"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("lowpass-noisy"), "the file is named: {stderr}");
+    let builtin = hipwear(&["simulate", "--lowpass-forces", "30"]);
+    assert_eq!(builtin.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&builtin.stderr).contains("builtin cycle"));
+}

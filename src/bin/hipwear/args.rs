@@ -61,6 +61,8 @@ pub struct RunOptions {
     pub window: TimeWindow,
     /// How many strides the span holds (`--strides`; `None`: not given, auto).
     pub strides: Option<StrideChoice>,
+    /// Cutoff of the zero-lag low-pass filter on a gait file's forces (`--lowpass-forces`), Hz.
+    pub lowpass_forces: Option<f64>,
     /// The parameters (validated).
     pub params: Params,
     /// Whether `cycle_period` was set by the user (else the gait sets it).
@@ -184,6 +186,8 @@ struct RunArgs {
     to: Option<f64>,
     #[arg(long, value_parser = strides)]
     strides: Option<StrideChoice>,
+    #[arg(long = "lowpass-forces", value_parser = cutoff, allow_negative_numbers = true)]
+    lowpass_forces: Option<f64>,
     #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     sets: Vec<String>,
 }
@@ -215,6 +219,13 @@ fn period(text: &str) -> Result<f64, String> {
         .ok()
         .filter(|p| p.is_finite() && *p > 0.0)
         .ok_or_else(|| format!("`--period` needs a time > 0 in s, not `{text}`"))
+}
+
+fn cutoff(text: &str) -> Result<f64, String> {
+    text.parse::<f64>()
+        .ok()
+        .filter(|f| f.is_finite() && *f > 0.0)
+        .ok_or_else(|| format!("`--lowpass-forces` needs a cutoff frequency > 0 in Hz, not `{text}`"))
 }
 
 fn time(text: &str) -> Result<f64, String> {
@@ -454,6 +465,9 @@ fn run_options(a: RunArgs, activity_texts: Vec<String>, sweep_axes: Option<&[Str
                     .into(),
             );
         }
+        if a.lowpass_forces.is_some() {
+            return Err("`--lowpass-forces` filters the forces of a gait file; the builtin cycle's are smooth".into());
+        }
     }
     if period.is_some() && strides.is_some_and(|s| s != StrideChoice::Count(1)) {
         return Err(
@@ -477,6 +491,7 @@ fn run_options(a: RunArgs, activity_texts: Vec<String>, sweep_axes: Option<&[Str
         period,
         window: (from, to),
         strides,
+        lowpass_forces: a.lowpass_forces,
         params,
         cycle_period_given,
         json: a.json,

@@ -83,6 +83,16 @@ fn repeated(gait: &mut TabulatedGait, o: &RunOptions, window: (f64, f64), label:
 }
 
 /// The plan of a file gait: its window, its strides and the checks on its content.
+/// The gait's forces low-pass filtered at `cutoff` Hz where given (`--lowpass-forces`), before
+/// its strides are found; returns the gait's label, which then says so. Errors name the file.
+fn filtered(gait: &mut TabulatedGait, cutoff: Option<f64>, label: String) -> Result<String, String> {
+    let Some(cutoff) = cutoff else {
+        return Ok(label);
+    };
+    gait.lowpass_forces(cutoff).map_err(|e| format!("{label}: {e}"))?;
+    Ok(format!("{label} (forces low-pass filtered at {cutoff} Hz)"))
+}
+
 fn file_plan(
     gait: &mut TabulatedGait,
     o: &RunOptions,
@@ -140,8 +150,9 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
                 frame: params.load_frame,
             };
             let mut gait = csv::read(path, params.body_weight(), spec, window).map_err(|e| e.to_string())?;
+            let shown = filtered(&mut gait, o.lowpass_forces, path.clone())?;
             let plan = file_plan(&mut gait, o, window, params.body_weight(), path)?;
-            (Box::new(gait), plan, path.clone())
+            (Box::new(gait), plan, shown)
         }
         GaitChoice::OpenSim {
             motion,
@@ -157,8 +168,9 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
             params.load_convention = gait.spec.convention;
             params.load_frame = gait.spec.frame;
             let label = format!("{motion} + {forces}");
+            let shown = filtered(&mut gait, o.lowpass_forces, label.clone())?;
             let plan = file_plan(&mut gait, o, window, params.body_weight(), &label)?;
-            (Box::new(gait), plan, label)
+            (Box::new(gait), plan, shown)
         }
     };
     if !o.cycle_period_given {

@@ -36,6 +36,9 @@ simulate   runs a gait (default: the builtin walking cycle, docs/model.md sectio
                    the hip load and runs the whole strides inside the span, annualised per
                    stride, with each stride's figures; N takes the span as N equal strides
                    (1: the span is one cycle)
+  --lowpass-forces HZ  filter a gait file's forces below HZ first: a zero-lag fourth-order
+                   Butterworth (evenly spaced samples); noise above about 200 Hz drives the
+                   head's swing in the cup (docs/coupling.md), 30 Hz keeps the hip's loading
   --activity GAIT[@T0:T1]:CYCLES_PER_YEAR
                    one activity of a year of service (repeatable, up to 16): GAIT is
                    builtin_walking, FILE.csv or MOTION.mot+FORCES.sto (with the force options
