@@ -423,13 +423,54 @@ def add_trial_options(parser, of=""):
                         help=f"frame of the force columns{of} (default femur)")
     parser.add_argument("--force-on", choices=["femur", "pelvis"], default="femur",
                         help=f"body the force{of} acts on (default femur: the joint reaction on the femur)")
+    parser.add_argument("--lowpass-forces", type=float, metavar="HZ",
+                        help=f"filter the forces{of} below HZ first, as the CLI's --lowpass-forces (zero-lag "
+                             "fourth-order Butterworth; e.g. 30 for forces recorded with noise above about 200 Hz)")
 
 
 def trial_options(args):
-    """The trial options of `add_trial_options` as (side, force columns or None, frame, on)."""
+    """The trial options of `add_trial_options` as (side, force columns or None, frame, on,
+    low-pass cutoff in Hz or None)."""
     columns = None
     if args.force_columns:
         columns = [c.strip() for c in args.force_columns.split(",")]
         if len(columns) != 3:
             raise InputError(f"--force-columns needs three names X,Y,Z, not `{args.force_columns}`")
-    return args.side, columns, args.force_frame, args.force_on
+    return args.side, columns, args.force_frame, args.force_on, args.lowpass_forces
+
+
+def zero_lag_lowpass(times, values, cutoff, where):
+    """`values` (evenly spaced at `times`, s) low-pass filtered at `cutoff` Hz without lag: the
+    CLI's `--lowpass-forces` (src/gait/lowpass.rs, the same formulas): a second-order
+    Butterworth section (bilinear, prewarped) run forward and backward over the samples padded
+    by their odd reflection (6 f_s / f_c samples), each pass starting at rest on its first
+    value. `where` names the file in errors."""
+    times, values = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
+    intervals = np.diff(times)
+    mean = (times[-1] - times[0]) / (len(times) - 1)
+    if abs(intervals.max() - mean) > 0.01 * mean or abs(mean - intervals.min()) > 0.01 * mean:
+        raise InputError(f"{where}: --lowpass-forces needs evenly spaced force samples; their intervals run from "
+                         f"{intervals.min():g} to {intervals.max():g} s")
+    rate = 1.0 / mean
+    if not 0.0 < cutoff < 0.5 * rate:
+        raise InputError(f"{where}: --lowpass-forces {cutoff:g} Hz must lie between 0 and half the force samples' "
+                         f"rate, {0.5 * rate:g} Hz")
+    k = np.tan(np.pi * cutoff / rate)
+    norm = 1.0 / (1.0 + np.sqrt(2.0) * k + k * k)
+    b0 = k * k * norm
+    b1, b2 = 2.0 * b0, b0
+    a1, a2 = 2.0 * (k * k - 1.0) * norm, (1.0 - np.sqrt(2.0) * k + k * k) * norm
+    n = len(values)
+    pad = min(int(np.ceil(6.0 * rate / cutoff)), n - 1)
+    x = np.concatenate([2.0 * values[0] - values[pad:0:-1], values, 2.0 * values[-1] - values[-2:-pad - 2:-1]])
+
+    def one_pass(x):
+        y = np.empty_like(x)
+        x1 = x2 = y1 = y2 = x[0]
+        for i, v in enumerate(x):
+            out = b0 * v + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2
+            x2, x1, y2, y1 = x1, v, y1, out
+            y[i] = out
+        return y
+
+    return one_pass(one_pass(x)[::-1])[::-1][pad:pad + n]

@@ -31,7 +31,7 @@ import sys
 import numpy as np
 
 from hipwear_fmu import (InputError, NotAKnotSpline, Session, add_trial_options, parse_settings, trial_on_grid,
-                         trial_options, whole_strides)
+                         trial_options, whole_strides, zero_lag_lowpass)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
@@ -77,8 +77,10 @@ def pelvis_rotations(tilt, list_, rotation):
     return out
 
 
-def fmu_inputs(motion, forces, side, force_columns, frame, on):
-    """The FMU's inputs on the motion's and the force file's own time bases.
+def fmu_inputs(motion, forces, side, force_columns, frame, on, lowpass=None):
+    """The FMU's inputs on the motion's and the force file's own time bases; the forces, in
+    the frame the FMU takes, low-pass filtered at `lowpass` Hz where given (as the CLI's
+    `--lowpass-forces`).
 
     Returns (angle_times, angles[3][n] in rad, force_times, forces[3][m] in N, parameters)."""
     s = "r" if side == "right" else "l"
@@ -98,6 +100,8 @@ def fmu_inputs(motion, forces, side, force_columns, frame, on):
         rotations = pelvis_rotations(*pelvis)
         force = np.einsum("kji,jk->ik", rotations, force)
         load_frame = "pelvis"
+    if lowpass is not None:
+        force = np.stack([zero_lag_lowpass(t_forces, f, lowpass, forces) for f in force])
     parameters = {
         "side": side,
         "load_frame": load_frame,
@@ -123,12 +127,12 @@ def window_inside(window, motion, t_motion, forces, t_forces):
 
 
 def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur", on="femur", step=1e-3,
-        start_values=None, window=(None, None)):
+        start_values=None, window=(None, None), lowpass=None):
     """Drives the FMU step by step over the files' shared time, or `window` (from, to, s):
     over the whole strides in it, annualised per stride, as `hipwear simulate` does (a span
     without two heel strikes runs as one cycle). Returns (times, outputs, flags, strikes): the
     heel strikes that bound the strides run, s ([] for one cycle)."""
-    t_motion, angles, t_forces, force, parameters = fmu_inputs(motion, forces, side, force_columns, frame, on)
+    t_motion, angles, t_forces, force, parameters = fmu_inputs(motion, forces, side, force_columns, frame, on, lowpass)
     start, stop = window_inside(window, motion, t_motion, forces, t_forces)
     if stop - start < 10 * step:
         raise InputError(f"{motion} and {forces} share only {max(stop - start, 0):.4g} s of time")
@@ -248,12 +252,12 @@ def main(argv=None):
     except InputError as e:
         parser.error(str(e))
     try:
-        side, columns, force_frame, force_on = trial_options(args)
+        side, columns, force_frame, force_on, lowpass = trial_options(args)
         writable_folder(args.out, "--out")
         if args.json:
             writable_folder(args.json, "--json")
         times, outputs, flags, strikes = run(args.fmu, args.motion, args.forces, side, columns, force_frame, force_on,
-                                             args.step, start_values, (args.start, args.stop))
+                                             args.step, start_values, (args.start, args.stop), lowpass)
     except InputError as e:
         print(f"opensim_to_hipwear: {e}", file=sys.stderr)
         sys.exit(2)

@@ -14,8 +14,9 @@ names; default one design `paper` with the paper's implant). A patient's year is
 A recorded gait is rebuilt as `hipwear simulate` rebuilds it: not-a-knot splines of each file
 on its own time base, handed to the FMU piece by piece (input derivatives of orders 1 to 3),
 and the whole strides between its heel strikes, annualised per stride (a span without two heel
-strikes is one cycle). The trial options `--side`, `--force-columns`, `--force-frame` and
-`--force-on` are those of examples/opensim_to_hipwear.py and apply to every trial. One Dask task is one patient with one design: it runs
+strikes is one cycle). The trial options `--side`, `--force-columns`, `--force-frame`,
+`--force-on` and `--lowpass-forces` are those of examples/opensim_to_hipwear.py and apply to
+every trial (`--lowpass-forces` to the CSV gaits' forces too). One Dask task is one patient with one design: it runs
 the FMU once per activity and combines the activities as `hipwear simulate --activity` does
 (docs/coupling.md): wear adds up element by element, creep is Eq. 34 of the year's total loaded
 time at the time-weighted mean pressure, from the maps the FMU writes at fmi2Terminate.
@@ -54,7 +55,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import hipwear_fmu  # noqa: E402
 from hipwear_fmu import (InputError, NotAKnotSpline, Session, add_trial_options, parse_gait_csv,  # noqa: E402
-                         parse_settings, trial_on_grid, trial_options, whole_strides)
+                         parse_settings, trial_on_grid, trial_options, whole_strides, zero_lag_lowpass)
 
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
 BUILTIN = "builtin_walking"
@@ -103,6 +104,15 @@ def parse_activity(text):
     return gait, share
 
 
+def csv_signals(text, gait, body_mass, lowpass):
+    """A CSV gait's times and six signals (`parse_gait_csv`), the forces low-pass filtered at
+    `lowpass` Hz where given."""
+    times, signals = parse_gait_csv(text, gait, body_mass)
+    if lowpass is not None:
+        signals = np.vstack([zero_lag_lowpass(times, s, lowpass, gait) for s in signals[:3]] + [signals[3:]])
+    return times, signals
+
+
 def trial_files(gait):
     """`MOTION.mot+FORCES.sto` -> (motion, forces), else None."""
     motion, plus, forces = gait.partition("+")
@@ -113,7 +123,8 @@ def trial_files(gait):
 
 def load_activities(specs, trial_options, step):
     """The activities as (name, share, gait); shares are normalised to sum 1. The gait is None
-    for the builtin cycle; for a CSV gait {"csv": its text, "start", "stop" (s), "strides"},
+    for the builtin cycle; for a CSV gait {"csv": its text, "start", "stop" (s), "strides",
+    "lowpass" (Hz or None)},
     the whole strides the patient's run covers (the text is parsed per patient, whose body
     mass a %BW force needs); for a recorded trial {"grid", "values", "derivatives",
     "parameters", "strides"}, its inputs on the communication grid of `step` s. Files are read
@@ -122,6 +133,7 @@ def load_activities(specs, trial_options, step):
 
     parsed = [parse_activity(s) for s in specs] or [(BUILTIN, 1.0)]
     total = sum(share for _, share in parsed)
+    lowpass = trial_options[-1]
     activities = []
     for gait, share in parsed:
         table, note = None, None
@@ -142,11 +154,11 @@ def load_activities(specs, trial_options, step):
                 raise InputError(f"{gait}: no such file")
             with open(gait) as f:
                 text = f.read()
-            times, signals = parse_gait_csv(text, gait, 80.0)  # the strikes do not depend on the scale
+            times, signals = csv_signals(text, gait, 80.0, lowpass)  # the strikes do not depend on the scale
             splines = [NotAKnotSpline(times, s) for s in signals]
             start, stop, strikes, note = whole_strides(splines, (times[0], times[-1]), (times[0], times[-1]))
             strides = max(len(strikes) - 1, 1)
-            table = {"csv": text, "start": start, "stop": stop, "strides": strides}
+            table = {"csv": text, "start": start, "stop": stop, "strides": strides, "lowpass": lowpass}
         if note:
             print(f"population_study: note: {gait}: {note}", file=sys.stderr)
         activities.append((gait, share / total, table))
@@ -259,7 +271,7 @@ def year_of(session, parameters, patient, activities, step, wear_law, liner):
                 _, outputs, flags = session.run(values, 0.0, BUILTIN_PERIOD, BUILTIN_PERIOD, record=False)
             else:
                 if "csv" in table:
-                    times, signals = parse_gait_csv(table["csv"], gait, patient["body_mass"])
+                    times, signals = csv_signals(table["csv"], gait, patient["body_mass"], table["lowpass"])
                     splines = [NotAKnotSpline(times, s) for s in signals]
                     grid, signals, derivatives = trial_on_grid(splines, table["start"], table["stop"], step)
                 else:

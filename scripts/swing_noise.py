@@ -4,10 +4,13 @@ head's swing in the cup"): three strides of the builtin cycle written as OpenSim
 (`write_trial` of tests/acceptance/test_real_trials.py: the reaction on the femur in ground
 with Gaussian noise, the motion at the force rate up to 200 Hz), run by `hipwear simulate` on
 the files at the default accuracy. Prints a Markdown table of `swing_share` and the annual
-figures against the noise-free trial, and whether the run warned.
+figures against the noise-free trial, and whether the run warned; with `--lowpass HZ` every run
+filters the forces first (`hipwear simulate --lowpass-forces HZ`).
 
-    .venv/bin/python scripts/swing_noise.py   (after `cargo build --release` and `bash fmu/build.sh`)
+    .venv/bin/python scripts/swing_noise.py [--lowpass 30]   (after `cargo build --release` and
+    `bash fmu/build.sh`)
 """
+import argparse
 import json
 import os
 import subprocess
@@ -29,6 +32,10 @@ def simulate(*args):
 
 
 def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--lowpass", type=float, help="filter the forces below this frequency first, Hz")
+    args = parser.parse_args()
+    extra = ["--lowpass-forces", str(args.lowpass)] if args.lowpass else []
     builtin = simulate()
     print(f"builtin cycle: swing_share {100 * builtin['swing_share']:.2f}%")
     print("| forces | noise | `swing_share` | linear wear | volume | cross-shear | warned |")
@@ -39,8 +46,8 @@ def main():
             work = tempfile.mkdtemp(prefix="hipwear-swing-")
             motion, forces = write_trial(FMU, work, strides=3, motion_hz=min(rate, 200.0), forces_hz=rate,
                                          noise_n=noise)
-            run = simulate("--motion", motion, "--forces", forces)
-            reference = reference or run
+            run = simulate("--motion", motion, "--forces", forces, *extra)
+            reference = reference or simulate("--motion", motion, "--forces", forces)
             change = lambda key: 100 * (run[key]["kang2008"] / reference[key]["kang2008"] - 1)
             cross_shear = 100 * (run["cross_shear_ratio"] / reference["cross_shear_ratio"] - 1)
             warned = "yes" if any("swings" in w for w in run["warnings"]) else "no"

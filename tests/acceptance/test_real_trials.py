@@ -145,3 +145,23 @@ def test_noisy_forces_over_three_strides_agree_at_1_ms_steps(fmu, tmp_path):
         example = json.load(f)
     for key in KEYS:
         assert rel(example[key[0]], figure(cli_run, key)) < 5e-3, (key, example[key[0]], figure(cli_run, key))
+
+
+def test_forces_recorded_at_1_khz_with_noise_are_filtered_as_the_cli_filters_them(fmu, tmp_path):
+    # 5 N of noise on 1 kHz forces drives the head's swing (the CLI's wear is 2.3 times the
+    # noise-free one, docs/coupling.md); `--lowpass-forces 30` in the example and in the CLI
+    # gives the same figures, and the example prints no swing warning.
+    motion, forces = write_trial(fmu, tmp_path, strides=3, motion_hz=200.0, forces_hz=1000.0, noise_n=5.0)
+    cli_run = json.loads(cli("--motion", motion, "--forces", forces, "--lowpass-forces", "30").stdout)
+    assert cli_run["swing_share"] < 0.02 and not cli_run["warnings"], cli_run["warnings"]
+    out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
+                          "--force-frame", "ground", "--force-on", "femur", "--lowpass-forces", "30",
+                          "--force-columns", ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz"),
+                          "--set", "mesh_resolution=90", "--out", str(tmp_path / "plot.png"),
+                          "--json", str(tmp_path / "example.json")], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "swings" not in out.stderr, out.stderr
+    with open(tmp_path / "example.json") as f:
+        example = json.load(f)
+    for key in KEYS:
+        assert rel(example[key[0]], figure(cli_run, key)) < 5e-3, (key, example[key[0]], figure(cli_run, key))
