@@ -132,25 +132,33 @@ def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur
     over the whole strides in it, annualised per stride, as `hipwear simulate` does (a span
     without two heel strikes runs as one cycle). Returns (times, outputs, flags, strikes): the
     heel strikes that bound the strides run, s ([] for one cycle)."""
-    t_motion, angles, t_forces, force, parameters = fmu_inputs(motion, forces, side, force_columns, frame, on, lowpass)
-    start, stop = window_inside(window, motion, t_motion, forces, t_forces)
-    if stop - start < 10 * step:
-        raise InputError(f"{motion} and {forces} share only {max(stop - start, 0):.4g} s of time")
-    # Each file's signals as the CLI rebuilds them: not-a-knot splines on their own time
-    # bases, sampled at the communication points with their input derivatives.
-    splines = trial_splines(t_motion, angles, t_forces, force)
-    # The heel strikes in |F| over the files' whole shared time; the whole strides inside the
-    # window are run.
-    shared = max(t_motion[0], t_forces[0]), min(t_motion[-1], t_forces[-1])
-    start, stop, strikes, note = whole_strides(splines, shared, (start, stop))
-    strides = max(len(strikes) - 1, 1)
+    grid, signals, derivatives, strikes, note, parameters = trial_inputs(
+        motion, forces, (side, force_columns, frame, on, lowpass), window, step)
     if note:
         print(f"opensim_to_hipwear: note: {note}", file=sys.stderr)
-    grid, signals, derivatives = trial_on_grid(splines, start, stop, step)
-    values = {"cycle_period": (stop - start) / strides, **parameters, **(start_values or {})}
+    start, stop = grid[0], grid[-1]
+    values = {"cycle_period": (stop - start) / max(len(strikes) - 1, 1), **parameters, **(start_values or {})}
     times, outputs, flags = Session(fmu_path).run(values, start, stop, grid_signals=(grid, signals),
                                                   grid_slopes=derivatives)
     return times, outputs, flags, strikes
+
+
+def trial_inputs(motion, forces, options, window, step):
+    """A recorded trial as the FMU's inputs, as `hipwear simulate` runs it: the files read with
+    `options` (side, force columns, frame, body, low-pass cutoff: `fmu_inputs`), each file's
+    signals as not-a-knot splines on its own time base, the heel strikes found in |F| over the
+    files' whole shared time and the whole strides inside `window` (from, to, s; None: the
+    shared time) on a communication grid of about `step` s. Returns (grid, values[6][n],
+    derivatives[3][6][n-1], strikes, note, parameters) as `trial_on_grid` and `whole_strides`
+    give them."""
+    t_motion, angles, t_forces, force, parameters = fmu_inputs(motion, forces, *options)
+    start, stop = window_inside(window, motion, t_motion, forces, t_forces)
+    if stop - start < 10 * step:
+        raise InputError(f"{motion} and {forces} share only {max(stop - start, 0):.4g} s of time")
+    splines = trial_splines(t_motion, angles, t_forces, force)
+    shared = max(t_motion[0], t_forces[0]), min(t_motion[-1], t_forces[-1])
+    start, stop, strikes, note = whole_strides(splines, shared, (start, stop))
+    return (*trial_on_grid(splines, start, stop, step), strikes, note, parameters)
 
 
 def trial_splines(t_motion, angles, t_forces, force):

@@ -129,7 +129,7 @@ def load_activities(specs, trial_options, step):
     mass a %BW force needs); for a recorded trial {"grid", "values", "derivatives",
     "parameters", "strides"}, its inputs on the communication grid of `step` s. Files are read
     here, once, and sent to the workers; a note names the partial strides left out."""
-    from opensim_to_hipwear import fmu_inputs, trial_splines
+    from opensim_to_hipwear import trial_inputs
 
     parsed = [parse_activity(s) for s in specs] or [(BUILTIN, 1.0)]
     total = sum(share for _, share in parsed)
@@ -139,14 +139,9 @@ def load_activities(specs, trial_options, step):
         table, note = None, None
         files = trial_files(gait)
         if files is not None:
-            t_motion, angles, t_forces, force, parameters = fmu_inputs(*files, *trial_options)
-            splines = trial_splines(t_motion, angles, t_forces, force)
-            shared = max(t_motion[0], t_forces[0]), min(t_motion[-1], t_forces[-1])
-            if shared[1] - shared[0] < 10 * step:
-                raise InputError(f"{files[0]} and {files[1]} share only {max(shared[1] - shared[0], 0):.4g} s of time")
-            start, stop, strikes, note = whole_strides(splines, shared, shared)
+            grid, values, derivatives, strikes, note, parameters = trial_inputs(*files, trial_options, (None, None),
+                                                                                 step)
             strides = max(len(strikes) - 1, 1)
-            grid, values, derivatives = trial_on_grid(splines, start, stop, step)
             table = {"grid": grid, "values": values, "derivatives": derivatives, "parameters": parameters,
                      "strides": strides}
         elif gait != BUILTIN:
