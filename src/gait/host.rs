@@ -157,15 +157,20 @@ mod tests {
     use super::*;
     use crate::params::{LoadConvention, LoadFrame};
 
-    /// With derivatives of orders 1 to 3 the input over the step is the Taylor cubic, and the
-    /// angle rates are its derivative, to round-off.
-    #[test]
-    fn derivatives_make_each_input_the_taylor_cubic() {
+    /// A host's inputs at `t = 0`, the drive in the pelvis frame.
+    fn host() -> HostInput {
         let spec = LoadSpec {
             convention: LoadConvention::Drive,
             frame: LoadFrame::Pelvis,
         };
-        let mut host = HostInput::new(0.0, spec);
+        HostInput::new(0.0, spec)
+    }
+
+    /// With derivatives of orders 1 to 3 the input over the step is the Taylor cubic, and the
+    /// angle rates are its derivative, to round-off.
+    #[test]
+    fn derivatives_make_each_input_the_taylor_cubic() {
+        let mut host = host();
         let values = [100.0, 2000.0, -300.0, 0.4, 0.05, -0.1];
         let derivatives: InputDerivatives = std::array::from_fn(|k| {
             let k = k as f64;
@@ -201,11 +206,7 @@ mod tests {
 
     #[test]
     fn implausible_host_values_are_warned_of_once_per_episode() {
-        let spec = LoadSpec {
-            convention: LoadConvention::Drive,
-            frame: LoadFrame::Pelvis,
-        };
-        let mut host = HostInput::new(0.0, spec);
+        let mut host = host();
         let walking = [100.0, 2000.0, -300.0, 0.4, 0.05, -0.1];
         let degrees = [100.0, 2000.0, -300.0, 25.0, 3.0, -6.0];
         let newtons_as_millinewtons = [1e5, 2e6, -3e5, 0.4, 0.05, -0.1];

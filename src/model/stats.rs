@@ -82,6 +82,9 @@ impl RunStats {
     /// and cross-shear follow the swing rather than the gait.
     pub fn swing_warning(&self) -> Option<String> {
         let share = self.swing_share();
+        if share <= SWING_SHARE_WARNING {
+            return None;
+        }
         let rim = if self.sampled_time > 0.0 {
             self.rim_time / self.sampled_time
         } else {
@@ -97,13 +100,11 @@ impl RunStats {
         } else {
             String::new()
         };
-        (share > SWING_SHARE_WARNING).then(|| {
-            format!(
+        Some(format!(
                 "the head swings across the contact normal over {:.0}% of its sliding path (above {:.0}%): high-frequency content of the forces (noise recorded above about 200 Hz, or the corners of noisy forces held linearly between communication points){rim_cause} drives its undamped swing in the cup, which adds sliding and cross-shear (about +1% volume at 10% of the path, +10% at 20%); low-pass filter the forces, e.g. at 30 Hz (the CLI's --lowpass-forces 30; docs/coupling.md, \"The head's swing in the cup\")",
                 100.0 * share,
                 100.0 * SWING_SHARE_WARNING
-            )
-        })
+            ))
     }
 
     /// Adds one sample.
