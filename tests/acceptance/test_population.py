@@ -95,7 +95,7 @@ def test_an_activity_mix_gives_the_cli_mix(fmu, tmp_path):
         n = row["cycles_per_year"]
         mix = cli(*patient_sets(row, with_cycles=False), "--activity", f"builtin_walking:{0.95 * n!r}",
                   "--activity", f"{stairs}:{0.05 * n!r}")
-        # Both rebuild the file with the same splines; the FMU holds them linearly over 1 ms steps.
+        # Both rebuild the file with the same splines; the FMU takes their pieces over 1 ms steps.
         assert rel(row["linear_wear_mm_per_year"], mix["linear_wear_mm_per_year"]["kang2008"]) < 1e-4
         assert rel(row["volumetric_wear_mm3_per_year"], mix["volumetric_wear_mm3_per_year"]["kang2008"]) < 1e-4
         assert rel(row["creep_mm"], mix["creep_mm"]) < 1e-4

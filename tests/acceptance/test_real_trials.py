@@ -130,9 +130,9 @@ def test_a_left_trial_with_a_short_force_file_is_refused_then_windowed(fmu, tmp_
 
 def test_noisy_forces_over_three_strides_agree_at_1_ms_steps(fmu, tmp_path):
     # 15 N of noise on 200 Hz forces over three strides: held linearly between 1 ms
-    # communication points (first derivatives only) the FMU wore 53% more than the CLI on the
-    # same splines, as the corners drive the head's swing in the cup (docs/coupling.md); handed
-    # the splines' pieces (derivatives of orders 1 to 3), as the example does, it agrees.
+    # communication points (first derivatives only) the forces' corners drive the head's swing
+    # in the cup (docs/coupling.md); handed the splines' pieces (derivatives of orders 1 to 3),
+    # as the example does, the FMU gives the CLI's figures.
     motion, forces = write_trial(fmu, tmp_path, strides=3, motion_hz=60.0, forces_hz=200.0, noise_n=15.0)
     cli_run = json.loads(cli("--motion", motion, "--forces", forces).stdout)
     out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
