@@ -416,21 +416,27 @@ def trial_on_grid(splines, start, stop, step):
 
 def add_trial_options(parser, of=""):
     """The options that say how to read a recorded OpenSim trial (`fmu_inputs` of
-    examples/opensim_to_hipwear.py); `of` ends their help texts' subject (" of the trials")."""
-    parser.add_argument("--side", choices=["right", "left"], default="right", help=f"hip{of} (default right)")
-    parser.add_argument("--force-columns", help=f"X,Y,Z force columns{of} (default hip_r_on_femur_r_in_femur_r_fx,...)")
-    parser.add_argument("--force-frame", choices=["ground", "pelvis", "femur"], default="femur",
-                        help=f"frame of the force columns{of} (default femur)")
-    parser.add_argument("--force-on", choices=["femur", "pelvis"], default="femur",
-                        help=f"body the force{of} acts on (default femur: the joint reaction on the femur)")
+    examples/opensim_to_hipwear.py); `of` ends their help texts' subject (" of the trials").
+    Left out, side, columns, frame and body are what the force columns' names say, as
+    `hipwear simulate` reads them."""
+    parser.add_argument("--side", choices=["right", "left"],
+                        help=f"hip{of} (default: what the force columns' names say, else right)")
+    parser.add_argument("--force-columns",
+                        help=f"X,Y,Z force columns{of} (default: the file's one hip joint reaction, "
+                             "JOINT_on_BODY_in_FRAME_fx,_fy,_fz)")
+    parser.add_argument("--force-frame", choices=["ground", "pelvis", "femur"],
+                        help=f"frame of the force columns{of} (default: what their names say, else femur)")
+    parser.add_argument("--force-on", choices=["femur", "pelvis"],
+                        help=f"body the force{of} acts on (default: what the names say, else femur: the joint "
+                             "reaction on the femur)")
     parser.add_argument("--lowpass-forces", type=float, metavar="HZ",
                         help=f"filter the forces{of} below HZ first, as the CLI's --lowpass-forces (zero-lag "
                              "fourth-order Butterworth; e.g. 30 for forces recorded with noise above about 200 Hz)")
 
 
 def trial_options(args):
-    """The trial options of `add_trial_options` as (side, force columns or None, frame, on,
-    low-pass cutoff in Hz or None)."""
+    """The trial options of `add_trial_options` as (side, force columns, frame, on, low-pass
+    cutoff in Hz); each None where not given."""
     columns = None
     if args.force_columns:
         columns = [c.strip() for c in args.force_columns.split(",")]

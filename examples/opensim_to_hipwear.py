@@ -1,9 +1,13 @@
 #!/usr/bin/env python3
 """Drive hipwear.fmu with an OpenSim inverse-kinematics motion and a JointReaction storage.
 
-    python examples/opensim_to_hipwear.py --motion ik.mot --forces jr.sto \\
-        --force-columns hip_r_on_femur_r_in_ground_fx,hip_r_on_femur_r_in_ground_fy,hip_r_on_femur_r_in_ground_fz \\
-        --force-frame ground --force-on femur --side right --out hip.png
+    python examples/opensim_to_hipwear.py --motion ik.mot --forces jr.sto --out hip.png
+
+The force file's one hip joint reaction is read, and its column names
+(`JOINT_on_BODY_in_FRAME_fx`, e.g. `hip_r_on_femur_r_in_ground_fx`) tell the side, the frame
+and the body the force acts on, as `hipwear simulate` reads them; `--force-columns`,
+`--force-frame`, `--force-on` and `--side` choose where the names do not tell, and an option
+the names contradict is refused.
 
 OpenSim's own Python API (the `opensim` package) reads both files (`TimeSeriesTable`, with
 the motion's `inDegrees` header honoured) and turns a ground-frame force into the pelvis frame
@@ -77,20 +81,119 @@ def pelvis_rotations(tilt, list_, rotation):
     return out
 
 
-def fmu_inputs(motion, forces, side, force_columns, frame, on, lowpass=None):
+def reaction_name(name):
+    """What an OpenSim JointReaction force column `JOINT_on_BODY_in_FRAME_f{x,y,z}` says, as
+    {"joint", "body", "frame", "axis"}; None for a name of another form."""
+    stem, sep, axis = name.rpartition("_f")
+    if not sep or axis not in ("x", "y", "z"):
+        return None
+    joint, sep, rest = stem.partition("_on_")
+    body, sep2, frame = rest.rpartition("_in_")
+    if not (sep and sep2 and joint and body and frame):
+        return None
+    return {"joint": joint, "body": body, "frame": frame, "axis": axis}
+
+
+def _body_kind(name):
+    """"femur" or "pelvis" for a body name that starts so (`femur_r`), else None."""
+    return next((kind for kind in ("femur", "pelvis") if name.startswith(kind)), None)
+
+
+def _told(names):
+    """What all the parsed column names say alike: {"on", "frame", "side"} -> value or None."""
+    def each(reaction):
+        if reaction is None:
+            return {"on": None, "frame": None, "side": None}
+        sides = [n[-1] for n in (reaction["joint"], reaction["body"], reaction["frame"]) if n[-2:] in ("_r", "_l")]
+        return {
+            "on": _body_kind(reaction["body"]),
+            "frame": "ground" if reaction["frame"] == "ground" else _body_kind(reaction["frame"]),
+            "side": {"r": "right", "l": "left"}[sides[0]] if sides else None,
+        }
+    said = [each(n) for n in names]
+    return {key: said[0][key] if all(s[key] is not None and s[key] == said[0][key] for s in said) else None
+            for key in ("on", "frame", "side")}
+
+
+def default_force_columns(side):
+    """The joint reaction on the femur expressed in the femur, the default of a JointReaction
+    analysis, of `side`'s hip."""
+    s = "r" if side == "right" else "l"
+    return [f"hip_{s}_on_femur_{s}_in_femur_{s}_f{a}" for a in "xyz"]
+
+
+def choose_force_columns(labels, path, side):
+    """The file's one hip joint reaction (JOINT_on_BODY_in_FRAME_fx, _fy, _fz, JOINT hip_r or
+    hip_l, all three present), of `side`'s hip where given; where the file has several, the
+    femur-frame reaction on the femur. As `hipwear simulate` chooses them."""
+    reactions = []  # (stem, side its names say)
+    for label in labels:
+        r = reaction_name(label)
+        if r is None or r["joint"] not in ("hip_r", "hip_l"):
+            continue
+        stem = label[:-3]
+        if all(f"{stem}_f{a}" in labels for a in "xyz") and stem not in [s for s, _ in reactions]:
+            reactions.append((stem, _told([r])["side"]))
+    stems = [stem for stem, said in reactions if side is None or said == side]
+    default = default_force_columns(side or "right")
+    if not stems and side is not None and reactions and reactions[0][1] is not None:
+        other, other_side = reactions[0]
+        raise InputError(f"{path}: `--side {side}` contradicts the force columns {other}_fx, _fy, _fz, whose names "
+                         f"say they are the {other_side} hip's; drop the option or give the {side} hip's columns")
+    if not stems:
+        of = f" of the {side} hip" if side else ""
+        raise InputError(f"{path}: no hip joint reaction columns{of} (JOINT_on_BODY_in_FRAME_fx, _fy, _fz, e.g. "
+                         f"{default[0]}); name the force columns with --force-columns X,Y,Z (it has "
+                         f"{', '.join(labels) or 'none'})")
+    if len(stems) > 1:
+        if default[0][:-3] not in stems:
+            listed = "; ".join(f"{s}_fx,_fy,_fz" for s in stems)
+            raise InputError(f"{path}: the file has {len(stems)} hip joint reactions ({listed}); choose one with "
+                             "--force-columns X,Y,Z")
+        stems = [default[0][:-3]]
+    return [f"{stems[0]}_f{a}" for a in "xyz"]
+
+
+def force_meaning(labels, path, side, columns, frame, on):
+    """The force columns to read and what they mean, as `hipwear simulate` settles them: the
+    columns given (else `choose_force_columns`); then side, frame and body each from its
+    option where given, else from what all three column names say, else right, femur and
+    femur. An option the names contradict is refused. Returns (side, columns, frame, on)."""
+    if columns is None:
+        columns = choose_force_columns(labels, path, side)
+    for c in columns:
+        if c[-3:] in ("_mx", "_my", "_mz"):
+            raise InputError(f"{path}: column `{c}` is a moment column (_mx, _my, _mz), not a force; give the force "
+                             "columns _fx, _fy, _fz to --force-columns")
+    told = _told([reaction_name(c) for c in columns])
+    listed = ", ".join(columns)
+
+    def settle(option, given, said, default, says):
+        if given is not None and said is not None and given != said:
+            raise InputError(f"{path}: `--{option} {given}` contradicts the force columns {listed}, whose names say "
+                             f"{says(said)}; drop the option or choose other columns")
+        return given if given is not None else said if said is not None else default
+
+    on = settle("force-on", on, told["on"], "femur", lambda t: f"the force acts on the {t}")
+    frame = settle("force-frame", frame, told["frame"], "femur", lambda t: f"it is expressed in the {t} frame")
+    side = settle("side", side, told["side"], "right", lambda t: f"they are the {t} hip's")
+    return side, columns, frame, on
+
+
+def fmu_inputs(motion, forces, side=None, force_columns=None, frame=None, on=None, lowpass=None):
     """The FMU's inputs on the motion's and the force file's own time bases; the forces, in
     the frame the FMU takes, low-pass filtered at `lowpass` Hz where given (as the CLI's
-    `--lowpass-forces`).
+    `--lowpass-forces`). Side, force columns, frame and body: `force_meaning` (None: what the
+    column names say).
 
     Returns (angle_times, angles[3][n] in rad, force_times, forces[3][m] in N, parameters)."""
-    s = "r" if side == "right" else "l"
     t_motion, motion_cols, meta = read_table(motion)
     t_forces, force_cols, _ = read_table(forces)
+    side, force_columns, frame, on = force_meaning(list(force_cols), forces, side, force_columns, frame, on)
+    s = "r" if side == "right" else "l"
     in_degrees = meta.get("inDegrees", "no").strip().lower() == "yes"
     to_rad = np.radians if in_degrees else (lambda v: v)
     angles = [to_rad(column(motion_cols, f"hip_{n}_{s}", motion)) for n in ("flexion", "adduction", "rotation")]
-    if force_columns is None:
-        force_columns = [f"hip_{s}_on_femur_{s}_in_femur_{s}_f{a}" for a in "xyz"]
     force = np.stack([column(force_cols, name, forces) for name in force_columns])
     load_frame = frame
     if frame == "ground":
@@ -126,7 +229,7 @@ def window_inside(window, motion, t_motion, forces, t_forces):
     return (start if low is None else low), (stop if high is None else high)
 
 
-def run(fmu_path, motion, forces, side="right", force_columns=None, frame="femur", on="femur", step=1e-3,
+def run(fmu_path, motion, forces, side=None, force_columns=None, frame=None, on=None, step=1e-3,
         start_values=None, window=(None, None), lowpass=None):
     """Drives the FMU step by step over the files' shared time, or `window` (from, to, s):
     over the whole strides in it, annualised per stride, as `hipwear simulate` does (a span

@@ -8,6 +8,9 @@ import sys
 from conftest import CLI, GROUND_COLUMNS, ROOT, builtin_table, cli_summary, rel, write_builtin_as_opensim, write_table
 
 EXAMPLE = os.path.join(ROOT, "examples", "opensim_to_hipwear.py")
+sys.path.insert(0, os.path.join(ROOT, "examples"))
+from hipwear_fmu import InputError  # noqa: E402
+from opensim_to_hipwear import force_meaning  # noqa: E402
 KEYS = [("linear_wear_mm_per_year", "kang2008"), ("volumetric_wear_mm3_per_year", "kang2008"), ("creep_mm",)]
 
 
@@ -65,11 +68,72 @@ def test_a_left_hip_drive_in_the_pelvis_frame_is_the_mirrored_right(fmu, tmp_pat
         assert rel(result[key[0]], figure(files, key)) < 0.01, key
 
 
-def test_a_missing_column_is_one_sentence(fmu, tmp_path):
+def test_a_raw_trial_needs_no_force_options(fmu, tmp_path):
+    # The names `hip_r_on_femur_r_in_ground_f*` say side, frame and body: the same inputs as
+    # the options spelled out, so the same figures to the last digit, and the CLI's.
     motion, forces = write_builtin_as_opensim(fmu, tmp_path)
-    out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
-                          "--out", str(tmp_path / "plot.png")], capture_output=True, text=True)
-    assert out.returncode != 0
-    assert "jr.sto: no column `hip_r_on_femur_r_in_femur_r_fx`" in out.stderr, out.stderr
+    told = example(tmp_path, "--fmu", fmu, "--motion", motion, "--forces", forces)
+    spelled = example(tmp_path, "--fmu", fmu, "--motion", motion, "--forces", forces,
+                      "--force-columns", ",".join(GROUND_COLUMNS), "--force-frame", "ground", "--force-on", "femur",
+                      "--side", "right")
+    assert told == spelled
+    files = cli("--motion", motion, "--forces", forces)
+    for key in KEYS:
+        assert rel(told[key[0]], figure(files, key)) < 0.01, key
+
+
+def refused(fmu, tmp_path, motion, forces, *args):
+    """The example's one-line refusal of a run; nothing written."""
+    out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", str(motion), "--forces", str(forces),
+                          "--out", str(tmp_path / "plot.png"), *args], capture_output=True, text=True)
+    assert out.returncode == 2, out.stderr
     assert len(out.stderr.strip().splitlines()) == 1, out.stderr
     assert not (tmp_path / "plot.png").exists()
+    return out.stderr
+
+
+def test_an_option_the_column_names_contradict_is_refused(fmu, tmp_path):
+    motion, forces = write_builtin_as_opensim(fmu, tmp_path)
+    text = refused(fmu, tmp_path, motion, forces, "--force-frame", "femur")
+    assert "`--force-frame femur` contradicts the force columns hip_r_on_femur_r_in_ground_fx" in text, text
+    assert "expressed in the ground frame" in text, text
+    text = refused(fmu, tmp_path, motion, forces, "--side", "left")
+    assert "`--side left` contradicts the force columns hip_r_on_femur_r_in_ground_fx, _fy, _fz" in text, text
+
+
+def test_a_missing_column_is_one_sentence(fmu, tmp_path):
+    motion, forces = write_builtin_as_opensim(fmu, tmp_path)
+    named = [c.replace("ground", "femur_r") for c in GROUND_COLUMNS]
+    text = refused(fmu, tmp_path, motion, forces, "--force-columns", ",".join(named))
+    assert "jr.sto: no column `hip_r_on_femur_r_in_femur_r_fx`" in text, text
+    assert "hip_r_on_femur_r_in_ground_fx" in text, text  # the columns the file has
+
+
+def test_the_force_columns_and_their_meaning_are_read_as_the_cli_reads_them():
+    femur = [f"hip_r_on_femur_r_in_femur_r_f{a}" for a in "xyz"]
+    pelvis_left = [f"hip_l_on_pelvis_in_pelvis_f{a}" for a in "xyz"]
+    moments = [f"hip_r_on_femur_r_in_ground_m{a}" for a in "xyz"]
+    assert force_meaning(["time", *GROUND_COLUMNS, *moments], "jr.sto", None, None, None, None) == \
+        ("right", GROUND_COLUMNS, "ground", "femur")
+    assert force_meaning(pelvis_left, "jr.sto", None, None, None, None) == ("left", pelvis_left, "pelvis", "pelvis")
+    # Several reactions: the femur-frame one on the femur, as OpenSim's default.
+    assert force_meaning([*GROUND_COLUMNS, *femur], "jr.sto", None, None, None, None)[1] == femur
+    # The side chooses among both hips' reactions.
+    assert force_meaning([*GROUND_COLUMNS, *pelvis_left], "jr.sto", "left", None, None, None)[1] == pelvis_left
+    # Names that say nothing: the options, else right, femur, femur.
+    drive = ["Fx", "Fy", "Fz"]
+    assert force_meaning(drive, "f.sto", None, drive, None, None) == ("right", drive, "femur", "femur")
+    assert force_meaning(drive, "f.sto", "left", drive, "pelvis", "pelvis") == ("left", drive, "pelvis", "pelvis")
+    for labels, options, words in [
+        ([*GROUND_COLUMNS, *pelvis_left], (None, None, None, None), "has 2 hip joint reactions"),
+        (drive, (None, None, None, None), "no hip joint reaction columns (JOINT_on_BODY_in_FRAME_fx"),
+        (GROUND_COLUMNS, (None, moments, None, None), "is a moment column"),
+        (GROUND_COLUMNS, (None, None, None, "pelvis"), "`--force-on pelvis` contradicts"),
+        (pelvis_left, ("right", None, None, None), "`--side right` contradicts the force columns hip_l_on_pelvis"),
+    ]:
+        try:
+            force_meaning(labels, "jr.sto", *options)
+        except InputError as e:
+            assert words in str(e) and str(e).startswith("jr.sto: "), (labels, options, str(e))
+        else:
+            raise AssertionError(f"{labels} {options} was not refused")
