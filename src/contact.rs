@@ -116,16 +116,27 @@ impl ContactLaw {
         if delta <= 0.0 {
             return 0.0;
         }
+        let (numerator, denominator) = self.compression_quotient(delta, chord2);
+        if numerator <= 0.0 {
+            0.0
+        } else {
+            numerator / denominator
+        }
+    }
+
+    /// Eq. 11's compression at `delta > 0` (m) and `chord2` as the quotient
+    /// `S = numerator / denominator` (m^2 over m) of [`ContactLaw::compression_from_chord2`],
+    /// which is 0 where the numerator is not positive (outside the patch). Branch-free, so that
+    /// a loop over many chords vectorises.
+    #[inline(always)]
+    pub(crate) fn compression_quotient(&self, delta: f64, chord2: f64) -> (f64, f64) {
         let (r, big_r) = (self.head_radius, self.cup_radius);
         let e = self.clearance + delta;
         let numerator = delta * (2.0 * r - delta) - big_r * e * chord2;
-        if numerator <= 0.0 {
-            return 0.0;
-        }
         // cos psi = 1 - chord2/2, sin^2 psi = chord2 (1 - chord2/4).
         let cos_psi = 1.0 - 0.5 * chord2;
         let sin2 = chord2 * (1.0 - 0.25 * chord2);
-        numerator / ((r * r - e * e * sin2).sqrt() + big_r - e * cos_psi)
+        (numerator, (r * r - e * e * sin2).sqrt() + big_r - e * cos_psi)
     }
 
     /// Spring compression `S(psi)`, m (Eq. 11).

@@ -110,32 +110,52 @@ impl Rim {
             Vector3::zeros()
         };
         let span = psi_max - psi_cut;
-        let (mut along_n, mut along_e1) = (0.0, 0.0);
-        for (t, w) in GAUSS_LEGENDRE_32.iter() {
+        // The nodes' terms a pass at a time: the passes of plain arithmetic (square roots and
+        // divisions among it) vectorise, with the same correctly rounded operations and so the
+        // same bits as one node at a time, and the trigonometric calls stay one per node.
+        let (mut psi, mut jacobian) = ([0.0; RIM_NODES], [0.0; RIM_NODES]);
+        for ((psi, jacobian), (t, w)) in psi.iter_mut().zip(&mut jacobian).zip(GAUSS_LEGENDRE_32.iter()) {
             // t in [0, 1]: psi = psi_cut + span t^2, dpsi = 2 span t dt.
-            let psi = psi_cut + span * t * t;
-            let jacobian = 2.0 * span * t * w;
-            let (sin_psi, cos_psi) = psi.sin_cos_p();
-            let half = (0.5 * psi).sin_p();
-            let pressure = law.stiffness * law.compression_from_chord2(delta, 4.0 * half * half);
+            *psi = psi_cut + span * t * t;
+            *jacobian = 2.0 * span * t * w;
+        }
+        let (mut sin_psi, mut cos_psi, mut chord2) = ([0.0; RIM_NODES], [0.0; RIM_NODES], [0.0; RIM_NODES]);
+        for k in 0..RIM_NODES {
+            (sin_psi[k], cos_psi[k]) = psi[k].sin_cos_p();
+            let half = (0.5 * psi[k]).sin_p();
+            chord2[k] = 4.0 * half * half;
+        }
+        let (mut pressure, mut q) = ([0.0; RIM_NODES], [0.0; RIM_NODES]);
+        if delta > 0.0 {
+            for (p, chord2) in pressure.iter_mut().zip(&chord2) {
+                let (numerator, denominator) = law.compression_quotient(delta, *chord2);
+                let compression = numerator / denominator;
+                *p = law.stiffness * if numerator <= 0.0 { 0.0 } else { compression };
+            }
+        }
+        for ((q, sin_psi), cos_psi) in q.iter_mut().zip(&sin_psi).zip(&cos_psi) {
             let denominator = sin_psi * sin_beta;
-            let q = if denominator > 0.0 {
-                ((self.cos_opening - cos_psi * cos_beta) / denominator).clamp(-1.0, 1.0)
+            let ratio = ((self.cos_opening - cos_psi * cos_beta) / denominator).clamp(-1.0, 1.0);
+            *q = if denominator > 0.0 {
+                ratio
             } else if cos_psi * cos_beta >= self.cos_opening {
                 -1.0
             } else {
                 1.0
             };
-            let phi_0 = q.acos_p();
-            let sin_phi_0 = (1.0 - q * q).max(0.0).sqrt();
-            let ring = pressure * sin_psi * jacobian;
-            let missing = if centre_on_liner {
-                2.0 * std::f64::consts::PI
-            } else {
-                0.0
-            };
-            along_n += ring * (2.0 * phi_0 - missing) * cos_psi;
-            along_e1 += ring * 2.0 * sin_phi_0 * sin_psi;
+        }
+        let missing = if centre_on_liner {
+            2.0 * std::f64::consts::PI
+        } else {
+            0.0
+        };
+        let (mut along_n, mut along_e1) = (0.0, 0.0);
+        for k in 0..RIM_NODES {
+            let phi_0 = q[k].acos_p();
+            let sin_phi_0 = (1.0 - q[k] * q[k]).max(0.0).sqrt();
+            let ring = pressure[k] * sin_psi[k] * jacobian[k];
+            along_n += ring * (2.0 * phi_0 - missing) * cos_psi[k];
+            along_e1 += ring * 2.0 * sin_phi_0 * sin_psi[k];
         }
         let r2 = law.cup_radius * law.cup_radius;
         let whole = law.elastic_force(delta);
