@@ -113,6 +113,16 @@ def csv_signals(text, gait, body_mass, lowpass):
     return times, signals
 
 
+def in_body_weight(text, gait):
+    """Whether a CSV gait's forces are in %BW, so that each patient's body mass scales them
+    (`parse_gait_csv` refuses them without a body mass, and only them)."""
+    try:
+        parse_gait_csv(text, gait, None)
+    except InputError:
+        return True
+    return False
+
+
 def trial_files(gait):
     """`MOTION.mot+FORCES.sto` -> (motion, forces), else None."""
     motion, plus, forces = gait.partition("+")
@@ -153,7 +163,13 @@ def load_activities(specs, trial_options, step):
             splines = [NotAKnotSpline(times, s) for s in signals]
             start, stop, strikes, note = whole_strides(splines, (times[0], times[-1]), (times[0], times[-1]))
             strides = max(len(strikes) - 1, 1)
-            table = {"csv": text, "start": start, "stop": stop, "strides": strides, "lowpass": lowpass}
+            if in_body_weight(text, gait):
+                table = {"csv": text, "start": start, "stop": stop, "strides": strides, "lowpass": lowpass}
+            else:
+                # Forces in N or kN: every patient's inputs are these, put on the grid once.
+                grid, values, derivatives = trial_on_grid(splines, start, stop, step)
+                table = {"grid": grid, "values": values, "derivatives": derivatives, "parameters": {},
+                         "strides": strides}
         if note:
             print(f"population_study: note: {gait}: {note}", file=sys.stderr)
         activities.append((gait, share / total, table))
