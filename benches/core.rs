@@ -83,7 +83,7 @@ fn damage(c: &mut Criterion) {
     });
 }
 
-/// One cycle of `fmi2DoStep` at 1 ms through the C interface, builtin cycle, rho = 360.
+/// One cycle of `fmi2DoStep` at 1 ms through the C interface, builtin cycle, default settings.
 fn fmu_steps(c: &mut Criterion) {
     let mut group = c.benchmark_group("fmu");
     group.sample_size(10).measurement_time(Duration::from_secs(15));
@@ -126,15 +126,16 @@ fn fmu_instances(c: &mut Criterion) {
     group.finish();
 }
 
-/// FMU states at rho = 360: `fmi2GetFMUstate` into the same state half way through the
-/// builtin cycle (overwritten in place), and a host that may roll back: a cycle of 1 ms steps,
-/// a state taken into the same `fmi2FMUstate` before each, every second step taken back
-/// (`fmi2SetFMUstate`) and done again (against `fmu/cycle_of_1100_do_steps`).
+/// FMU states at rho = 360 (the fixed grid of docs/accuracy.md): `fmi2GetFMUstate` into the
+/// same state half way through the builtin cycle (overwritten in place), and a host that may
+/// roll back: a cycle of 1 ms steps, a state taken into the same `fmi2FMUstate` before each,
+/// every second step taken back (`fmi2SetFMUstate`) and done again (against
+/// `fmu/cycle_of_1100_do_steps` on the same grid, BENCHMARKS.md).
 fn fmu_states(c: &mut Criterion) {
     use hipwear::fmi2::exports::{fmi2DoStep, fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SetFMUstate, Fmi2FmuState};
     let mut group = c.benchmark_group("fmu_state_rho360");
     group.sample_size(10).measurement_time(Duration::from_secs(15));
-    let mut fmu = common::FmuInstance::new();
+    let mut fmu = common::FmuInstance::with_resolution(Some(360));
     fmu.step_through(0..550, None);
     let mut state: Fmi2FmuState = std::ptr::null_mut();
     // SAFETY: live instances and states of their own, freed at the end.
@@ -147,7 +148,7 @@ fn fmu_states(c: &mut Criterion) {
         assert_eq!(fmi2FreeFMUstate(fmu.component(), &mut state), 0);
         group.bench_function("cycle_rolling_back_every_second_step", |b| {
             b.iter(|| {
-                let fmu = common::FmuInstance::new();
+                let fmu = common::FmuInstance::with_resolution(Some(360));
                 let c_fmu = fmu.component();
                 let mut state: Fmi2FmuState = std::ptr::null_mut();
                 for k in 0..common::CYCLE_STEPS {

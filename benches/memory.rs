@@ -1,5 +1,6 @@
-//! The memory of model instances at the default resolution (rho = 360), the performance
-//! issue's 12 MB per instance: four library models and then four FMU instances, each stepped
+//! The memory of model instances at rho = 360 (the fixed grid of docs/accuracy.md; the default
+//! accuracy's grid holds about a third as many elements), the performance issue's 12 MB per
+//! instance: four library models and then four FMU instances, each stepped
 //! through the builtin walking cycle (the FMU at 1 ms, every real output read after every
 //! step) and kept alive together; per instance, the bytes they hold on the heap (a counting
 //! allocator) and the growth of the process's resident memory (`VmRSS` of
@@ -22,6 +23,8 @@ static COUNTING: Counting = Counting;
 const INSTANCES: usize = 4;
 /// The performance issue's bound per model instance at rho = 360, bytes.
 const BUDGET: f64 = 12e6;
+/// The mesh resolution the instances are measured at.
+const RHO: i32 = 360;
 
 /// Gives the memory freed so far back to the system (glibc keeps it for later allocations,
 /// which would then add no resident pages), so that a case's resident growth is its own.
@@ -75,7 +78,7 @@ fn measure<T>(name: &str, make: impl FnMut() -> T) {
 /// cycle: `INSTANCES` states alive, and the size of one serialized.
 fn measure_states() {
     use hipwear::fmi2::exports::{fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SerializedFMUstateSize, Fmi2FmuState};
-    let mut fmu = common::FmuInstance::new();
+    let mut fmu = common::FmuInstance::with_resolution(Some(RHO));
     fmu.step_through(0..550, None);
     // SAFETY: a live instance and states of its own, freed below.
     #[allow(unsafe_code)]
@@ -109,7 +112,12 @@ fn main() {
     let wanted = |name: &str| filters.is_empty() || filters.iter().any(|f| name.contains(f.as_str()));
     if wanted("memory/library_model_rho360") {
         measure("library_model_rho360", || {
-            let mut model = HipModel::builtin_walking(Params::default(), 1.0).unwrap();
+            let rho_360 = Params {
+                mesh_resolution: RHO as u32,
+                ..Params::default()
+            };
+            let mut model = HipModel::builtin_walking(rho_360, 1.0).unwrap();
+            assert_eq!(model.params().mesh_resolution, 360);
             model.advance_to(1.1).unwrap();
             std::hint::black_box(model.damage());
             model
@@ -117,7 +125,7 @@ fn main() {
     }
     if wanted("memory/fmu_instance_rho360") {
         measure("fmu_instance_rho360", || {
-            let mut fmu = common::FmuInstance::new();
+            let mut fmu = common::FmuInstance::with_resolution(Some(RHO));
             std::hint::black_box(fmu.cycle(Some(1)));
             fmu
         });

@@ -1,4 +1,4 @@
-//! The memory of one model instance at the default resolution (rho = 360) stays within the
+//! The memory of one model instance at rho = 360 (the fixed grid of docs/accuracy.md) stays within the
 //! performance issue's 12 MB: the bytes a library model and an FMU instance hold on the heap
 //! once stepped through a walking cycle, and the most they held at once on the way (so that
 //! an FMU instance never holds two models, and a host rolling back through FMU states copies

@@ -10,7 +10,8 @@ use std::ffi::{c_void, CString};
 /// Communication steps of a walking cycle at 1 ms (the builtin cycle is 1.1 s long).
 pub const CYCLE_STEPS: usize = 1100;
 
-/// An FMU instance of the builtin walking cycle at the default settings (rho = 360), made
+/// An FMU instance of the builtin walking cycle at the default settings (the grid of accuracy
+/// 1e-3: rho 204, 3.89e-4 s for the default implant, docs/accuracy.md), made
 /// through `fmi2Instantiate` and initialized at t = 0; freed when dropped.
 pub struct FmuInstance {
     component: *mut c_void,
@@ -29,8 +30,14 @@ fn reference(name: &str) -> u32 {
 }
 
 impl FmuInstance {
-    /// A new instance, initialized.
+    /// A new instance at the default settings, initialized.
     pub fn new() -> FmuInstance {
+        FmuInstance::with_resolution(None)
+    }
+
+    /// A new instance at `mesh_resolution` `rho` where given (its wear samples then 1e-4 s
+    /// apart, the fixed grid of docs/accuracy.md), else at the default settings; initialized.
+    pub fn with_resolution(rho: Option<i32>) -> FmuInstance {
         let name = CString::new("bench").unwrap();
         let guid = CString::new(hipwear::fmi2::xml::guid()).unwrap();
         // SAFETY: valid strings for the call; no callbacks (the FMU accepts none).
@@ -49,6 +56,9 @@ impl FmuInstance {
         // SAFETY: a live instance, and arguments of the lengths given.
         unsafe {
             assert_eq!(fmi2SetInteger(component, &reference("input_source"), 1, &2), 0);
+            if let Some(rho) = rho {
+                assert_eq!(fmi2SetInteger(component, &reference("mesh_resolution"), 1, &rho), 0);
+            }
             assert_eq!(fmi2SetupExperiment(component, 0, 0.0, 0.0, 1, 1.1), 0);
             assert_eq!(fmi2EnterInitializationMode(component), 0);
             assert_eq!(fmi2ExitInitializationMode(component), 0);
