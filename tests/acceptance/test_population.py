@@ -189,13 +189,12 @@ def test_a_recorded_multi_rate_trial_gives_the_clis_figures(fmu, tmp_path):
     # Three strides written with OpenSim's STOFileAdapter (motion at 60 Hz, the reaction on the
     # femur in ground at 200 Hz with 15 N of noise, half a stride before and after): the study
     # runs the whole strides and annualises per stride, as `hipwear simulate` does on the files.
+    # Neither is told the force's frame, body or side: both read them from the column names.
     from test_real_trials import write_trial
 
     motion, forces = write_trial(fmu, tmp_path, strides=3, motion_hz=60.0, forces_hz=200.0, noise_n=15.0)
-    columns = ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz")
     result, run = study(fmu, tmp_path / "out", "--patients", "2", "--seed", "9", "--quiet",
-                        "--activity", f"{motion}+{forces}:1", "--force-frame", "ground", "--force-on", "femur",
-                        "--force-columns", columns)
+                        "--activity", f"{motion}+{forces}:1")
     assert "3 whole stride(s)" in run.stderr, run.stderr
     for row in result["patients"]:
         assert not row["failure"], row["failure"]
