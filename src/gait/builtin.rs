@@ -21,15 +21,34 @@ pub struct BuiltinWalking {
     pub side: Side,
 }
 
-/// The periodic bump `sum over u = s-1, s, s+1 of exp(-((u - c)/w)^2)`, and its s-derivative.
+/// A term of the periodic bump whose `z^2` exceeds a larger term's by more than this is below
+/// `exp(-40) < 2^-57` of it: below an eighth of that term's last unit even with two such terms
+/// added together and `exp`'s two units of error, so that adding it cannot change the sum's
+/// bits.
+const NEGLIGIBLE_Z2_GAP: f64 = 40.0;
+
+/// The periodic bump `sum over u = s-1, s, s+1 of exp(-((u - c)/w)^2)`, 1, summed in that order.
+/// A term [`NEGLIGIBLE_Z2_GAP`] below the smallest term kept is not evaluated: the result is bit
+/// for bit the three-term sum, with one or two exponentials instead of three (the terms lie
+/// `1/w >= 10` apart in `z`, so the farthest one is always left out).
 fn periodic_bump(s: f64, centre: f64, width: f64) -> f64 {
-    [s - 1.0, s, s + 1.0]
-        .iter()
-        .map(|u| {
-            let z = (u - centre) / width;
-            (-z * z).exp_p()
-        })
-        .sum()
+    let z2 = [s - 1.0, s, s + 1.0].map(|u| {
+        let z = (u - centre) / width;
+        z * z
+    });
+    // The terms from the largest (smallest z^2) down; each is kept while it is within the gap
+    // of the last one kept.
+    let mut order = [0, 1, 2];
+    order.sort_by(|&a, &b| z2[a].total_cmp(&z2[b]));
+    let mut kept = [false; 3];
+    let mut last_kept = z2[order[0]];
+    for &k in &order {
+        if z2[k] <= last_kept + NEGLIGIBLE_Z2_GAP {
+            kept[k] = true;
+            last_kept = z2[k];
+        }
+    }
+    (0..3).filter(|&k| kept[k]).map(|k| (-z2[k]).exp_p()).sum()
 }
 
 impl BuiltinWalking {
@@ -97,6 +116,41 @@ mod tests {
     use super::*;
 
     const BW: f64 = 85.0 * 9.81;
+
+    /// The three-term sum, every term evaluated.
+    fn every_term(s: f64, centre: f64, width: f64) -> f64 {
+        [s - 1.0, s, s + 1.0]
+            .iter()
+            .map(|u| {
+                let z = (u - centre) / width;
+                (-z * z).exp_p()
+            })
+            .sum()
+    }
+
+    #[test]
+    fn the_bump_leaves_out_only_terms_that_cannot_change_its_bits() {
+        let mut left_out = 0;
+        for k in 0..200_000 {
+            let s = k as f64 / 200_000.0;
+            for (centre, width) in [(0.15, 0.06), (0.48, 0.07), (0.32, 0.10)] {
+                let (fast, full) = (periodic_bump(s, centre, width), every_term(s, centre, width));
+                assert_eq!(
+                    fast.to_bits(),
+                    full.to_bits(),
+                    "s {s}, centre {centre}: {fast:e} against {full:e}"
+                );
+                let z2 = |u: f64| ((u - centre) / width).powi(2);
+                let smallest = z2(s - 1.0).min(z2(s)).min(z2(s + 1.0));
+                left_out += [s - 1.0, s, s + 1.0]
+                    .iter()
+                    .filter(|&&u| z2(u) > smallest + 40.0)
+                    .count();
+            }
+        }
+        // At least the farthest term of each bump is left out, and the middle one often.
+        assert!(left_out > 2 * 3 * 200_000 / 2, "{left_out} terms left out");
+    }
 
     #[test]
     fn load_humps_match_model_md() {
