@@ -4,6 +4,7 @@ error against mesh resolution and wear sample interval, and the check of `accura
 
     python3 scripts/accuracy_study.py reference   # docs/accuracy/reference.json (about 15 min)
     python3 scripts/accuracy_study.py errors      # docs/accuracy/errors.json: error against grid
+                                                  # (the sample interval with either velocity)
     python3 scripts/accuracy_study.py check       # every case at accuracy 1e-3 and 1e-4
     python3 scripts/accuracy_study.py plot        # docs/accuracy.png, error against cost
 
@@ -109,7 +110,8 @@ def save_cache(cache):
 
 
 def run(cache, name, args, grid):
-    """The summary of case `name` on `grid`: {"rho": R, "dt": DT} or {"accuracy": A}."""
+    """The summary of case `name` on `grid`: {"rho": R, "dt": DT} or {"accuracy": A}, with
+    "velocity": V for a `wear_sample_velocity` other than the default."""
     key = f"{name}|" + "|".join(f"{k}={v}" for k, v in sorted(grid.items()))
     if key in cache:
         return cache[key]
@@ -118,6 +120,8 @@ def run(cache, name, args, grid):
         sets += ["--set", f"mesh_resolution={grid['rho']}", "--set", f"wear_sample_interval={grid['dt']}"]
     if "accuracy" in grid:
         sets += ["--set", f"accuracy={grid['accuracy']}"]
+    if "velocity" in grid:
+        sets += ["--set", f"wear_sample_velocity={grid['velocity']}"]
     cmd = [HIPWEAR, "simulate", "--json", "--quiet"] + args + sets
     start = time.perf_counter()
     p = subprocess.run(cmd, capture_output=True, text=True)
@@ -209,7 +213,9 @@ def relative_errors(s, ref):
 
 
 def errors(cache):
-    """Error of every figure against the grid, one axis at a time, for the error model."""
+    """Error of every figure against the grid, one axis at a time, for the error model: the
+    sample interval with the midpoint velocity and with the interval mean, both against the
+    midpoint velocity's finest interval (the model's own limit)."""
     out = {}
     for name, args in cases().items():
         if name == "ten_years_updated":
@@ -220,11 +226,13 @@ def errors(cache):
         for rho in MESH_SEQUENCE:
             s = run(cache, name, args, {"rho": rho, "dt": 5e-5})
             mesh[rho] = max(relative_to(s, fine_m).values())
-        tim = {}
+        tim, mean = {}, {}
         for dt in TIME_SEQUENCE:
             s = run(cache, name, args, {"rho": 360, "dt": dt})
             tim[dt] = max(relative_to(s, fine_t).values())
-        out[name] = {"mesh": mesh, "time": tim}
+            s = run(cache, name, args, {"rho": 360, "dt": dt, "velocity": "interval_mean"})
+            mean[dt] = max(relative_to(s, fine_t).values())
+        out[name] = {"mesh": mesh, "time": tim, "time_interval_mean": mean}
     write_json(os.path.join(OUT, "errors.json"), out)
 
 
