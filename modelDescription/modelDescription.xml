@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hipwear" guid="{301a4b0a-c5ec-cbc4-e25e-e89e9d5dff55}" description="Wear and creep of a metal-on-polyethylene hip implant (Askari and Andersen 2019)" generationTool="hipwear 0.1.0" version="0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="hipwear" guid="{c2ec0e3d-5d13-7498-f240-eb815699bacf}" description="Wear and creep of a metal-on-polyethylene hip implant (Askari and Andersen 2019)" generationTool="hipwear 0.1.0" version="0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="hipwear" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/yr"/>
@@ -51,11 +51,6 @@
     <SimpleType name="CrossShearModel"><Enumeration>
       <Item name="element" value="1" description="each element's own CS from its orientation tensor"/>
       <Item name="global" value="2" description="one CS from the contact path for every element (the paper)"/>
-    </Enumeration></SimpleType>
-    <SimpleType name="SampleVelocity"><Enumeration>
-      <Item name="auto" value="1" description="interval_mean where the accuracy target chooses the grid and it needs fewer samples, else instantaneous"/>
-      <Item name="instantaneous" value="2" description="the velocity at the interval's midpoint"/>
-      <Item name="interval_mean" value="3" description="the mean velocity over the interval, (x(end) - x(start)) / dt_w"/>
     </Enumeration></SimpleType>
   </TypeDefinitions>
   <LogCategories>
@@ -283,9 +278,6 @@
     </ScalarVariable>
     <ScalarVariable name="results_dir" valueReference="1037" description="folder for result files at the end of an FMU run (&quot;&quot;: none)" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
-    </ScalarVariable>
-    <ScalarVariable name="wear_sample_velocity" valueReference="1038" description="the head's velocity in a wear sample's slip: at the interval's midpoint or its mean over the interval (auto: chosen with the grid)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="SampleVelocity" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

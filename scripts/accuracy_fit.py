@@ -7,12 +7,10 @@ weight, Eq. 15 and Eq. 26, computed here on its own from docs/model.md's formula
 
     python3 scripts/accuracy_fit.py [target/accuracy/runs.json]
 
-Prints, per case, `a`, the largest `e (a/h)^2` over the meshes with `h/a` below 0.06, the
-largest `e / dt_w^2` over the intervals with the midpoint velocity, and with the interval mean
-its largest error at intervals up to 5e-4 s (the bias) and the largest `(e - B_MEAN) / dt_w^2`,
-among the figures inside the error model and above the noise floor (1e-6); then the largest of
-each over all cases: `C_MESH`, `C_TIME`, `B_MEAN` and `C_MEAN` of src/params/grid.rs (the
-last from the largest bias of all cases).
+Prints, per case, `a`, the largest `e (a/h)^2` over the meshes with `h/a` below 0.06 and the
+largest `e / dt_w^2` over the intervals, among the figures inside the error model and above the
+noise floor (1e-6), then the largest of each over all cases: `C_MESH` and `C_TIME` of
+src/params/grid.rs.
 """
 import json
 import math
@@ -80,9 +78,8 @@ def main():
     path = sys.argv[1] if len(sys.argv) > 1 else study.CACHE
     with open(path) as f:
         cache = json.load(f)
-    worst_m, worst_t, worst_b = (0, ""), (0, ""), (0, "")
-    means = {}
-    print(f"{'case':28s} {'a mm':>6s} {'C_mesh':>8s} {'C_time 1/s^2':>12s} {'B_mean':>8s}")
+    worst_m, worst_t = (0, ""), (0, "")
+    print(f"{'case':28s} {'a mm':>6s} {'C_mesh':>8s} {'C_time 1/s^2':>12s}")
     for name, args in study.cases().items():
         if name == "ten_years_updated":
             continue
@@ -105,22 +102,9 @@ def main():
                 e = study.largest_inside(study.relative_to(s, fine_t))
                 if e > NOISE:
                     ct = max(ct, e / dt ** 2)
-        mean = {}
-        for dt in study.TIME_SEQUENCE:
-            s = cache.get(f"{name}|dt={dt}|rho=360|velocity=interval_mean")
-            if s:
-                mean[dt] = study.largest_inside(study.relative_to(s, fine_t))
-        means[name] = mean
-        bias = max((e for dt, e in mean.items() if dt <= 5e-4), default=0.0)
-        print(f"{name:28s} {a * 1e3:6.2f} {cm:8.3g} {ct:12.4g} {bias:8.2g}")
+        print(f"{name:28s} {a * 1e3:6.2f} {cm:8.3g} {ct:12.4g}")
         worst_m, worst_t = max(worst_m, (cm, name)), max(worst_t, (ct, name))
-        worst_b = max(worst_b, (bias, name))
-    b_mean = worst_b[0]
-    worst_c = max(((e - b_mean) / dt ** 2, name) for name, mean in means.items() for dt, e in mean.items()
-                  if e - b_mean > NOISE) if means else (0.0, "")
     print(f"largest C_mesh {worst_m[0]:.3g} ({worst_m[1]}), largest C_time {worst_t[0]:.3g} ({worst_t[1]})")
-    print(f"interval mean: largest B_mean {b_mean:.3g} ({worst_b[1]}), largest C_mean {worst_c[0]:.3g} s^-2 "
-          f"({worst_c[1]})")
 
 
 if __name__ == "__main__":

@@ -4,7 +4,6 @@ error against mesh resolution and wear sample interval, and the check of `accura
 
     python3 scripts/accuracy_study.py reference   # docs/accuracy/reference.json (about 15 min)
     python3 scripts/accuracy_study.py errors      # docs/accuracy/errors.json: error against grid
-                                                  # (the sample interval with either velocity)
     python3 scripts/accuracy_study.py check       # every case at accuracy 1e-3 and 1e-4
     python3 scripts/accuracy_study.py plot        # docs/accuracy.png, error against cost
 
@@ -110,8 +109,7 @@ def save_cache(cache):
 
 
 def run(cache, name, args, grid):
-    """The summary of case `name` on `grid`: {"rho": R, "dt": DT} or {"accuracy": A}, with
-    "velocity": V for a `wear_sample_velocity` other than the default."""
+    """The summary of case `name` on `grid`: {"rho": R, "dt": DT} or {"accuracy": A}."""
     key = f"{name}|" + "|".join(f"{k}={v}" for k, v in sorted(grid.items()))
     if key in cache:
         return cache[key]
@@ -120,8 +118,6 @@ def run(cache, name, args, grid):
         sets += ["--set", f"mesh_resolution={grid['rho']}", "--set", f"wear_sample_interval={grid['dt']}"]
     if "accuracy" in grid:
         sets += ["--set", f"accuracy={grid['accuracy']}"]
-    if "velocity" in grid:
-        sets += ["--set", f"wear_sample_velocity={grid['velocity']}"]
     cmd = [HIPWEAR, "simulate", "--json", "--quiet"] + args + sets
     start = time.perf_counter()
     p = subprocess.run(cmd, capture_output=True, text=True)
@@ -213,9 +209,7 @@ def relative_errors(s, ref):
 
 
 def errors(cache):
-    """Error of every figure against the grid, one axis at a time, for the error model: the
-    sample interval with the midpoint velocity and with the interval mean, both against the
-    midpoint velocity's finest interval (the model's own limit)."""
+    """Error of every figure against the grid, one axis at a time, for the error model."""
     out = {}
     for name, args in cases().items():
         if name == "ten_years_updated":
@@ -226,13 +220,11 @@ def errors(cache):
         for rho in MESH_SEQUENCE:
             s = run(cache, name, args, {"rho": rho, "dt": 5e-5})
             mesh[rho] = max(relative_to(s, fine_m).values())
-        tim, mean = {}, {}
+        tim = {}
         for dt in TIME_SEQUENCE:
             s = run(cache, name, args, {"rho": 360, "dt": dt})
             tim[dt] = max(relative_to(s, fine_t).values())
-            s = run(cache, name, args, {"rho": 360, "dt": dt, "velocity": "interval_mean"})
-            mean[dt] = max(relative_to(s, fine_t).values())
-        out[name] = {"mesh": mesh, "time": tim, "time_interval_mean": mean}
+        out[name] = {"mesh": mesh, "time": tim}
     write_json(os.path.join(OUT, "errors.json"), out)
 
 

@@ -1,57 +1,13 @@
 //! The wear sample clock (docs/model.md section 5): the run is cut into intervals of `dt_w`, each
-//! represented by one sample at its midpoint with its length as weight; and what the
-//! interval-mean velocity keeps between the samples.
+//! represented by one sample at its midpoint with its length as weight.
 
-use crate::surface::ContactSample;
-use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
-
-/// One sample: its interval and weight.
+/// One sample: its time and weight.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
     /// Midpoint of the interval, s.
     pub time: f64,
     /// Length of the interval, s.
     pub weight: f64,
-    /// Start of the interval, s.
-    pub start: f64,
-    /// End of the interval, s.
-    pub end: f64,
-}
-
-/// A sample taken at its interval's midpoint whose interval has not ended: with the
-/// interval-mean velocity (`wear_sample_velocity = interval_mean`, docs/model.md section 5) it
-/// waits for the head's position at the interval's end.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct OpenSample {
-    /// The contact state at the midpoint, its velocity still the midpoint's.
-    pub state: ContactSample,
-    /// Start of the interval, s.
-    pub start: f64,
-    /// End of the interval, s.
-    pub end: f64,
-}
-
-impl OpenSample {
-    /// The sample's interval.
-    pub fn sample(&self) -> Sample {
-        Sample {
-            time: self.state.time,
-            weight: self.state.weight,
-            start: self.start,
-            end: self.end,
-        }
-    }
-}
-
-/// What the interval-mean velocity keeps between samples: the head's position where the next
-/// interval starts, and the sample waiting for its interval's end.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct IntervalMean {
-    /// Head centre where the next interval starts, m.
-    pub start_position: Vector3<f64>,
-    /// The sample whose interval has not ended, if any.
-    pub open: Option<OpenSample>,
 }
 
 /// Hands out the samples in order; the end of the run, when known, shortens the last one.
@@ -95,8 +51,6 @@ impl SampleClock {
         let sample = Sample {
             time: 0.5 * (lo + hi),
             weight: hi - lo,
-            start: lo,
-            end: hi,
         };
         if sample.time > reach {
             return None;
@@ -119,12 +73,7 @@ mod tests {
     fn weights_cover_the_run_and_the_last_interval_is_partial() {
         let mut clock = SampleClock::new(0.0, 1e-4, Some(1.10005));
         let mut total = 0.0;
-        let mut last = Sample {
-            time: 0.0,
-            weight: 0.0,
-            start: 0.0,
-            end: 0.0,
-        };
+        let mut last = Sample { time: 0.0, weight: 0.0 };
         while let Some(s) = clock.next_until(f64::INFINITY) {
             total += s.weight;
             last = s;
@@ -133,7 +82,6 @@ mod tests {
         assert!((total - 1.10005).abs() < 1e-12);
         assert!((last.weight - 5e-5).abs() < 1e-12);
         assert!((last.time - 1.100025).abs() < 1e-12);
-        assert_eq!((last.end, 0.5 * (last.start + last.end)), (1.10005, last.time));
     }
 
     #[test]

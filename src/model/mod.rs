@@ -8,17 +8,17 @@ pub mod outputs;
 pub mod stats;
 mod stepping;
 
-pub use clock::{IntervalMean, OpenSample, Sample, SampleClock};
+pub use clock::{Sample, SampleClock};
 pub use limits::{LimitMonitor, Violation};
 pub use outputs::Outputs;
 pub use stats::RunStats;
 
 use crate::dynamics::stepper::StepError;
-use crate::dynamics::{split_state, HeadBody, HeadDynamics};
+use crate::dynamics::{HeadBody, HeadDynamics};
 use crate::gait::conventions::resolve;
 use crate::gait::host::InputDerivatives;
 use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
-use crate::params::{GridChosenBy, InputSource, ParamError, Params, SampleVelocity};
+use crate::params::{GridChosenBy, InputSource, ParamError, Params};
 use crate::surface::{
     Accumulators, ContactSample, CupFrame, CupMesh, DamageFigures, DamageSettings, KernelThreads, Surface,
 };
@@ -107,7 +107,6 @@ pub struct HipModel {
     dynamics: HeadDynamics,
     surface: Surface,
     clock: SampleClock,
-    interval_mean: Option<IntervalMean>,
     stats: RunStats,
     time: f64,
     limits: LimitMonitor,
@@ -143,11 +142,6 @@ impl HipModel {
             surface: Surface::new(&params),
             cup: CupFrame::from_params(&params),
             clock: SampleClock::new(window.start, params.wear_sample_interval, window.end),
-            // The first interval starts where the run does.
-            interval_mean: (params.wear_sample_velocity == SampleVelocity::IntervalMean).then(|| IntervalMean {
-                start_position: split_state(&dynamics.stepper.y).0,
-                open: None,
-            }),
             stats: RunStats::default(),
             time: window.start,
             limits: LimitMonitor::new(&params),
@@ -246,7 +240,6 @@ impl HipModel {
             dynamics,
             surface,
             clock,
-            interval_mean,
             stats,
             time,
             limits,
@@ -263,7 +256,6 @@ impl HipModel {
             cup,
             dynamics,
             clock,
-            interval_mean,
             stats,
             limits,
             warnings,
@@ -406,7 +398,6 @@ impl Clone for HipModel {
             dynamics: self.dynamics,
             surface: self.surface.clone(),
             clock: self.clock,
-            interval_mean: self.interval_mean,
             stats: self.stats,
             time: self.time,
             limits: self.limits,
@@ -429,7 +420,6 @@ impl Clone for HipModel {
             dynamics,
             surface,
             clock,
-            interval_mean,
             stats,
             time,
             limits,
@@ -444,7 +434,6 @@ impl Clone for HipModel {
         self.dynamics = *dynamics;
         self.surface.clone_from(surface);
         self.clock = *clock;
-        self.interval_mean = *interval_mean;
         self.stats = *stats;
         self.time = *time;
         self.limits = *limits;
@@ -461,7 +450,6 @@ struct Snapshot {
     dynamics: HeadDynamics,
     accumulators: Accumulators,
     clock: SampleClock,
-    interval_mean: Option<IntervalMean>,
     stats: RunStats,
     time: f64,
     surface_enabled: bool,
@@ -470,7 +458,7 @@ struct Snapshot {
 }
 
 /// Magic bytes and format version at the head of a serialized model.
-const SNAPSHOT_MAGIC: &[u8; 8] = b"HIPWEAR5";
+const SNAPSHOT_MAGIC: &[u8; 8] = b"HIPWEAR4";
 
 impl HipModel {
     /// The host input, if the model is driven by a host.
@@ -520,7 +508,6 @@ impl HipModel {
             dynamics: self.dynamics,
             accumulators,
             clock: self.clock,
-            interval_mean: self.interval_mean,
             stats: self.stats,
             time: self.time,
             surface_enabled: self.surface.enabled(),
@@ -556,7 +543,6 @@ impl HipModel {
             params: s.params,
             dynamics: s.dynamics,
             clock: s.clock,
-            interval_mean: s.interval_mean,
             stats: s.stats,
             time: s.time,
             limits: s.limits,

@@ -137,20 +137,6 @@ choice!(
 );
 
 choice!(
-    /// The head's translational velocity a wear sample puts into every element's slip
-    /// (docs/model.md section 5; docs/accuracy.md, "The interval mean").
-    SampleVelocity {
-        /// `interval_mean` where the grid is chosen from `accuracy` and that scheme needs
-        /// fewer samples for the target, else `instantaneous`.
-        Auto = "auto": "interval_mean where the accuracy target chooses the grid and it needs fewer samples, else instantaneous",
-        /// The velocity at the interval's midpoint, `x'(t)`.
-        Instantaneous = "instantaneous": "the velocity at the interval's midpoint",
-        /// The mean over the interval, `(x(t + dt_w/2) - x(t - dt_w/2)) / dt_w`.
-        IntervalMean = "interval_mean": "the mean velocity over the interval, (x(end) - x(start)) / dt_w",
-    }
-);
-
-choice!(
     /// Where the cross-shear ratio is evaluated (docs/model.md section 5).
     CrossShearModel {
         /// Each element's own CS from its orientation tensor.

@@ -6,18 +6,9 @@
 //! (docs/accuracy.md, "The error model"):
 //!
 //! ```text
-//! e_mesh <= C_MESH * (h / a)^2,          h = pi R_c / rho (element arc length, m)
-//! e_time <= C_TIME * dt_w^2              the head's velocity at each interval's midpoint
-//! e_time <= B_MEAN + C_MEAN * dt_w^2     its mean over each interval (`interval_mean`)
+//! e_mesh <= C_MESH * (h / a)^2,   h = pi R_c / rho (element arc length, m)
+//! e_time <= C_TIME * dt_w^2
 //! ```
-//!
-//! The midpoint velocity carries the head's vibration on the liner, faster than any sample
-//! interval, into every element's slip, where the samples catch it at a phase that shifts with
-//! `dt_w`: `C_TIME` is the envelope of that error. The interval mean integrates the head's
-//! translation over each interval exactly and leaves out the vibration's second-order share of
-//! the sliding, the bias `B_MEAN`; what remains grows smoothly with `dt_w`. With
-//! `wear_sample_velocity = auto` the grid takes the scheme that needs fewer samples for the
-//! target: the interval mean wherever the target leaves room above its bias.
 //!
 //! `a` is the contact radius of the elastic-foundation law (Eq. 15, Eq. 26) at one body
 //! weight, the smallest patch of the stance phase. The constants are the largest of the study's
@@ -25,7 +16,7 @@
 //! design and the body mass only, not on the gait, so that every activity of a mix, every
 //! design of a sweep and a host-driven FMU know their grid before the first load arrives.
 
-use super::{Params, SampleVelocity, BODY_WEIGHT_GRAVITY};
+use super::{Params, BODY_WEIGHT_GRAVITY};
 use crate::contact::ContactLaw;
 use serde::{Deserialize, Serialize};
 
@@ -40,12 +31,6 @@ pub const C_MESH: f64 = 1.1;
 /// Time constant `C_TIME` of the error model, 1/s^2: the largest `e / dt_w^2` of the study's
 /// cases (docs/accuracy.md).
 pub const C_TIME: f64 = 3300.0;
-/// Bias `B_MEAN` of the interval-mean velocity, 1: the largest error of the study's cases at
-/// `dt_w` up to 5e-4 s (docs/accuracy.md).
-pub const B_MEAN: f64 = 1.8e-4;
-/// Time constant `C_MEAN` of the interval-mean velocity, 1/s^2: the largest `(e - B_MEAN) /
-/// dt_w^2` of the study's cases (docs/accuracy.md).
-pub const C_MEAN: f64 = 950.0;
 /// Load at which the reference patch radius `a` is taken, body weights.
 pub const REFERENCE_LOAD_BW: f64 = 1.0;
 
@@ -71,21 +56,8 @@ pub struct Grid {
     pub mesh_resolution: u32,
     /// Wear sample interval `dt_w`, s.
     pub wear_sample_interval: f64,
-    /// The head's velocity in a wear sample's slip: never `auto`.
-    pub sample_velocity: SampleVelocity,
     /// Who chose it.
     pub chosen_by: GridChosenBy,
-}
-
-/// The wear sample interval the time term allows at the error share `share` with the head's
-/// velocity `velocity` (not `auto`), s (unclamped): `sqrt(share / C_TIME)`, or
-/// `sqrt((share - B_MEAN) / C_MEAN)` for the interval mean, `None` where `share` is not above
-/// its bias.
-pub fn interval_for(share: f64, velocity: SampleVelocity) -> Option<f64> {
-    match velocity {
-        SampleVelocity::IntervalMean => (share > B_MEAN).then(|| ((share - B_MEAN) / C_MEAN).sqrt()),
-        _ => Some((share / C_TIME).sqrt()),
-    }
 }
 
 impl Params {
@@ -107,10 +79,6 @@ impl Params {
                 } else {
                     self.wear_sample_interval
                 },
-                sample_velocity: match self.wear_sample_velocity {
-                    SampleVelocity::Auto => SampleVelocity::Instantaneous,
-                    v => v,
-                },
                 chosen_by: GridChosenBy::User,
             };
         }
@@ -122,21 +90,11 @@ impl Params {
         // h / a = sqrt(share / C_MESH)  =>  rho = pi R_c / h.
         let h = a * (share / C_MESH).sqrt();
         let rho = (std::f64::consts::PI * r_c / h).ceil();
-        // The time term equal to share, by the scheme asked for or the one with the longer
-        // interval. An interval mean asked for where its bias leaves no room is refused by
-        // `Params::validate`; here it falls back to the midpoint's interval.
-        let instantaneous = interval_for(share, SampleVelocity::Instantaneous).unwrap_or(0.0);
-        let mean = interval_for(share, SampleVelocity::IntervalMean);
-        let (sample_velocity, dt) = match (self.wear_sample_velocity, mean) {
-            (SampleVelocity::Instantaneous, _) | (_, None) => (SampleVelocity::Instantaneous, instantaneous),
-            (SampleVelocity::IntervalMean, Some(dt)) => (SampleVelocity::IntervalMean, dt),
-            (SampleVelocity::Auto, Some(dt)) if dt > instantaneous => (SampleVelocity::IntervalMean, dt),
-            (SampleVelocity::Auto, Some(_)) => (SampleVelocity::Instantaneous, instantaneous),
-        };
+        // C_TIME dt_w^2 = share.
+        let dt = (share / C_TIME).sqrt();
         Grid {
             mesh_resolution: (rho as u32).clamp(CHOSEN_MESH_RANGE.0, CHOSEN_MESH_RANGE.1),
             wear_sample_interval: dt.clamp(CHOSEN_INTERVAL_RANGE.0, CHOSEN_INTERVAL_RANGE.1),
-            sample_velocity,
             chosen_by: GridChosenBy::Accuracy,
         }
     }
@@ -146,7 +104,6 @@ impl Params {
         let g = self.grid();
         self.mesh_resolution = g.mesh_resolution;
         self.wear_sample_interval = g.wear_sample_interval;
-        self.wear_sample_velocity = g.sample_velocity;
         (self, g.chosen_by)
     }
 }
@@ -191,12 +148,7 @@ mod tests {
             let law = ContactLaw::from_params(&p);
             let a = law.contact_radius(law.penetration_for_force(p.body_mass * BODY_WEIGHT_GRAVITY));
             let h = std::f64::consts::PI * p.cup_radius() / f64::from(g.mesh_resolution);
-            let dt = g.wear_sample_interval;
-            let e_time = match g.sample_velocity {
-                SampleVelocity::IntervalMean => B_MEAN + C_MEAN * dt * dt,
-                _ => C_TIME * dt * dt,
-            };
-            let e_mesh = C_MESH * (h / a).powi(2);
+            let (e_mesh, e_time) = (C_MESH * (h / a).powi(2), C_TIME * g.wear_sample_interval.powi(2));
             if g.mesh_resolution < CHOSEN_MESH_RANGE.1 {
                 assert!(
                     e_mesh <= 0.5 * accuracy && e_mesh > 0.3 * accuracy,
@@ -205,70 +157,6 @@ mod tests {
             }
             assert!((e_time - 0.5 * accuracy).abs() < 1e-9 * accuracy, "{e_time:e}");
         }
-    }
-
-    #[test]
-    fn the_velocity_is_the_one_with_fewer_samples_and_a_grid_by_hand_keeps_the_midpoint() {
-        let at = |accuracy: f64, velocity: SampleVelocity| {
-            Params {
-                accuracy,
-                wear_sample_velocity: velocity,
-                ..Params::default()
-            }
-            .grid()
-        };
-        // 1e-3: half the target leaves room above the interval mean's bias, and its interval
-        // is the longer one.
-        let g = at(1e-3, SampleVelocity::Auto);
-        assert_eq!(g.sample_velocity, SampleVelocity::IntervalMean);
-        assert!((B_MEAN + C_MEAN * g.wear_sample_interval.powi(2) - 5e-4).abs() < 1e-12);
-        let midpoint = at(1e-3, SampleVelocity::Instantaneous);
-        assert_eq!(midpoint.sample_velocity, SampleVelocity::Instantaneous);
-        assert!(g.wear_sample_interval > midpoint.wear_sample_interval);
-        assert!((C_TIME * midpoint.wear_sample_interval.powi(2) - 5e-4).abs() < 1e-12);
-        // 1e-4: half the target is below the bias, so the midpoint velocity is kept.
-        assert_eq!(
-            at(1e-4, SampleVelocity::Auto).sample_velocity,
-            SampleVelocity::Instantaneous
-        );
-        // A grid set by hand keeps the midpoint velocity unless the interval mean is asked for.
-        let by_hand = |velocity| {
-            Params {
-                wear_sample_interval: 1e-4,
-                wear_sample_velocity: velocity,
-                ..Params::default()
-            }
-            .grid()
-            .sample_velocity
-        };
-        assert_eq!(by_hand(SampleVelocity::Auto), SampleVelocity::Instantaneous);
-        assert_eq!(by_hand(SampleVelocity::IntervalMean), SampleVelocity::IntervalMean);
-        // The values written in are never `auto`.
-        let (p, _) = Params::default().with_grid();
-        assert_eq!(p.wear_sample_velocity, SampleVelocity::IntervalMean);
-    }
-
-    #[test]
-    fn the_interval_mean_asked_for_below_its_bias_is_refused_in_one_sentence() {
-        let p = Params {
-            accuracy: 1e-4,
-            wear_sample_velocity: SampleVelocity::IntervalMean,
-            ..Params::default()
-        };
-        let e = p.validate().expect_err("the target is below the bias");
-        assert_eq!(e.name, "wear_sample_velocity");
-        let message = e.to_string();
-        assert!(
-            message.contains("accuracy 1e-4") && message.contains("bias"),
-            "{message}"
-        );
-        assert!(!message.contains('\n'), "{message}");
-        // With the interval set by hand the interval mean runs as asked.
-        let by_hand = Params {
-            wear_sample_interval: 5e-4,
-            ..p
-        };
-        assert!(by_hand.validate().is_ok());
     }
 
     #[test]

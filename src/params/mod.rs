@@ -7,8 +7,7 @@ mod table;
 mod validate;
 
 pub use choices::{
-    Choice, CrossShearModel, InitialState, InputSource, LoadConvention, LoadFrame, SampleVelocity, Side, SlidingModel,
-    WearLaw,
+    Choice, CrossShearModel, InitialState, InputSource, LoadConvention, LoadFrame, Side, SlidingModel, WearLaw,
 };
 pub use grid::{Grid, GridChosenBy, USER_MESH_RESOLUTION, USER_WEAR_SAMPLE_INTERVAL};
 pub(crate) use table::edit_distance;
@@ -101,9 +100,6 @@ pub struct Params {
     pub dislocation_force_threshold: f64,
     /// Folder for result files written at the end of an FMU run ("" writes none).
     pub results_dir: String,
-    /// The head's translational velocity in a wear sample's slip (`auto`: chosen with the
-    /// grid, docs/accuracy.md).
-    pub wear_sample_velocity: SampleVelocity,
 }
 
 impl Default for Params {
@@ -148,7 +144,6 @@ impl Default for Params {
             max_penetration_fraction: 0.25,
             dislocation_force_threshold: 100.0,
             results_dir: String::new(),
-            wear_sample_velocity: SampleVelocity::Auto,
         }
     }
 }

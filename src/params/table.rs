@@ -317,11 +317,6 @@ pub const PARAMETERS: &[ParamSpec] = &[
             _ => Err(wrong_kind("results_dir")),
         },
     },
-    choice!(
-        wear_sample_velocity,
-        SampleVelocity,
-        "the head's velocity in a wear sample's slip: at the interval's midpoint or its mean over the interval (auto: chosen with the grid)"
-    ),
 ];
 
 /// How a unit suffix converts to SI: a power of ten (applied exactly, by shifting the decimal

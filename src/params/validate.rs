@@ -1,7 +1,7 @@
 //! Validation of a parameter set: each impossible or non-finite value is rejected with one
 //! sentence naming the parameter, the value and the allowed range.
 
-use super::{Params, SampleVelocity};
+use super::Params;
 use std::f64::consts::PI;
 use std::fmt;
 
@@ -177,21 +177,6 @@ impl Params {
             dt == 0.0 || (1e-7..=0.1).contains(&dt),
             "0 (chosen from accuracy) or between 1e-7 and 1e-1 s".to_string(),
         )?;
-        if self.wear_sample_velocity == SampleVelocity::IntervalMean
-            && self.grid_from_accuracy()
-            && super::grid::interval_for(0.5 * self.accuracy, SampleVelocity::IntervalMean).is_none()
-        {
-            return Err(ParamError {
-                name: "wear_sample_velocity",
-                value: "interval_mean".into(),
-                allowed: format!(
-                    "auto or instantaneous at accuracy {:e}: the interval mean's bias alone is up to {:e} of a figure (docs/accuracy.md), \
-                     more than the half of the target the time term gets; or set wear_sample_interval",
-                    self.accuracy,
-                    super::grid::B_MEAN
-                ),
-            });
-        }
         within("relative_tolerance", self.relative_tolerance, "", 1e-12, 1e-2)?;
         within("min_step", self.min_step, "s", 1e-15, 1e-3)?;
         check(

@@ -24,7 +24,7 @@ use nalgebra::Vector3;
 
 /// One wear sample's contact state, in the right-hip pelvis frame: everything the surface
 /// needs, built by the model from the dense output at the sample's midpoint.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactSample {
     /// Sample time (interval midpoint), s.
     pub time: f64,

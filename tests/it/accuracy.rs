@@ -2,7 +2,7 @@
 //! study (docs/accuracy.md, `docs/accuracy/reference.json`, written by
 //! `scripts/accuracy_study.py reference`): every summary figure within the target.
 
-use hipwear::params::{GridChosenBy, Params, SampleVelocity};
+use hipwear::params::{GridChosenBy, Params};
 use hipwear::{HipModel, Summary};
 use serde_json::Value;
 
@@ -58,8 +58,8 @@ fn largest_error(case: &str, edit: impl FnOnce(&mut Params), accuracy: f64, skip
 type Case = (&'static str, fn(&mut Params), &'static [&'static str]);
 
 #[test]
-fn the_default_accuracy_meets_its_target_on_four_designs_of_the_study() {
-    let cases: [Case; 4] = [
+fn the_default_accuracy_meets_its_target_on_three_designs_of_the_study() {
+    let cases: [Case; 3] = [
         ("table4_head28mm", |_| {}, &[]),
         (
             "head22mm_clearance300um",
@@ -77,15 +77,6 @@ fn the_default_accuracy_meets_its_target_on_four_designs_of_the_study() {
             },
             &[],
         ),
-        // The interval mean's largest bias (docs/accuracy.md).
-        (
-            "head22mm_clearance20um",
-            |p| {
-                p.head_diameter = 0.022;
-                p.radial_clearance = 20e-6;
-            },
-            &["linear_wear_mm_per_year[kang2009]"],
-        ),
     ];
     for (case, edit, skip) in cases {
         let (error, label) = largest_error(case, edit, 1e-3, skip);
@@ -98,52 +89,4 @@ fn the_default_accuracy_meets_its_target_on_four_designs_of_the_study() {
 fn accuracy_1e_4_meets_its_target_on_the_paper_design() {
     let (error, label) = largest_error("table4_head28mm", |_| {}, 1e-4, &[]);
     assert!(error <= 1e-4, "{label} is {error:.2e} from the reference");
-}
-
-/// The summary of one builtin cycle at rho 60 with the sample interval `dt` (s) and the head's
-/// velocity `velocity`.
-fn coarse_mesh_summary(dt: f64, velocity: SampleVelocity) -> Value {
-    let params = Params {
-        mesh_resolution: 60,
-        wear_sample_interval: dt,
-        wear_sample_velocity: velocity,
-        ..Params::default()
-    };
-    let mut model = HipModel::builtin_walking(params, 1.0).expect("valid parameters");
-    model.advance_to(1.1).expect("the cycle runs");
-    assert_eq!(model.params().wear_sample_velocity, velocity);
-    serde_json::to_value(Summary::of(&model, 0.0)).expect("a summary serialises")
-}
-
-/// The largest relative difference between two summaries over the study's figures.
-fn largest_difference(a: &Value, b: &Value) -> f64 {
-    reference("table4_head28mm")
-        .iter()
-        .map(|(label, _)| (figure(a, label) - figure(b, label)).abs() / figure(b, label).abs())
-        .fold(0.0, f64::max)
-}
-
-#[test]
-fn the_interval_mean_leaves_out_the_vibration_that_midpoint_samples_alias() {
-    // The head vibrates on the liner faster than any sample interval; its velocity at the
-    // midpoints enters every element's slip at a phase that shifts with dt_w, its mean over
-    // each interval does not (docs/accuracy.md, "The time term").
-    let spread = |velocity| {
-        largest_difference(
-            &coarse_mesh_summary(2e-3, velocity),
-            &coarse_mesh_summary(2.5e-4, velocity),
-        )
-    };
-    let (mean, midpoint) = (
-        spread(SampleVelocity::IntervalMean),
-        spread(SampleVelocity::Instantaneous),
-    );
-    assert!(
-        mean < 1e-4,
-        "interval mean: 2e-3 s against 2.5e-4 s differ by {mean:.2e}"
-    );
-    assert!(
-        midpoint > 3e-4,
-        "midpoint: 2e-3 s against 2.5e-4 s differ by only {midpoint:.2e}"
-    );
 }

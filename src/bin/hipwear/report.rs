@@ -1,7 +1,7 @@
 //! Human-readable output: the summary table next to the paper's figures, and the parameter
 //! list.
 
-use hipwear::params::{Choice, GridChosenBy, ParamKind};
+use hipwear::params::{GridChosenBy, ParamKind};
 use hipwear::summary::{paper_figures, Summary};
 use std::fmt::Write;
 
@@ -49,10 +49,8 @@ pub fn table(s: &Summary, cycles: f64, gait: &str) -> String {
     };
     let _ = writeln!(
         out,
-        "grid: mesh_resolution {}, wear_sample_interval {:.4e} s, wear_sample_velocity {} ({why}; docs/accuracy.md)",
-        p.mesh_resolution,
-        p.wear_sample_interval,
-        p.wear_sample_velocity.name()
+        "grid: mesh_resolution {}, wear_sample_interval {:.4e} s ({why}; docs/accuracy.md)",
+        p.mesh_resolution, p.wear_sample_interval
     );
     let _ = writeln!(out, "{:<44}{:>14}{:>14}", "figure", "HipWear", "paper");
     let mut row = |name: &str, unit: &str, ours: String, theirs: String| {
