@@ -19,8 +19,9 @@
 //! part of the cut rings, so that the quadrature spans only the cut rings, from
 //! `psi_cut = |theta_o - beta|` to `psi_max`. There `phi_0` has a square-root end at `psi_cut`;
 //! the substitution `psi = psi_cut + (psi_max - psi_cut) t^2` makes the integrand smooth in `t`,
-//! and a Gauss-Legendre rule of [`RIM_NODES`] nodes integrates it to about 1e-12 relative
-//! (tested against an independent quadrature about the pole).
+//! and a Gauss-Legendre rule of [`RIM_NODES`] nodes integrates it to about 1e-13 relative
+//! (tested against an independent quadrature about the pole: at most 1.3e-13 over cuts from a
+//! sliver to past half; 12 nodes give 7.5e-11, 20 nodes round-off).
 //!
 //! The rim itself carries nothing beyond the truncated foundation: the liner's edge is taken as
 //! sharp, with no chamfer and no stress concentration at the edge.
@@ -31,7 +32,7 @@ use crate::math::PortableMath;
 use nalgebra::Vector3;
 
 /// Number of Gauss-Legendre nodes of the quadrature over the cut rings, 1.
-pub const RIM_NODES: usize = 32;
+pub const RIM_NODES: usize = 16;
 
 /// The liner's extent as the contact sees it: the cup pole and the opening angle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,18 +113,21 @@ impl Rim {
         let span = psi_max - psi_cut;
         // The nodes' terms a pass at a time: the passes of plain arithmetic (square roots and
         // divisions among it) vectorise, with the same correctly rounded operations and so the
-        // same bits as one node at a time, and the trigonometric calls stay one per node.
+        // same bits as one node at a time, and the trigonometric calls stay two per node.
         let (mut psi, mut jacobian) = ([0.0; RIM_NODES], [0.0; RIM_NODES]);
-        for ((psi, jacobian), (t, w)) in psi.iter_mut().zip(&mut jacobian).zip(GAUSS_LEGENDRE_32.iter()) {
+        for ((psi, jacobian), (t, w)) in psi.iter_mut().zip(&mut jacobian).zip(GAUSS_LEGENDRE_RIM.iter()) {
             // t in [0, 1]: psi = psi_cut + span t^2, dpsi = 2 span t dt.
             *psi = psi_cut + span * t * t;
             *jacobian = 2.0 * span * t * w;
         }
+        // One sine and cosine of the half angle per node: sin psi = 2 s c, cos psi = 1 - 2 s^2 and
+        // the chord |u - n|^2 = 4 s^2.
         let (mut sin_psi, mut cos_psi, mut chord2) = ([0.0; RIM_NODES], [0.0; RIM_NODES], [0.0; RIM_NODES]);
         for k in 0..RIM_NODES {
-            (sin_psi[k], cos_psi[k]) = psi[k].sin_cos_p();
-            let half = (0.5 * psi[k]).sin_p();
-            chord2[k] = 4.0 * half * half;
+            let (s, c) = (0.5 * psi[k]).sin_cos_p();
+            sin_psi[k] = 2.0 * s * c;
+            cos_psi[k] = 1.0 - 2.0 * s * s;
+            chord2[k] = 4.0 * s * s;
         }
         let (mut pressure, mut q) = ([0.0; RIM_NODES], [0.0; RIM_NODES]);
         if delta > 0.0 {
@@ -169,7 +173,7 @@ impl Rim {
 }
 
 /// Gauss-Legendre nodes and weights on [0, 1], [`RIM_NODES`] of them.
-static GAUSS_LEGENDRE_32: std::sync::LazyLock<[(f64, f64); RIM_NODES]> = std::sync::LazyLock::new(|| {
+static GAUSS_LEGENDRE_RIM: std::sync::LazyLock<[(f64, f64); RIM_NODES]> = std::sync::LazyLock::new(|| {
     let mut rule = [(0.0, 0.0); RIM_NODES];
     for (node, (x, w)) in rule.iter_mut().zip(gauss_legendre(RIM_NODES)) {
         *node = (0.5 * (1.0 - x), 0.5 * w);
@@ -213,6 +217,11 @@ mod tests {
         let psi_max = law.half_angle(delta);
         let (sb, cb) = beta.sin_cos();
         let cos_psi_max = psi_max.cos();
+        // Its own rule in chi, on [0, 1], of twice the nodes of the one under test.
+        let rule: Vec<(f64, f64)> = gauss_legendre(32)
+            .into_iter()
+            .map(|(x, w)| (0.5 * (1.0 - x), 0.5 * w))
+            .collect();
         // Frame: pole p = z, n = (sin beta, 0, cos beta).
         let n = Vector3::new(sb, 0.0, cb);
         let ring = |theta: f64| -> Vector3<f64> {
@@ -226,7 +235,7 @@ mod tests {
             };
             let chi_0 = r.acos();
             let mut total = Vector3::zeros();
-            for (t, w) in GAUSS_LEGENDRE_32.iter() {
+            for (t, w) in &rule {
                 for half in [0.5 * t, 0.5 + 0.5 * t] {
                     let chi = chi_0 * half;
                     let u = Vector3::new(st * chi.cos(), st * chi.sin(), ct);
@@ -290,7 +299,7 @@ mod tests {
                 let b = brute_force(&law, delta, beta, opening);
                 let error = (r.force - b).norm() / b.norm();
                 assert!(
-                    error <= 1e-9,
+                    error <= 1e-12,
                     "delta {delta:e}, cut {cut}: {error:e} ({:?} against {b:?})",
                     r.force
                 );
