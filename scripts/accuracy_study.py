@@ -166,14 +166,16 @@ def reference(cache):
         figs = {}
         for fig in FIGURES:
             f, m, t = value(fine, fig), value(coarse_mesh, fig), value(coarse_time, fig)
-            dm, dt = (f - m) / 3.0, (f - t) / 3.0
-            figs[label(fig)] = {"value": f + dm + dt, "uncertainty": abs(dm) + abs(dt), "fine": f}
+            by_mesh, by_time = (f - m) / 3.0, (f - t) / 3.0
+            figs[label(fig)] = {"value": f + by_mesh + by_time, "uncertainty": abs(by_mesh) + abs(by_time),
+                                "fine": f}
         if "yearly" in fine:
             fy, my, ty = (multiyear_values(x) for x in (fine, coarse_mesh, coarse_time))
             for k in fy:
-                dm, dt = (fy[k] - my[k]) / 3.0, (fy[k] - ty[k]) / 3.0
-                figs[f"year{len(fine['yearly'])}.{k}"] = {"value": fy[k] + dm + dt,
-                                                          "uncertainty": abs(dm) + abs(dt), "fine": fy[k]}
+                by_mesh, by_time = (fy[k] - my[k]) / 3.0, (fy[k] - ty[k]) / 3.0
+                figs[f"year{len(fine['yearly'])}.{k}"] = {"value": fy[k] + by_mesh + by_time,
+                                                          "uncertainty": abs(by_mesh) + abs(by_time),
+                                                          "fine": fy[k]}
         out["cases"][name] = {"args": [a.replace(ROOT + "/", "") for a in args], "figures": figs,
                               "grid": {"mesh_resolution": rho, "wear_sample_interval": dt},
                               "fine_run_time_s": fine["run_time_s"]}
