@@ -8,9 +8,9 @@ weight, Eq. 15 and Eq. 26, computed here on its own from docs/model.md's formula
     python3 scripts/accuracy_fit.py [target/accuracy/runs.json]
 
 Prints, per case, `a`, the largest `e (a/h)^2` over the meshes with `h/a` below 0.06 and the
-largest `e / dt_w^2` over the intervals, among the figures inside the error model and above the
-noise floor (1e-6), then the largest of each over all cases: `C_MESH` and `C_TIME` of
-src/params/grid.rs.
+largest `e / dt_w^2` over the intervals the grid rule can choose (up to 3.9e-4 s) and over all
+of them, among the figures inside the error model and above the noise floor (1e-6), then the
+largest of each over all cases: `C_MESH` and `C_TIME` of src/params/grid.rs.
 """
 import json
 import math
@@ -23,6 +23,8 @@ import accuracy_study as study  # noqa: E402
 
 BW = 85.0 * 9.81
 NOISE = 1e-6
+#: The longest interval the grid rule chooses, s (`CHOSEN_INTERVAL_RANGE` of src/params/grid.rs).
+LONGEST_CHOSEN = 3.9e-4
 
 
 def design(args):
@@ -78,8 +80,8 @@ def main():
     path = sys.argv[1] if len(sys.argv) > 1 else study.CACHE
     with open(path) as f:
         cache = json.load(f)
-    worst_m, worst_t = (0, ""), (0, "")
-    print(f"{'case':28s} {'a mm':>6s} {'C_mesh':>8s} {'C_time 1/s^2':>12s}")
+    worst_m, worst_t, worst_all = (0, ""), (0, ""), (0, "")
+    print(f"{'case':28s} {'a mm':>6s} {'C_mesh':>8s} {'C_time 1/s^2':>12s} {'all dt_w':>9s}")
     for name, args in study.cases().items():
         if name == "ten_years_updated":
             continue
@@ -88,7 +90,7 @@ def main():
         fine_t = cache.get(f"{name}|dt=5e-05|rho=360")
         if not fine_m or not fine_t:
             continue
-        cm = ct = 0.0
+        cm = ct = ct_all = 0.0
         for rho in study.MESH_SEQUENCE:
             s = cache.get(f"{name}|dt=5e-05|rho={rho}")
             if s:
@@ -101,10 +103,14 @@ def main():
             if s:
                 e = study.largest_inside(study.relative_to(s, fine_t))
                 if e > NOISE:
-                    ct = max(ct, e / dt ** 2)
-        print(f"{name:28s} {a * 1e3:6.2f} {cm:8.3g} {ct:12.4g}")
+                    ct_all = max(ct_all, e / dt ** 2)
+                    if dt <= LONGEST_CHOSEN:
+                        ct = max(ct, e / dt ** 2)
+        print(f"{name:28s} {a * 1e3:6.2f} {cm:8.3g} {ct:12.4g} {ct_all:9.4g}")
         worst_m, worst_t = max(worst_m, (cm, name)), max(worst_t, (ct, name))
-    print(f"largest C_mesh {worst_m[0]:.3g} ({worst_m[1]}), largest C_time {worst_t[0]:.3g} ({worst_t[1]})")
+        worst_all = max(worst_all, (ct_all, name))
+    print(f"largest C_mesh {worst_m[0]:.3g} ({worst_m[1]}), largest C_time {worst_t[0]:.3g} ({worst_t[1]}); "
+          f"over every interval {worst_all[0]:.3g} ({worst_all[1]})")
 
 
 if __name__ == "__main__":

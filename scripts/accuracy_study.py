@@ -5,6 +5,7 @@ error against mesh resolution and wear sample interval, and the check of `accura
     python3 scripts/accuracy_study.py reference   # docs/accuracy/reference.json (about 15 min)
     python3 scripts/accuracy_study.py errors      # docs/accuracy/errors.json: error against grid
     python3 scripts/accuracy_study.py check       # every case at accuracy 1e-3 and 1e-4
+                                                  # (--targets 3e-3,1e-2: other targets)
     python3 scripts/accuracy_study.py plot        # docs/accuracy.png, error against cost
 
 Each run is `hipwear simulate --json --quiet` with `--set` options; results are cached in
@@ -88,6 +89,7 @@ def cases():
         for cl in (20, 300):
             c[f"head{d}mm_clearance{cl}um"] = ["--set", f"head_diameter={d}mm", "--set", f"radial_clearance={cl}um"]
     c["edge_loading_65_25deg"] = ["--set", "cup_inclination=65deg", "--set", "cup_anteversion=25deg"]
+    c["edge_loading_70_40deg"] = ["--set", "cup_inclination=70deg", "--set", "cup_anteversion=40deg"]
     c["fast_heel_strike"] = ["--gait", fast_heel_strike_gait()]
     c["ten_years_updated"] = ["--set", "service_years=10", "--set", "geometry_update_cycles=1000000"]
     return c
@@ -312,7 +314,13 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("step", choices=["reference", "errors", "check", "plot"])
     ap.add_argument("--fresh", action="store_true", help="ignore the cached runs")
+    ap.add_argument("--targets", default="1e-3,1e-4", metavar="A,B,...",
+                    help="the accuracies `check` runs (default 1e-3,1e-4)")
     a = ap.parse_args()
+    try:
+        targets = tuple(float(t) for t in a.targets.split(","))
+    except ValueError:
+        sys.exit(f"accuracy_study: --targets {a.targets} must be numbers separated by commas, e.g. 3e-3,1e-2")
     if not os.access(HIPWEAR, os.X_OK):
         sys.exit(f"accuracy_study: {HIPWEAR} not found; run `cargo build --release` first")
     cache = load_cache(a.fresh)
@@ -321,7 +329,7 @@ def main():
     elif a.step == "errors":
         errors(cache)
     elif a.step == "check":
-        sys.exit(0 if check(cache) else 1)
+        sys.exit(0 if check(cache, targets) else 1)
     else:
         plot(cache)
 

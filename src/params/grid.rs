@@ -36,8 +36,12 @@ pub const REFERENCE_LOAD_BW: f64 = 1.0;
 
 /// Coarsest and finest mesh resolution the rule chooses, 1.
 pub const CHOSEN_MESH_RANGE: (u32, u32) = (24, 720);
-/// Shortest and longest wear sample interval the rule chooses, s.
-pub const CHOSEN_INTERVAL_RANGE: (f64, f64) = (1e-5, 2e-3);
+/// Shortest and longest wear sample interval the rule chooses, s. The longest is about the
+/// default accuracy's interval (3.89e-4 s): longer ones alias the head's vibration into errors
+/// above 1e-3 on a cup whose patch the rim cuts all cycle (the 70/40 deg cup of the study: 1.4e-3
+/// at 5e-4 s, 1.3e-2 at 1.4e-3 s; docs/accuracy.md), so a target coarser than 1e-3 coarsens the
+/// mesh only.
+pub const CHOSEN_INTERVAL_RANGE: (f64, f64) = (1e-5, 3.9e-4);
 
 /// Who chose the grid (the summary's `parameters.grid_chosen_by`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -155,7 +159,11 @@ mod tests {
                     "{accuracy} {head}: {e_mesh:e}"
                 );
             }
-            assert!((e_time - 0.5 * accuracy).abs() < 1e-9 * accuracy, "{e_time:e}");
+            if g.wear_sample_interval < CHOSEN_INTERVAL_RANGE.1 {
+                assert!((e_time - 0.5 * accuracy).abs() < 1e-9 * accuracy, "{e_time:e}");
+            } else {
+                assert!(e_time < 0.5 * accuracy, "{accuracy}: {e_time:e}");
+            }
         }
     }
 
@@ -176,5 +184,10 @@ mod tests {
         assert!(at(1e-3, 300e-6).mesh_resolution > coarse.mesh_resolution);
         // The finest grid the rule gives stays within the mesh's limit.
         assert!(at(1e-5, 300e-6).mesh_resolution <= CHOSEN_MESH_RANGE.1);
+        // A coarser target than the default coarsens the mesh, not the sample interval.
+        let (loose, default) = (at(1e-2, 80e-6), at(1e-3, 80e-6));
+        assert!(loose.mesh_resolution < default.mesh_resolution);
+        assert_eq!(loose.wear_sample_interval, CHOSEN_INTERVAL_RANGE.1);
+        assert!(default.wear_sample_interval < CHOSEN_INTERVAL_RANGE.1);
     }
 }
