@@ -117,7 +117,7 @@ fn main() {
                 ..Params::default()
             };
             let mut model = HipModel::builtin_walking(rho_360, 1.0).unwrap();
-            assert_eq!(model.params().mesh_resolution, 360);
+            assert_eq!(model.params().mesh_resolution, RHO as u32);
             model.advance_to(1.1).unwrap();
             std::hint::black_box(model.damage());
             model

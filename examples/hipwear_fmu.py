@@ -237,10 +237,9 @@ def read_gait_csv(path, body_mass=None):
         return parse_gait_csv(f.read(), path, body_mass)
 
 
-def parse_gait_csv(text, path, body_mass=None):
-    """A CSV gait (docs/studies.md: `time[s]`, `hip_force_x[N]`... in any order, `#` comments)
-    as (times in s, signals[6][n] in N and rad); `path` names it in errors. Forces in %BW need
-    `body_mass` (kg)."""
+def gait_csv_rows(text, path):
+    """A CSV gait's rows without its `#` comments, and its header as {column name: (index,
+    unit)}; `path` names it in errors."""
     lines = (line for line in text.splitlines() if not line.lstrip().startswith("#"))
     rows = [r for r in csv.reader(lines) if r]
     if len(rows) < 3:
@@ -249,6 +248,20 @@ def parse_gait_csv(text, path, body_mass=None):
     for k, cell in enumerate(rows[0]):
         name, _, unit = cell.strip().partition("[")
         header[name.strip()] = (k, unit.rstrip("]").strip())
+    return rows, header
+
+
+def gait_csv_in_body_weight(text, path):
+    """Whether a CSV gait gives a force in %BW, which a body mass scales."""
+    _, header = gait_csv_rows(text, path)
+    return any(header.get(name, (None, ""))[1] == "%BW" for name in INPUTS[:3])
+
+
+def parse_gait_csv(text, path, body_mass=None):
+    """A CSV gait (docs/studies.md: `time[s]`, `hip_force_x[N]`... in any order, `#` comments)
+    as (times in s, signals[6][n] in N and rad); `path` names it in errors. Forces in %BW need
+    `body_mass` (kg)."""
+    rows, header = gait_csv_rows(text, path)
     try:
         data = np.array([[float(x) for x in r] for r in rows[1:]], dtype=float)
     except ValueError:

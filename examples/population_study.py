@@ -54,8 +54,9 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import hipwear_fmu  # noqa: E402
-from hipwear_fmu import (InputError, NotAKnotSpline, Session, add_trial_options, parse_gait_csv,  # noqa: E402
-                         parse_settings, trial_on_grid, trial_options, whole_strides, zero_lag_lowpass)
+from hipwear_fmu import (InputError, NotAKnotSpline, Session, add_trial_options, gait_csv_in_body_weight,  # noqa: E402
+                         parse_gait_csv, parse_settings, trial_on_grid, trial_options, whole_strides,
+                         zero_lag_lowpass)
 
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
 BUILTIN = "builtin_walking"
@@ -113,16 +114,6 @@ def csv_signals(text, gait, body_mass, lowpass):
     return times, signals
 
 
-def in_body_weight(text, gait):
-    """Whether a CSV gait's forces are in %BW, so that each patient's body mass scales them
-    (`parse_gait_csv` refuses them without a body mass, and only them)."""
-    try:
-        parse_gait_csv(text, gait, None)
-    except InputError:
-        return True
-    return False
-
-
 def trial_files(gait):
     """`MOTION.mot+FORCES.sto` -> (motion, forces), else None."""
     motion, plus, forces = gait.partition("+")
@@ -163,7 +154,7 @@ def load_activities(specs, trial_options, step):
             splines = [NotAKnotSpline(times, s) for s in signals]
             start, stop, strikes, note = whole_strides(splines, (times[0], times[-1]), (times[0], times[-1]))
             strides = max(len(strikes) - 1, 1)
-            if in_body_weight(text, gait):
+            if gait_csv_in_body_weight(text, gait):
                 table = {"csv": text, "start": start, "stop": stop, "strides": strides, "lowpass": lowpass}
             else:
                 # Forces in N or kN: every patient's inputs are these, put on the grid once.
