@@ -239,11 +239,18 @@ def read_gait_csv(path, body_mass=None):
 
 def gait_csv_rows(text, path):
     """A CSV gait's rows without its `#` comments, and its header as {column name: (index,
-    unit)}; `path` names it in errors."""
+    unit)}; `path` names it in errors. A leading byte-order mark (a spreadsheet's "CSV UTF-8")
+    is dropped."""
+    text = text.removeprefix("\ufeff")
     lines = (line for line in text.splitlines() if not line.lstrip().startswith("#"))
     rows = [r for r in csv.reader(lines) if r]
     if len(rows) < 3:
         raise InputError(f"{path}: needs a header and at least two rows")
+    if len(rows[0]) == 1:
+        separator = next((name for c, name in ((";", "`;`"), ("\t", "tabs")) if c in rows[0][0]), None)
+        if separator:
+            raise InputError(f"{path}: the columns are separated by {separator}, not by commas: save the table "
+                             "as comma-separated values with a point as the decimal mark")
     header = {}
     for k, cell in enumerate(rows[0]):
         name, _, unit = cell.strip().partition("[")

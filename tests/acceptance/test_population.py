@@ -203,3 +203,16 @@ def test_a_recorded_multi_rate_trial_gives_the_clis_figures(fmu, tmp_path):
         for key in FIGURES:
             ours = single[key]["kang2008"] if isinstance(single[key], dict) else single[key]
             assert rel(row[key], ours) < 5e-3, (key, row[key], ours)
+
+
+def test_a_spreadsheets_csv_utf8_reads_like_the_plain_file_and_other_separators_are_named():
+    # A spreadsheet's "CSV UTF-8": a byte-order mark and CRLF line ends, as the CLI reads it.
+    from hipwear_fmu import InputError, parse_gait_csv
+
+    walk = subprocess.run([CLI, "cycle", "builtin_walking"], capture_output=True, text=True, check=True).stdout
+    times, signals = parse_gait_csv(walk, "plain.csv")
+    marked_times, marked_signals = parse_gait_csv("\ufeff" + walk.replace("\n", "\r\n"), "marked.csv")
+    assert np.array_equal(times, marked_times) and np.array_equal(signals, marked_signals)
+    for separator, named in [(";", "separated by `;`"), ("\t", "separated by tabs")]:
+        with pytest.raises(InputError, match=named):
+            parse_gait_csv(walk.replace(",", separator), "separated.csv")

@@ -108,6 +108,43 @@ fn parameter_files_are_read() {
 }
 
 #[test]
+fn a_spreadsheets_csv_utf8_is_read_like_the_plain_file_and_other_separators_are_named() {
+    let dir = std::env::temp_dir().join(format!("hipwear-cli-spreadsheet-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cycle = hipwear(&["cycle", "builtin_walking"]);
+    assert!(cycle.status.success());
+    let plain = String::from_utf8(cycle.stdout).unwrap();
+    let (plain_path, marked_path) = (dir.join("plain.csv"), dir.join("marked.csv"));
+    std::fs::write(&plain_path, &plain).unwrap();
+    // What a spreadsheet's "CSV UTF-8" writes: a byte-order mark and CRLF line ends.
+    std::fs::write(&marked_path, format!("\u{feff}{}", plain.replace('\n', "\r\n"))).unwrap();
+    let run = |gait: &std::path::Path| {
+        let out = hipwear(&["simulate", "--json", "--quiet", "--gait", gait.to_str().unwrap()]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let mut v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v.as_object_mut().unwrap().remove("run_time_s");
+        v.as_object_mut().unwrap().remove("gait");
+        v
+    };
+    assert_eq!(run(&plain_path), run(&marked_path));
+    let params = dir.join("marked.json");
+    std::fs::write(&params, "\u{feff}{\"wear_law\": \"kang2009\", \"mesh_resolution\": 45}").unwrap();
+    let out = hipwear(&["simulate", "--json", "--quiet", "--params", params.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["wear_law"], "kang2009");
+    for (separator, named) in [(";", "separated by `;`"), ("\t", "separated by tabs")] {
+        let path = dir.join("separated.csv");
+        std::fs::write(&path, plain.replace(',', separator)).unwrap();
+        let out = hipwear(&["simulate", "--quiet", "--gait", path.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.contains("separated.csv, line 1") && err.contains(named), "{err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn describe_lists_every_parameter() {
     let out = hipwear(&["describe"]);
     assert!(out.status.success());

@@ -100,10 +100,11 @@ pub enum Command {
 
 fn read_params_file(path: &str) -> Result<Params, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read the parameter file {path}: {e}"))?;
+    let text = hipwear::gait::readers::without_byte_order_mark(&text);
     let parsed = if path.ends_with(".json") {
-        Params::from_json_str(&text)
+        Params::from_json_str(text)
     } else if path.ends_with(".toml") {
-        Params::from_toml_str(&text)
+        Params::from_toml_str(text)
     } else {
         return Err(format!("the parameter file {path} must end in .toml or .json"));
     };
@@ -211,7 +212,7 @@ fn cycles(text: &str) -> Result<f64, String> {
     text.parse::<f64>()
         .ok()
         .filter(|c| c.is_finite() && *c > 0.0 && *c <= 1e4)
-        .ok_or_else(|| format!("`--cycles` needs a number of cycles between 0 and 10000, not `{text}`"))
+        .ok_or_else(|| format!("`--cycles` needs a number of cycles above 0 and at most 10000, not `{text}`"))
 }
 
 fn period(text: &str) -> Result<f64, String> {

@@ -36,6 +36,20 @@ pub fn parse_table(file: &str, text: &str) -> Result<Table, ReadError> {
         column: None,
         message: "the file is empty".into(),
     })?;
+    if !header.contains(',') {
+        if let Some(separator) = [(';', "`;`"), ('\t', "tabs")].iter().find(|(c, _)| header.contains(*c)) {
+            return Err(ReadError {
+                file: file.into(),
+                line: Some(header_line),
+                column: None,
+                message: format!(
+                    "the columns are separated by {}, not by commas: save the table as comma-separated \
+                     values with a point as the decimal mark",
+                    separator.1
+                ),
+            });
+        }
+    }
     let (names, units): (Vec<String>, Vec<String>) = header.split(',').map(name_and_unit).unzip();
     let (rows, row_lines) = parse_rows(file, &names, lines, |l| l.split(',').collect())?;
     if rows.is_empty() {

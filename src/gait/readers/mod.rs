@@ -254,7 +254,14 @@ pub fn parse_rows<'a>(
     Ok((rows, numbers))
 }
 
-/// Reads a whole file as UTF-8 text, with the file named in the error.
+/// `text` without the byte-order mark (U+FEFF) that spreadsheet programs write at the start of
+/// a UTF-8 file ("CSV UTF-8"): it is no part of the first column's name.
+pub fn without_byte_order_mark(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
+/// Reads a whole file as UTF-8 text, with the file named in the error; a leading byte-order
+/// mark is dropped.
 pub fn read_text(path: &str) -> Result<String, ReadError> {
     let bytes = std::fs::read(path).map_err(|e| ReadError {
         file: path.into(),
@@ -268,6 +275,10 @@ pub fn read_text(path: &str) -> Result<String, ReadError> {
         column: None,
         message: format!("is not UTF-8 text ({e})"),
     })?;
+    let text = match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
+    };
     if text.trim().is_empty() {
         return Err(ReadError {
             file: path.into(),
