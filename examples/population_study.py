@@ -223,6 +223,19 @@ def pin_workers(client):
         client.run(pin_to_core, cores[k % len(cores)], workers=[address])
 
 
+#: Dask settings of a LocalCluster whose workers only run simulations. The sampling profiler
+#: (a stack every 10 ms), the event loops' 20 ms tick and the memory and system monitors wake
+#: threads that take their time from the cores the workers are pinned to; at these intervals
+#: the same 200 patients took 4-10% less time (BENCHMARKS.md, "The grid chosen from accuracy").
+#: A cluster given by `--scheduler` keeps its own settings.
+QUIET_LOCAL_CLUSTER = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
+
+
 def simulate_batch(fmu_bytes, jobs, activities, common, step):
     """One task: several (patient, design) pairs through one unpacked FMU, so that Dask's
     hand-off and the FMU's unpacking are paid once per batch. Returns their rows."""
@@ -495,6 +508,7 @@ def main(argv=None):
         print(f"population_study: {e}", file=sys.stderr)
         sys.exit(2)
 
+    import dask
     from dask.distributed import Client, LocalCluster, as_completed
     import cloudpickle
 
@@ -511,6 +525,7 @@ def main(argv=None):
                   file=sys.stderr)
             sys.exit(2)
     else:
+        dask.config.set(QUIET_LOCAL_CLUSTER)
         cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None)
         client = Client(cluster)
         pin_workers(client)
