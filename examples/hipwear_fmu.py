@@ -243,7 +243,9 @@ def gait_csv_rows(text, path):
     is dropped."""
     text = text.removeprefix("\ufeff")
     lines = (line for line in text.splitlines() if not line.lstrip().startswith("#"))
-    rows = [r for r in csv.reader(lines) if r]
+    # A comma at the end of a line (as spreadsheets and MATLAB's writers leave it) ends the last
+    # cell rather than opening an empty one, as the CLI reads it.
+    rows = [r[:-1] if len(r) > 1 and not r[-1].strip() else r for r in csv.reader(lines) if r]
     if len(rows) < 3:
         raise InputError(f"{path}: needs a header and at least two rows")
     if len(rows[0]) == 1:

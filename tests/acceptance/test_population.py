@@ -206,13 +206,16 @@ def test_a_recorded_multi_rate_trial_gives_the_clis_figures(fmu, tmp_path):
 
 
 def test_a_spreadsheets_csv_utf8_reads_like_the_plain_file_and_other_separators_are_named():
-    # A spreadsheet's "CSV UTF-8": a byte-order mark and CRLF line ends, as the CLI reads it.
+    # A spreadsheet's "CSV UTF-8": a byte-order mark and CRLF line ends, and a comma at the end
+    # of each line, as the CLI reads them.
     from hipwear_fmu import InputError, parse_gait_csv
 
     walk = subprocess.run([CLI, "cycle", "builtin_walking"], capture_output=True, text=True, check=True).stdout
     times, signals = parse_gait_csv(walk, "plain.csv")
     marked_times, marked_signals = parse_gait_csv("\ufeff" + walk.replace("\n", "\r\n"), "marked.csv")
     assert np.array_equal(times, marked_times) and np.array_equal(signals, marked_signals)
+    trailing_times, trailing_signals = parse_gait_csv(walk.replace("\n", ",\n"), "trailing.csv")
+    assert np.array_equal(times, trailing_times) and np.array_equal(signals, trailing_signals)
     for separator, named in [(";", "separated by `;`"), ("\t", "separated by tabs")]:
         with pytest.raises(InputError, match=named):
             parse_gait_csv(walk.replace(",", separator), "separated.csv")

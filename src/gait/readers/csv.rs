@@ -50,8 +50,8 @@ pub fn parse_table(file: &str, text: &str) -> Result<Table, ReadError> {
             });
         }
     }
-    let (names, units): (Vec<String>, Vec<String>) = header.split(',').map(name_and_unit).unzip();
-    let (rows, row_lines) = parse_rows(file, &names, lines, |l| l.split(',').collect())?;
+    let (names, units): (Vec<String>, Vec<String>) = cells(header).map(name_and_unit).unzip();
+    let (rows, row_lines) = parse_rows(file, &names, lines, |l| cells(l).collect())?;
     if rows.is_empty() {
         return Err(ReadError {
             file: file.into(),
@@ -67,6 +67,13 @@ pub fn parse_table(file: &str, text: &str) -> Result<Table, ReadError> {
         rows,
         lines: row_lines,
     })
+}
+
+/// A line's cells: split at commas, a comma at the end of the line (as spreadsheets and
+/// MATLAB's writers leave it) ending the last cell rather than opening an empty one.
+fn cells(line: &str) -> std::str::Split<'_, char> {
+    let line = line.trim_end();
+    line.strip_suffix(',').unwrap_or(line).split(',')
 }
 
 /// Scale of a unit to SI for a column of the given kind, or `None` if the unit is unknown.
@@ -200,5 +207,15 @@ mod tests {
         );
         let m = message(&format!("{HEADER}\n"));
         assert!(m.contains("no data rows"), "{m}");
+    }
+
+    #[test]
+    fn a_comma_at_the_end_of_each_line_opens_no_empty_column() {
+        let text = format!("{HEADER}\n0,1,2,3,4,5,6\n0.1,1,2,3,4,5,6\n");
+        let plain = parse_table("gait.csv", &text).unwrap();
+        let trailing = parse_table("gait.csv", &text.replace('\n', ",\r\n")).unwrap();
+        assert_eq!((trailing.names, trailing.rows), (plain.names, plain.rows));
+        let m = message(&format!("{HEADER}\n0,1,2,3,4,5,6\n0.1,1,2,,4,5,6\n"));
+        assert!(m.contains("line 3, column `hip_force_z`"), "{m}");
     }
 }

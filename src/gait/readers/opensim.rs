@@ -381,7 +381,11 @@ pub fn parse_storage(file: &str, text: &str) -> Result<(Table, bool), ReadError>
 }
 
 /// Cells of a storage line: tab-separated, or whitespace-separated without tabs.
+/// A line's cells: split at tabs where it has any (a tab at the end of the line, as some
+/// exporters write, ends the last cell rather than opening an empty one), else at runs of
+/// spaces.
 fn split_cells(line: &str) -> Vec<&str> {
+    let line = line.trim_end();
     if line.contains('\t') {
         line.split('\t').collect()
     } else {
@@ -539,5 +543,18 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("ik.mot, line 3, column `x`"), "{err}");
+    }
+
+    #[test]
+    fn a_tab_at_the_end_of_each_line_opens_no_empty_column() {
+        let text = "Coordinates\nendheader\ntime\thip_flexion_r\n0\t10\n1\t20\n";
+        let (plain, _) = parse_storage("ik.mot", text).unwrap();
+        let (trailing, _) = parse_storage("ik.mot", &text.replace('\n', "\t\r\n")).unwrap();
+        assert_eq!((trailing.names, trailing.rows), (plain.names, plain.rows));
+        // A cell left empty inside a row is still a fault of that row.
+        let err = parse_storage("ik.mot", "endheader\ntime\tx\ty\n0\t\t1\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("line 3, column `x`"), "{err}");
     }
 }
