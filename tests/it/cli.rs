@@ -145,6 +145,52 @@ fn a_spreadsheets_csv_utf8_is_read_like_the_plain_file_and_other_separators_are_
 }
 
 #[test]
+fn an_output_folder_is_checked_before_the_run_and_a_failed_write_keeps_the_summary() {
+    let dir = std::env::temp_dir().join(format!("hipwear-cli-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a_file");
+    std::fs::write(&file, "").unwrap();
+    for (out, needle) in [
+        (file.clone(), "is a file, not a folder"),
+        (file.join("sub"), "the folder cannot be made, as"),
+    ] {
+        let started = std::time::Instant::now();
+        let run = hipwear(&["simulate", "--quiet", "--out", out.to_str().unwrap()]);
+        assert_eq!(run.status.code(), Some(2));
+        assert!(run.stdout.is_empty());
+        let err = String::from_utf8(run.stderr).unwrap();
+        assert!(err.contains(out.to_str().unwrap()) && err.contains(needle), "{err}");
+        assert!(started.elapsed().as_secs_f64() < 5.0, "refused before the run");
+    }
+    assert!(
+        std::fs::read_dir(&dir).unwrap().count() == 1,
+        "the probe leaves nothing behind"
+    );
+    // A folder that takes no summary.json (a folder of that name is in the way): the run's
+    // summary is still printed, and the status says the folder was not written.
+    let blocked = dir.join("blocked");
+    std::fs::create_dir_all(blocked.join("summary.json")).unwrap();
+    let run = hipwear(&[
+        "simulate",
+        "--json",
+        "--quiet",
+        "--set",
+        "mesh_resolution=45",
+        "--out",
+        blocked.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert!(v["linear_wear_mm_per_year"]["kang2008"].as_f64().unwrap() > 0.0);
+    let err = String::from_utf8(run.stderr).unwrap();
+    assert!(
+        err.contains("could not write the results") && err.contains("standard output"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn describe_lists_every_parameter() {
     let out = hipwear(&["describe"]);
     assert!(out.status.success());

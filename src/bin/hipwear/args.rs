@@ -5,7 +5,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use hipwear::gait::readers::opensim::{ForceBody, ForceFrame, OpenSimOptions};
 use hipwear::gait::trial::{StrideChoice, TimeWindow};
 use hipwear::params::Params;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// What `hipwear describe` prints.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -480,6 +480,9 @@ fn run_options(a: RunArgs, activity_texts: Vec<String>, sweep_axes: Option<&[Str
             "`--cycles {cycles}` repeats the span as one cycle; it cannot be combined with `--strides` other than 1"
         ));
     }
+    if let Some(dir) = &a.out {
+        output_folder_can_be_written(dir)?;
+    }
     let kernel_threads = if sweep {
         1
     } else {
@@ -500,6 +503,42 @@ fn run_options(a: RunArgs, activity_texts: Vec<String>, sweep_axes: Option<&[Str
         quiet: a.quiet,
         kernel_threads,
     })
+}
+
+/// Refuses, before any work, an `--out` folder that is not a folder that can be written and
+/// cannot be made: a file is created and removed in the folder, or in the nearest folder
+/// above it that exists, so that bad input leaves nothing behind and a run of minutes is not
+/// lost at its end.
+fn output_folder_can_be_written(dir: &Path) -> Result<(), String> {
+    let shown = dir.display();
+    if dir.exists() && !dir.is_dir() {
+        return Err(format!("`--out {shown}` is a file, not a folder"));
+    }
+    let mut existing = dir;
+    while !existing.exists() {
+        existing = match existing.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+    }
+    if !existing.is_dir() {
+        return Err(format!(
+            "`--out {shown}`: the folder cannot be made, as {} is a file",
+            existing.display()
+        ));
+    }
+    let probe = existing.join(format!(".hipwear-write-test-{}", std::process::id()));
+    match std::fs::OpenOptions::new().write(true).create_new(true).open(&probe) {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) if existing == dir => Err(format!("`--out {shown}`: the folder cannot be written: {e}")),
+        Err(e) => Err(format!(
+            "`--out {shown}`: the folder cannot be made in {}: {e}",
+            existing.display()
+        )),
+    }
 }
 
 /// Splits `--activity GAIT[@T0:T1]:CYCLES_PER_YEAR` at its last colon; the number must be

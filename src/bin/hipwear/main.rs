@@ -237,15 +237,15 @@ fn each_stride(p: &run::Prepared, quiet: bool) -> Vec<Result<hipwear::summary::S
     )
 }
 
-/// Writes the output folder (if asked) and prints the summary as JSON or as the table.
+/// Writes the output folder (if asked) and prints the summary as JSON or as the table; the
+/// summary is printed even where the folder could not be written (exit status 1).
 fn report_summary(o: &RunOptions, summary: &Summary, study: &[hipwear::report::StudyRun], label: &str) -> ExitCode {
-    if let Some(dir) = &o.out {
-        if let Err(e) = hipwear::report::write_study(dir, study, summary) {
-            eprintln!("hipwear: could not write the results to {}: {e}", dir.display());
-            return ExitCode::from(EXIT_RUN);
-        }
-    }
-    if o.json {
+    let written = o.out.as_ref().map_or(Ok(()), |dir| {
+        hipwear::report::write_study(dir, study, summary)
+            .map(drop)
+            .map_err(|e| format!("could not write the results to {}: {e}", dir.display()))
+    });
+    let printed = if o.json {
         match serde_json::to_string_pretty(summary) {
             Ok(text) => emit(&(text + "\n")),
             Err(e) => {
@@ -255,6 +255,19 @@ fn report_summary(o: &RunOptions, summary: &Summary, study: &[hipwear::report::S
         }
     } else {
         emit(&report::table(summary, o.cycles, label))
+    };
+    after_writing(written, printed)
+}
+
+/// The exit status once the summary is printed: 1 with the sentence where the output folder
+/// could not be written, else the printing's.
+fn after_writing(written: Result<(), String>, printed: ExitCode) -> ExitCode {
+    match written {
+        Ok(()) => printed,
+        Err(e) => {
+            eprintln!("hipwear: {e}; the summary is on standard output");
+            ExitCode::from(EXIT_RUN)
+        }
     }
 }
 
@@ -279,23 +292,21 @@ fn sweep(axes: &[(String, Vec<String>)], o: &RunOptions, jobs: usize) -> ExitCod
             return ExitCode::from(status);
         }
     };
-    if let Some(dir) = &o.out {
+    let written = o.out.as_ref().map_or(Ok(()), |dir| {
         let json = serde_json::to_string_pretty(&summaries).unwrap_or_default() + "\n";
-        let written = std::fs::create_dir_all(dir)
+        std::fs::create_dir_all(dir)
             .and_then(|()| {
                 hipwear::report::write_atomic(&dir.join("sweep.csv"), sweep::csv(&designs, &summaries).as_bytes())
             })
-            .and_then(|()| hipwear::report::write_atomic(&dir.join("sweep.json"), json.as_bytes()));
-        if let Err(e) = written {
-            eprintln!("hipwear: could not write the sweep to {}: {e}", dir.display());
-            return ExitCode::from(EXIT_RUN);
-        }
-    }
-    if o.json {
+            .and_then(|()| hipwear::report::write_atomic(&dir.join("sweep.json"), json.as_bytes()))
+            .map_err(|e| format!("could not write the sweep to {}: {e}", dir.display()))
+    });
+    let printed = if o.json {
         emit(&(serde_json::to_string_pretty(&summaries).unwrap_or_default() + "\n"))
     } else {
         emit(&sweep::table(&designs, &summaries))
-    }
+    };
+    after_writing(written, printed)
 }
 
 /// Writes `text` to stdout; a closed pipe (`| head`) ends quietly, other failures are errors.

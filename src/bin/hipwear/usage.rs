@@ -79,5 +79,6 @@ cycle      prints a builtin cycle as CSV at 1 ms (time, loads in N, angles in de
 Exit status: 0 success (warnings possible), 2 bad input (arguments, parameters, files, and
 contradictions between options and file contents), 3 a run stopped at a
 validity limit (contact_pressure_limit, max_penetration_fraction, a dislocation), 1 another
-failed run. Warnings (pressure above contact_pressure_warning) go to standard error.
+failed run or an output folder that could not be written after the run (the summary is still
+printed). Warnings (pressure above contact_pressure_warning) go to standard error.
 ";
