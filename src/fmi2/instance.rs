@@ -338,7 +338,11 @@ impl Instance {
             return s;
         }
         self.current.state = FmiState::Terminated;
-        let swing = self.current.model.as_ref().and_then(|m| m.stats().swing_warning());
+        let swing = self
+            .current
+            .model
+            .as_ref()
+            .and_then(|m| m.stats().swing_warning(m.params()));
         let done = match &swing {
             Some(w) => {
                 self.log

@@ -2,6 +2,7 @@
 //! radius range, contact-path length, edge loading.
 
 use crate::contact::ContactLaw;
+use crate::params::{InputSource, Params};
 use crate::surface::{ContactSample, CupFrame};
 use serde::{Deserialize, Serialize};
 
@@ -77,10 +78,13 @@ impl RunStats {
         }
     }
 
-    /// The warning of a swing above [`SWING_SHARE_WARNING`] of the sliding path: the forces'
-    /// high-frequency content then drives the head's undamped swing in the cup, and the wear
-    /// and cross-shear follow the swing rather than the gait.
-    pub fn swing_warning(&self) -> Option<String> {
+    /// The warning of a swing above [`SWING_SHARE_WARNING`] of the sliding path, naming the
+    /// causes that `params` allow: the forces' high-frequency content where they come from a
+    /// host or a file (the builtin cycle's are smooth), the rim where it cut the patch for more
+    /// than [`RIM_SHARE_FOR_SWING`] of the time, and friction where `friction_coefficient` is
+    /// above 0 (its force on the head moves it across the normal: 15% of the path at 0.1 on
+    /// the builtin cycle). The wear and cross-shear then follow the swing as well as the gait.
+    pub fn swing_warning(&self, params: &Params) -> Option<String> {
         let share = self.swing_share();
         if share <= SWING_SHARE_WARNING {
             return None;
@@ -90,21 +94,45 @@ impl RunStats {
         } else {
             0.0
         };
+        let forces = params.input_source != InputSource::BuiltinWalking;
+        let mut causes = Vec::new();
+        if forces {
+            causes.push(
+                "high-frequency content of the forces (noise recorded above about 200 Hz, or the corners of \
+                 noisy forces held linearly between communication points)"
+                    .to_string(),
+            );
+        }
         // On a smooth gait a steep cup drives the swing too: 4.4% at 70/40 deg, the patch cut
         // all cycle, against 0.43% for the default cup.
-        let rim_cause = if rim > RIM_SHARE_FOR_SWING {
-            format!(
-                ", or the rim, which cuts the patch over {:.0}% of the time,",
+        if rim > RIM_SHARE_FOR_SWING {
+            causes.push(format!(
+                "the rim (which cuts the patch over {:.0}% of the time)",
                 100.0 * rim
-            )
+            ));
+        }
+        if params.friction_coefficient > 0.0 {
+            causes.push(format!(
+                "friction (friction_coefficient {}, whose force on the head moves it across the normal)",
+                params.friction_coefficient
+            ));
+        }
+        if causes.is_empty() {
+            causes.push("the head's own ringing on the liner".to_string());
+        }
+        let remedy = if forces {
+            " (noise at 10% of the path adds about 1% to the volume, at 20% about 10%); low-pass filter the \
+             forces, e.g. at 30 Hz (the CLI's --lowpass-forces 30; docs/coupling.md, \"The head's swing in the cup\")"
         } else {
-            String::new()
+            " (docs/coupling.md, \"The head's swing in the cup\")"
         };
         Some(format!(
-                "the head swings across the contact normal over {:.0}% of its sliding path (above {:.0}%): high-frequency content of the forces (noise recorded above about 200 Hz, or the corners of noisy forces held linearly between communication points){rim_cause} drives its undamped swing in the cup, which adds sliding and cross-shear (about +1% volume at 10% of the path, +10% at 20%); low-pass filter the forces, e.g. at 30 Hz (the CLI's --lowpass-forces 30; docs/coupling.md, \"The head's swing in the cup\")",
-                100.0 * share,
-                100.0 * SWING_SHARE_WARNING
-            ))
+            "the head swings across the contact normal over {:.0}% of its sliding path (above {:.0}%), driven by \
+             {}; the swing adds sliding and cross-shear{remedy}",
+            100.0 * share,
+            100.0 * SWING_SHARE_WARNING,
+            causes.join(", or by ")
+        ))
     }
 
     /// Adds one sample.
@@ -145,10 +173,11 @@ impl RunStats {
 mod tests {
     use super::*;
 
-    /// The warning starts above 5% of the sliding path, states the share, and names the rim
-    /// only where the patch was cut for more than a tenth of the time.
+    /// The warning starts above 5% of the sliding path, states the share, and names the causes
+    /// the run allows: the forces only where they come from outside, the rim only where the
+    /// patch was cut for more than a tenth of the time, friction only where there is some.
     #[test]
-    fn the_swing_is_warned_of_above_5_percent_and_names_the_rim_where_it_cuts() {
+    fn the_swing_is_warned_of_above_5_percent_with_the_causes_the_run_allows() {
         let stats = |swing: f64, rim_time: f64| RunStats {
             sampled_time: 1.0,
             contact_path_length: 0.02,
@@ -156,17 +185,42 @@ mod tests {
             rim_time,
             ..RunStats::default()
         };
-        assert_eq!(stats(0.049, 0.0).swing_warning(), None);
-        let plain = stats(0.2, 0.05).swing_warning().expect("a swing of 20%");
+        let host = Params {
+            input_source: InputSource::Host,
+            ..Params::default()
+        };
+        let builtin = Params {
+            input_source: InputSource::BuiltinWalking,
+            ..Params::default()
+        };
+        assert_eq!(stats(0.049, 0.0).swing_warning(&host), None);
+        let plain = stats(0.2, 0.05).swing_warning(&host).expect("a swing of 20%");
         assert!(
-            plain.contains("over 20% of its sliding path") && !plain.contains("rim"),
+            plain.contains("over 20% of its sliding path")
+                && plain.contains("high-frequency content of the forces")
+                && plain.contains("--lowpass-forces 30")
+                && !plain.contains("rim")
+                && !plain.contains("friction"),
             "{plain}"
         );
-        let steep = stats(0.07, 0.9).swing_warning().expect("a swing of 7%");
+        let steep = stats(0.07, 0.9).swing_warning(&builtin).expect("a swing of 7%");
         assert!(
-            steep.contains("the rim, which cuts the patch over 90% of the time"),
+            steep.contains("the rim (which cuts the patch over 90% of the time)")
+                && !steep.contains("forces")
+                && !steep.contains("lowpass"),
             "{steep}"
         );
+        let rubbing = Params {
+            friction_coefficient: 0.1,
+            ..builtin.clone()
+        };
+        let rubbed = stats(0.15, 0.0).swing_warning(&rubbing).expect("a swing of 15%");
+        assert!(
+            rubbed.contains("driven by friction (friction_coefficient 0.1,") && !rubbed.contains("forces"),
+            "{rubbed}"
+        );
+        let alone = stats(0.06, 0.0).swing_warning(&builtin).expect("a swing of 6%");
+        assert!(alone.contains("the head's own ringing on the liner"), "{alone}");
         assert_eq!(RunStats::default().swing_share(), 0.0);
     }
 }

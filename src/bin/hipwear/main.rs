@@ -88,7 +88,11 @@ fn run_one(
     }
     let mut progress = run::Progress::new(!o.quiet && prepared.stride_count > 2.0);
     let result = run::run(&mut prepared, o.out.is_some(), &mut progress);
-    let swing = prepared.model.stats().swing_warning().map(|w| format!("{prefix}{w}"));
+    let swing = prepared
+        .model
+        .stats()
+        .swing_warning(prepared.model.params())
+        .map(|w| format!("{prefix}{w}"));
     for w in prepared.model.take_warnings().into_iter().chain(swing) {
         eprintln!("hipwear: warning: {w}");
         warnings.push(w);
