@@ -145,6 +145,55 @@ fn a_spreadsheets_csv_utf8_is_read_like_the_plain_file_and_other_separators_are_
 }
 
 #[test]
+fn forces_in_body_weight_say_which_body_mass_scaled_them() {
+    let dir = std::env::temp_dir().join(format!("hipwear-cli-bw-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cycle = String::from_utf8(hipwear(&["cycle", "builtin_walking"]).stdout).unwrap();
+    let mut lines = cycle.lines();
+    let mut bw = lines.next().unwrap().replace("[N]", "[%BW]") + "\n";
+    for line in lines {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let cells: Vec<String> = (0..7)
+            .map(|k| {
+                if (1..4).contains(&k) {
+                    v[k] / 833.85 * 100.0
+                } else {
+                    v[k]
+                }
+            })
+            .map(|x| format!("{x:.9}"))
+            .collect();
+        bw += &(cells.join(",") + "\n");
+    }
+    let (bw_path, n_path) = (dir.join("bw.csv"), dir.join("n.csv"));
+    std::fs::write(&bw_path, bw).unwrap();
+    std::fs::write(&n_path, &cycle).unwrap();
+    let mass = 72.5;
+    let run = |path: &std::path::Path| {
+        let out = hipwear(&[
+            "simulate",
+            "--json",
+            "--quiet",
+            "--set",
+            &format!("body_mass={mass}"),
+            "--set",
+            "mesh_resolution=45",
+            "--gait",
+            path.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stderr).unwrap()
+    };
+    let note = run(&bw_path);
+    assert!(
+        note.contains("bw.csv: the forces in %BW are scaled by body_mass 72.5 kg"),
+        "{note}"
+    );
+    assert!(!run(&n_path).contains("%BW"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn an_output_folder_is_checked_before_the_run_and_a_failed_write_keeps_the_summary() {
     let dir = std::env::temp_dir().join(format!("hipwear-cli-out-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

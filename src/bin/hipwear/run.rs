@@ -149,9 +149,16 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
                 convention: params.load_convention,
                 frame: params.load_frame,
             };
-            let mut gait = csv::read(path, params.body_weight(), spec, window).map_err(|e| e.to_string())?;
+            let read = csv::read(path, params.body_weight(), spec, window).map_err(|e| e.to_string())?;
+            let mut gait = read.gait;
             let shown = filtered(&mut gait, o.lowpass_forces, path.clone())?;
-            let plan = file_plan(&mut gait, o, window, params.body_weight(), path)?;
+            let mut plan = file_plan(&mut gait, o, window, params.body_weight(), path)?;
+            if read.forces_in_body_weight {
+                plan.notes.push(format!(
+                    "{path}: the forces in %BW are scaled by body_mass {} kg (--set body_mass=KG for the patient's)",
+                    params.body_mass
+                ));
+            }
             (Box::new(gait), plan, shown)
         }
         GaitChoice::OpenSim {

@@ -132,12 +132,29 @@ pub fn gait_from_table(table: &Table, body_weight: f64, spec: LoadSpec) -> Resul
     })
 }
 
-/// Reads a CSV gait file; `window` (`--from`, `--to`, s) must lie inside its data.
-pub fn read(path: &str, body_weight: f64, spec: LoadSpec, window: TimeWindow) -> Result<TabulatedGait, ReadError> {
+/// A CSV gait file as read.
+#[derive(Debug, Clone)]
+pub struct CsvGait {
+    /// Its signals.
+    pub gait: TabulatedGait,
+    /// Whether a force column is in `%BW`, so that the body weight scaled it.
+    pub forces_in_body_weight: bool,
+}
+
+/// Reads a CSV gait file; `window` (`--from`, `--to`, s) must lie inside its data; forces in
+/// `%BW` are scaled by `body_weight` (N).
+pub fn read(path: &str, body_weight: f64, spec: LoadSpec, window: TimeWindow) -> Result<CsvGait, ReadError> {
     let text = read_text(path)?;
-    let gait = gait_from_table(&parse_table(path, &text)?, body_weight, spec)?;
+    let table = parse_table(path, &text)?;
+    let gait = gait_from_table(&table, body_weight, spec)?;
     super::check_window(window, &[(path, gait.span)])?;
-    Ok(gait)
+    let forces_in_body_weight = SIGNALS[..3]
+        .iter()
+        .any(|name| table.column(name).is_ok_and(|k| table.units[k] == "%BW"));
+    Ok(CsvGait {
+        gait,
+        forces_in_body_weight,
+    })
 }
 
 #[cfg(test)]
