@@ -122,10 +122,31 @@ def default_force_columns(side):
     return [f"hip_{s}_on_femur_{s}_in_femur_{s}_f{a}" for a in "xyz"]
 
 
-def choose_force_columns(labels, path, side):
+def motion_side(labels):
+    """The hip whose three coordinates (hip_flexion_r, hip_adduction_r, hip_rotation_r or _l)
+    the motion's labels hold, where they hold one hip's only; else None."""
+    def has(s):
+        return all(f"hip_{a}_{s}" in labels for a in ("flexion", "adduction", "rotation"))
+    return {(True, False): "right", (False, True): "left"}.get((has("r"), has("l")))
+
+
+def on_the_femur(stems, side):
+    """Of the reactions `stems` (JOINT_on_BODY_in_FRAME), those of `side`'s hip (all where
+    None): where they are all one joint's, the one that acts on the femur, if exactly one does."""
+    of_the_hip = [(stem, reaction_name(f"{stem}_fx")) for stem in stems]
+    of_the_hip = [(stem, r) for stem, r in of_the_hip if r and (side is None or _told([r])["side"] == side)]
+    on_femur = [stem for stem, r in of_the_hip if _told([r])["on"] == "femur"]
+    one_joint = len({r["joint"] for _, r in of_the_hip}) == 1
+    return on_femur[0] if one_joint and len(on_femur) == 1 else None
+
+
+def choose_force_columns(labels, path, side, motion_labels=()):
     """The file's one hip joint reaction (JOINT_on_BODY_in_FRAME_fx, _fy, _fz, JOINT hip_r or
     hip_l, all three present), of `side`'s hip where given; where the file has several, the
-    femur-frame reaction on the femur. As `hipwear simulate` chooses them."""
+    femur-frame reaction on the femur; else, of the hip whose coordinates the motion's labels
+    hold (where they hold one hip's only), or where all are one hip's, the one reaction on the
+    femur (a hip's reactions on the femur and on the pelvis are one force, opposite in sign).
+    As `hipwear simulate` chooses them."""
     reactions = []  # (stem, side its names say)
     for label in labels:
         r = reaction_name(label)
@@ -146,21 +167,24 @@ def choose_force_columns(labels, path, side):
                          f"{default[0]}); name the force columns with --force-columns X,Y,Z (it has "
                          f"{', '.join(labels) or 'none'})")
     if len(stems) > 1:
-        if default[0][:-3] not in stems:
+        if default[0][:-3] in stems:
+            stems = [default[0][:-3]]
+        elif on_the_femur(stems, motion_side(motion_labels)):
+            stems = [on_the_femur(stems, motion_side(motion_labels))]
+        else:
             listed = "; ".join(f"{s}_fx,_fy,_fz" for s in stems)
             raise InputError(f"{path}: the file has {len(stems)} hip joint reactions ({listed}); choose one with "
                              "--force-columns X,Y,Z")
-        stems = [default[0][:-3]]
     return [f"{stems[0]}_f{a}" for a in "xyz"]
 
 
-def force_meaning(labels, path, side, columns, frame, on):
+def force_meaning(labels, path, side, columns, frame, on, motion_labels=()):
     """The force columns to read and what they mean, as `hipwear simulate` settles them: the
-    columns given (else `choose_force_columns`); then side, frame and body each from its
+    columns given (else `choose_force_columns`, which the motion's labels help); then side, frame and body each from its
     option where given, else from what all three column names say, else right, femur and
     femur. An option the names contradict is refused. Returns (side, columns, frame, on)."""
     if columns is None:
-        columns = choose_force_columns(labels, path, side)
+        columns = choose_force_columns(labels, path, side, motion_labels)
     for c in columns:
         if c[-3:] in ("_mx", "_my", "_mz"):
             raise InputError(f"{path}: column `{c}` is a moment column (_mx, _my, _mz), not a force; give the force "
@@ -189,7 +213,8 @@ def fmu_inputs(motion, forces, side=None, force_columns=None, frame=None, on=Non
     Returns (angle_times, angles[3][n] in rad, force_times, forces[3][m] in N, parameters)."""
     t_motion, motion_cols, meta = read_table(motion)
     t_forces, force_cols, _ = read_table(forces)
-    side, force_columns, frame, on = force_meaning(list(force_cols), forces, side, force_columns, frame, on)
+    side, force_columns, frame, on = force_meaning(list(force_cols), forces, side, force_columns, frame, on,
+                                                   list(motion_cols))
     s = "r" if side == "right" else "l"
     in_degrees = meta.get("inDegrees", "no").strip().lower() == "yes"
     to_rad = np.radians if in_degrees else (lambda v: v)

@@ -120,6 +120,14 @@ def test_the_force_columns_and_their_meaning_are_read_as_the_cli_reads_them():
     assert force_meaning([*GROUND_COLUMNS, *femur], "jr.sto", None, None, None, None)[1] == femur
     # The side chooses among both hips' reactions.
     assert force_meaning([*GROUND_COLUMNS, *pelvis_left], "jr.sto", "left", None, None, None)[1] == pelvis_left
+    # One hip's reaction on both bodies (apply_on_bodies parent and child): the one on the femur;
+    # of both hips', the one of the hip the motion has.
+    on_pelvis = [f"hip_r_on_pelvis_in_ground_f{a}" for a in "xyz"]
+    assert force_meaning([*on_pelvis, *GROUND_COLUMNS], "jr.sto", None, None, None, None)[1] == GROUND_COLUMNS
+    left_on_femur = [f"hip_l_on_femur_l_in_ground_f{a}" for a in "xyz"]
+    right_motion = ["time", "hip_flexion_r", "hip_adduction_r", "hip_rotation_r"]
+    assert force_meaning([*on_pelvis, *GROUND_COLUMNS, *left_on_femur], "jr.sto", None, None, None, None,
+                         right_motion)[1] == GROUND_COLUMNS
     # Names that say nothing: the options, else right, femur, femur.
     drive = ["Fx", "Fy", "Fz"]
     assert force_meaning(drive, "f.sto", None, drive, None, None) == ("right", drive, "femur", "femur")

@@ -24,7 +24,8 @@ simulate   runs a gait (default: the builtin walking cycle, docs/model.md sectio
                    an OpenSim inverse-kinematics motion (hip_flexion_r ... or _l by `side`;
                    inDegrees honoured) and a JointReaction storage
   --force-columns X,Y,Z   force columns (default: the file's one hip joint reaction, or
-                   hip_r_on_femur_r_in_femur_r_fx,_fy,_fz where it has several)
+                   hip_r_on_femur_r_in_femur_r_fx,_fy,_fz where it has several, else of
+                   one hip's reactions the one on the femur)
   --force-frame ground|pelvis|femur   their frame (default: from the column names
                    JOINT_on_BODY_in_FRAME_fx, else femur; ground uses the pelvis orientation
                    pelvis_tilt, pelvis_list, pelvis_rotation of the motion)

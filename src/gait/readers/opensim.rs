@@ -171,9 +171,17 @@ fn side_name(side: Side) -> &'static str {
     }
 }
 
-/// The force columns to read: the given ones, or the file's one hip joint reaction (the
-/// femur-frame reaction on the femur, the default, when the file has several).
-fn choose_force_columns(forces: &Table, options: &OpenSimOptions) -> Result<[String; 3], ReadError> {
+/// The force columns to read: the given ones, or the file's one hip joint reaction. Where the
+/// file has several: the femur-frame reaction on the femur (the default); else, of the hip
+/// whose coordinates the motion has (`motion_side`, where it has one hip's only), or where all
+/// are one hip's, the one reaction on the femur (a hip's reactions on the femur and on the
+/// pelvis in one frame are one force, opposite in sign: JointReaction's `apply_on_bodies`
+/// both).
+fn choose_force_columns(
+    forces: &Table,
+    options: &OpenSimOptions,
+    motion_side: Option<Side>,
+) -> Result<[String; 3], ReadError> {
     if let Some(columns) = &options.force_columns {
         for c in columns {
             forces.column(c)?;
@@ -230,23 +238,59 @@ fn choose_force_columns(forces: &Table, options: &OpenSimOptions) -> Result<[Str
             ));
         }
         several if several.contains(&default_stem) => default_stem,
-        several => {
-            return Err(forces.error(
-                Some(forces.header_line()),
-                None,
-                format!(
-                    "the file has {} hip joint reactions ({}); choose one with `--force-columns X,Y,Z`",
-                    several.len(),
-                    several
-                        .iter()
-                        .map(|s| format!("{s}_fx,_fy,_fz"))
-                        .collect::<Vec<_>>()
-                        .join("; ")
-                ),
-            ))
-        }
+        several => match on_the_femur(several, motion_side) {
+            Some(stem) => stem,
+            None => {
+                return Err(forces.error(
+                    Some(forces.header_line()),
+                    None,
+                    format!(
+                        "the file has {} hip joint reactions ({}); choose one with `--force-columns X,Y,Z`",
+                        several.len(),
+                        several
+                            .iter()
+                            .map(|s| format!("{s}_fx,_fy,_fz"))
+                            .collect::<Vec<_>>()
+                            .join("; ")
+                    ),
+                ))
+            }
+        },
     };
     Ok(["x", "y", "z"].map(|a| format!("{stem}_f{a}")))
+}
+
+/// Of the reactions `stems` (`JOINT_on_BODY_in_FRAME`), those of the hip `side` (all where
+/// `None`): where they are all one joint's, the one that acts on the femur, if exactly one does.
+fn on_the_femur(stems: &[String], side: Option<Side>) -> Option<String> {
+    let of_the_hip: Vec<(&String, ReactionName)> = stems
+        .iter()
+        .filter_map(|stem| ReactionName::parse(&format!("{stem}_fx")).map(|r| (stem, r)))
+        .filter(|(_, r)| side.is_none_or(|s| r.side() == Some(s)))
+        .collect();
+    let one_joint = of_the_hip.windows(2).all(|w| w[0].1.joint == w[1].1.joint);
+    let mut on_femur = of_the_hip
+        .iter()
+        .filter(|(_, r)| r.force_body() == Some(ForceBody::Femur));
+    match (one_joint, on_femur.next(), on_femur.next()) {
+        (true, Some((stem, _)), None) => Some((*stem).clone()),
+        _ => None,
+    }
+}
+
+/// The hip whose three coordinates (`hip_flexion_r`, `hip_adduction_r`, `hip_rotation_r` or
+/// `_l`) the motion has, where it has one hip's only.
+fn motion_side(motion: &Table) -> Option<Side> {
+    let has = |s: &str| {
+        ["flexion", "adduction", "rotation"]
+            .iter()
+            .all(|a| motion.names.iter().any(|n| *n == format!("hip_{a}_{s}")))
+    };
+    match (has("r"), has("l")) {
+        (true, false) => Some(Side::Right),
+        (false, true) => Some(Side::Left),
+        _ => None,
+    }
 }
 
 /// The option where given (`contradiction(given, told)` if the names say otherwise), else the
@@ -448,7 +492,7 @@ pub fn read(motion_path: &str, forces_path: &str, options: &OpenSimOptions) -> R
     let (km, kf) = (motion.column("time")?, forces.column("time")?);
     motion.check_time(km)?;
     forces.check_time(kf)?;
-    let columns = choose_force_columns(&forces, options)?;
+    let columns = choose_force_columns(&forces, options, motion_side(&motion))?;
     let (on, frame, side) = resolve_meaning(&forces, &columns, options)?;
     let s = side_letter(side);
     let angle_scale = if degrees { std::f64::consts::PI / 180.0 } else { 1.0 };
@@ -543,6 +587,61 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("ik.mot, line 3, column `x`"), "{err}");
+    }
+
+    #[test]
+    fn of_a_hips_reactions_on_both_bodies_the_one_on_the_femur_is_read() {
+        let storage = |stems: &[&str]| {
+            let names: Vec<String> = std::iter::once("time".to_string())
+                .chain(stems.iter().flat_map(|s| ["x", "y", "z"].map(|a| format!("{s}_f{a}"))))
+                .collect();
+            let row = vec!["0"; names.len()].join("\t");
+            let text = format!("JointReaction\nendheader\n{}\n{row}\n{row}\n", names.join("\t"));
+            parse_storage("jr.sto", &text).unwrap().0
+        };
+        let options = OpenSimOptions {
+            side: None,
+            force_columns: None,
+            frame: None,
+            on: None,
+            window: (None, None),
+        };
+        let chosen = |table: &Table, motion: Option<Side>| {
+            choose_force_columns(table, &options, motion)
+                .map(|c| c[0].clone())
+                .map_err(|e| e.to_string())
+        };
+        // JointReaction with apply_on_bodies parent and child, in ground: one force, twice.
+        let both = storage(&["hip_r_on_femur_r_in_ground", "hip_r_on_pelvis_in_ground"]);
+        assert_eq!(chosen(&both, None).unwrap(), "hip_r_on_femur_r_in_ground_fx");
+        // Both hips: the motion's hip decides; a motion with both hips leaves the choice to the
+        // user, even where one hip's reaction is on the femur and the other's on the pelvis.
+        let two_hips = storage(&[
+            "hip_r_on_femur_r_in_ground",
+            "hip_r_on_pelvis_in_ground",
+            "hip_l_on_femur_l_in_ground",
+        ]);
+        assert_eq!(
+            chosen(&two_hips, Some(Side::Left)).unwrap(),
+            "hip_l_on_femur_l_in_ground_fx"
+        );
+        assert_eq!(
+            chosen(&two_hips, Some(Side::Right)).unwrap(),
+            "hip_r_on_femur_r_in_ground_fx"
+        );
+        let err = chosen(&two_hips, None).unwrap_err();
+        assert!(
+            err.contains("the file has 3 hip joint reactions") && err.contains("--force-columns"),
+            "{err}"
+        );
+        let right_on_femur_left_on_pelvis = storage(&["hip_r_on_femur_r_in_ground", "hip_l_on_pelvis_in_ground"]);
+        assert!(chosen(&right_on_femur_left_on_pelvis, None).is_err());
+        // The femur-frame reaction on the femur stays the default among several.
+        let frames = storage(&["hip_r_on_femur_r_in_ground", "hip_r_on_femur_r_in_femur_r"]);
+        assert_eq!(chosen(&frames, None).unwrap(), "hip_r_on_femur_r_in_femur_r_fx");
+        // Two frames of the force on the femur, neither the default: the user chooses.
+        let ambiguous = storage(&["hip_r_on_femur_r_in_ground", "hip_r_on_femur_r_in_pelvis"]);
+        assert!(chosen(&ambiguous, Some(Side::Right)).is_err());
     }
 
     #[test]
