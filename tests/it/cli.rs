@@ -79,6 +79,14 @@ fn bad_input_gets_one_sentence_and_exit_status_2() {
             "/nonexistent/p.toml",
         ),
         (vec!["simulate", "--frobnicate"], "--frobnicate"),
+        (
+            vec!["sweep", "head_diameter=28mm,0.028"],
+            "gives one value twice (`28mm` and `0.028`)",
+        ),
+        (
+            vec!["sweep", "head_diameter=28mm", "head_diameter=32mm"],
+            "names `head_diameter` in two axes",
+        ),
         (vec!["explode"], "explode"),
     ] {
         let out = hipwear(&args);

@@ -325,7 +325,7 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
 
 /// The axes `NAME=V1,V2,...` of a sweep, each value checked against its parameter.
 fn sweep_axes(texts: &[String]) -> Result<Vec<(String, Vec<String>)>, String> {
-    let mut axes = Vec::with_capacity(texts.len());
+    let mut axes: Vec<(String, Vec<String>)> = Vec::with_capacity(texts.len());
     for axis in texts {
         let Some((name, values)) = axis.split_once('=') else {
             return Err(format!(
@@ -343,8 +343,20 @@ fn sweep_axes(texts: &[String]) -> Result<Vec<(String, Vec<String>)>, String> {
         let name = name.trim().to_string();
         let spec = hipwear::params::ParamSpec::find(&name)
             .ok_or_else(|| hipwear::params::ParamSpec::unknown_name_message(&name))?;
+        if axes.iter().any(|(other, _)| *other == name) {
+            return Err(format!(
+                "the sweep names `{name}` in two axes; give its values in one, e.g. {name}=V1,V2"
+            ));
+        }
+        let mut parsed: Vec<(&String, hipwear::params::ParamValue)> = Vec::with_capacity(values.len());
         for v in &values {
-            spec.parse(v).map_err(|e| format!("sweep axis {name}: {e}"))?;
+            let value = spec.parse(v).map_err(|e| format!("sweep axis {name}: {e}"))?;
+            if let Some((first, _)) = parsed.iter().find(|(_, p)| *p == value) {
+                return Err(format!(
+                    "the sweep axis `{name}` gives one value twice (`{first}` and `{v}`), which would run one design twice"
+                ));
+            }
+            parsed.push((v, value));
         }
         axes.push((name, values));
     }
