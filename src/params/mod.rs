@@ -172,18 +172,46 @@ impl Params {
         self.body_mass * BODY_WEIGHT_GRAVITY
     }
 
-    /// Reads parameters from TOML text; absent fields keep their defaults. The result is
-    /// validated.
+    /// Reads parameters from TOML text; absent fields keep their defaults. Each value is read
+    /// as `--set` reads it ([`Params::set_from_str`]: SI numbers, unit suffixes in a string such
+    /// as `"28mm"`, item names), and the result is validated.
     pub fn from_toml_str(text: &str) -> Result<Params, String> {
-        let params: Params = toml::from_str(text).map_err(|e| e.message().to_string())?;
-        params.validate().map_err(|e| e.to_string())?;
-        Ok(params)
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| e.message().to_string())?;
+        Params::from_entries(table.iter().map(|(name, value)| {
+            let text = match value {
+                toml::Value::String(s) => Some(s.clone()),
+                toml::Value::Integer(i) => Some(i.to_string()),
+                toml::Value::Float(x) => Some(x.to_string()),
+                _ => None,
+            };
+            (name.as_str(), text)
+        }))
     }
 
-    /// Reads parameters from JSON text; absent fields keep their defaults. The result is
-    /// validated.
+    /// Reads parameters from a JSON object; absent fields keep their defaults. Each value is
+    /// read as `--set` reads it ([`Params::set_from_str`]), and the result is validated.
     pub fn from_json_str(text: &str) -> Result<Params, String> {
-        let params: Params = serde_json::from_str(text).map_err(|e| e.to_string())?;
+        let object: serde_json::Map<String, serde_json::Value> =
+            serde_json::from_str(text).map_err(|e| e.to_string())?;
+        Params::from_entries(object.iter().map(|(name, value)| {
+            let text = match value {
+                serde_json::Value::String(s) => Some(s.clone()),
+                serde_json::Value::Number(n) => Some(n.to_string()),
+                _ => None,
+            };
+            (name.as_str(), text)
+        }))
+    }
+
+    /// The defaults with each `(name, text)` set by [`Params::set_from_str`] (`None`: a value
+    /// that is neither a number nor a text), validated.
+    fn from_entries<'a>(entries: impl Iterator<Item = (&'a str, Option<String>)>) -> Result<Params, String> {
+        let mut params = Params::default();
+        for (name, text) in entries {
+            let spec = ParamSpec::find(name).ok_or_else(|| ParamSpec::unknown_name_message(name))?;
+            let text = text.ok_or_else(|| format!("parameter `{name}` must be a number or a text"))?;
+            spec.set(&mut params, spec.parse(&text)?)?;
+        }
         params.validate().map_err(|e| e.to_string())?;
         Ok(params)
     }
@@ -231,9 +259,35 @@ mod tests {
         assert_eq!(p.wear_law, WearLaw::Kang2009);
         assert_eq!(p.radial_clearance, 80e-6);
         let err = Params::from_toml_str("head_diamter = 0.032").unwrap_err();
-        assert!(err.contains("head_diamter"), "{err}");
+        assert!(err.contains("head_diamter") && err.contains("head_diameter"), "{err}");
+        let err = Params::from_json_str("{\"mesh_resolution\": 45.5}").unwrap_err();
+        assert!(err.contains("`mesh_resolution`"), "{err}");
+        let err = Params::from_toml_str("head_diameter = [0.028]").unwrap_err();
+        assert!(
+            err.contains("parameter `head_diameter` must be a number or a text"),
+            "{err}"
+        );
+        assert!(Params::from_toml_str("head_diameter = 0.028\nhead_diameter = 0.032").is_err());
         let err = Params::from_json_str("{\"radial_clearance\": -1e-5}").unwrap_err();
         assert!(err.contains("radial_clearance"), "{err}");
+    }
+
+    #[test]
+    fn files_take_the_units_and_item_names_of_set() {
+        let toml = Params::from_toml_str("head_diameter = \"32mm\"\nradial_clearance = \"40um\"\nmesh_resolution = 90")
+            .unwrap();
+        let json =
+            Params::from_json_str("{\"head_diameter\": \"32mm\", \"radial_clearance\": 4e-5, \"mesh_resolution\": 90}")
+                .unwrap();
+        let set = {
+            let mut p = Params::default();
+            p.set_from_str("head_diameter", "32mm").unwrap();
+            p.set_from_str("radial_clearance", "40um").unwrap();
+            p.set_from_str("mesh_resolution", "90").unwrap();
+            p
+        };
+        assert_eq!(toml, set);
+        assert_eq!(json, set);
     }
 
     #[test]
