@@ -88,6 +88,7 @@ fn bad_input_gets_one_sentence_and_exit_status_2() {
             "names `head_diameter` in two axes",
         ),
         (vec!["explode"], "explode"),
+        (vec!["cycle"], "not provided: <NAME> (usage: hipwear cycle <NAME>)"),
     ] {
         let out = hipwear(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");

@@ -268,11 +268,25 @@ fn clap_sentence(e: &clap::Error) -> String {
     let text = e.to_string();
     let first = text.lines().next().unwrap_or("bad arguments");
     let mut sentence = first.strip_prefix("error: ").unwrap_or(first).to_string();
+    if sentence.ends_with(':') {
+        // "the following required arguments were not provided:" and the arguments below it.
+        let missing: Vec<&str> = text
+            .lines()
+            .skip(1)
+            .map(str::trim)
+            .take_while(|l| !l.is_empty())
+            .collect();
+        sentence = format!("{} {}", sentence, missing.join(", "));
+    }
     for line in text.lines().skip(1).map(str::trim) {
         if let Some(values) = line.strip_prefix("[possible values: ") {
             sentence += &format!("; it takes one of {}", values.trim_end_matches(']'));
         } else if let Some(tip) = line.strip_prefix("tip: ") {
             sentence += &format!("; {tip}");
+        } else if let Some(usage) = line.strip_prefix("Usage: ") {
+            if e.kind() == clap::error::ErrorKind::MissingRequiredArgument {
+                sentence += &format!(" (usage: {usage})");
+            }
         }
     }
     sentence
