@@ -89,6 +89,24 @@ fn bad_input_gets_one_sentence_and_exit_status_2() {
         ),
         (vec!["explode"], "explode"),
         (vec!["cycle"], "not provided: <NAME> (usage: hipwear cycle <NAME>)"),
+        (
+            vec!["simulate", "--period", "1.0"],
+            "the builtin cycle is one (use `--cycles`)",
+        ),
+        (
+            vec!["simulate", "--force-columns", "a,b,c"],
+            "`--force-columns` tells how to read an OpenSim force storage",
+        ),
+        (
+            vec![
+                "simulate",
+                "--gait",
+                "examples/gait/walking_10ms.csv",
+                "--force-frame",
+                "ground",
+            ],
+            "a CSV gait's loads are its hip_force_x, _y, _z",
+        ),
     ] {
         let out = hipwear(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");

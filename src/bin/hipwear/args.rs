@@ -495,6 +495,28 @@ fn run_options(a: RunArgs, activity_texts: Vec<String>, sweep_axes: Option<&[Str
         if a.lowpass_forces.is_some() {
             return Err("`--lowpass-forces` filters the forces of a gait file; the builtin cycle's are smooth".into());
         }
+        if period.is_some() {
+            return Err(
+                "`--period` repeats a gait file's span as a cycle; the builtin cycle is one (use `--cycles`)".into(),
+            );
+        }
+    }
+    if activities.is_empty() && !matches!(gait, GaitChoice::OpenSim { .. }) {
+        let given = [
+            (columns.is_some(), "--force-columns"),
+            (frame.is_some(), "--force-frame"),
+            (on.is_some(), "--force-on"),
+        ];
+        if let Some((_, option)) = given.iter().find(|(g, _)| *g) {
+            let instead = if matches!(gait, GaitChoice::Builtin) {
+                "the builtin cycle has none"
+            } else {
+                "a CSV gait's loads are its hip_force_x, _y, _z, read with the parameters load_frame and load_convention"
+            };
+            return Err(format!(
+                "`{option}` tells how to read an OpenSim force storage (`--forces FILE.sto`); {instead}"
+            ));
+        }
     }
     if period.is_some() && strides.is_some_and(|s| s != StrideChoice::Count(1)) {
         return Err(
