@@ -107,6 +107,10 @@ fn bad_input_gets_one_sentence_and_exit_status_2() {
             ],
             "a CSV gait's loads are its hip_force_x, _y, _z",
         ),
+        (
+            vec!["simulate", "--activity", "builtin_walking:1e6", "--force-on", "pelvis"],
+            "no activity is an OpenSim trial",
+        ),
     ] {
         let out = hipwear(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");

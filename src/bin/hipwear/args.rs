@@ -501,14 +501,21 @@ fn run_options(a: RunArgs, activity_texts: Vec<String>, sweep_axes: Option<&[Str
             );
         }
     }
-    if activities.is_empty() && !matches!(gait, GaitChoice::OpenSim { .. }) {
+    let any_trial = if activities.is_empty() {
+        matches!(gait, GaitChoice::OpenSim { .. })
+    } else {
+        activities.iter().any(|a| matches!(a.gait, GaitChoice::OpenSim { .. }))
+    };
+    if !any_trial {
         let given = [
             (columns.is_some(), "--force-columns"),
             (frame.is_some(), "--force-frame"),
             (on.is_some(), "--force-on"),
         ];
         if let Some((_, option)) = given.iter().find(|(g, _)| *g) {
-            let instead = if matches!(gait, GaitChoice::Builtin) {
+            let instead = if !activities.is_empty() {
+                "no activity is an OpenSim trial (MOTION.mot+FORCES.sto)"
+            } else if matches!(gait, GaitChoice::Builtin) {
                 "the builtin cycle has none"
             } else {
                 "a CSV gait's loads are its hip_force_x, _y, _z, read with the parameters load_frame and load_convention"
