@@ -25,9 +25,15 @@ from fmpy import simulate_fmu  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from hipwear_fmu import INPUTS, InputError, parse_gait_csv, read_gait_csv  # noqa: E402
+from hipwear_fmu import INPUTS, InputError, gait_csv_in_body_weight, parse_gait_csv, read_gait_csv  # noqa: E402
 
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
+
+
+def fail(sentence, status=2):
+    """One sentence on standard error and the exit status (2 bad input, 1 a failed run)."""
+    print(f"drive_fmu: {sentence}", file=sys.stderr)
+    sys.exit(status)
 
 
 def read_gait(path, fmu, body_mass):
@@ -40,8 +46,7 @@ def read_gait(path, fmu, body_mass):
                 text = z.read("resources/builtin_walking.csv").decode()
             times, values = parse_gait_csv(text, "the builtin cycle", body_mass)
     except InputError as e:
-        print(f"drive_fmu: {e}", file=sys.stderr)
-        sys.exit(2)
+        fail(str(e))
     signals = np.zeros(len(times), dtype=[("time", float)] + [(n, float) for n in INPUTS])
     signals["time"] = times
     for name, column in zip(INPUTS, values):
@@ -60,17 +65,32 @@ def main(argv=None):
     parser.add_argument("--out", default="hipwear_fmu.png", help="plot file")
     args = parser.parse_args(argv)
 
+    # Bad input is refused before the run, so that a finished run is not lost at the plot.
+    if not os.path.isfile(args.fmu):
+        fail(f"{args.fmu}: no such FMU (build it with `bash fmu/build.sh`)")
+    folder = os.path.dirname(os.path.abspath(args.out))
+    if os.path.isdir(args.out):
+        fail(f"--out {args.out} is a folder; give the plot's file name, e.g. {os.path.join(args.out, 'hip.png')}")
+    if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
+        fail(f"--out {args.out}: {folder} is not a folder that can be written")
     signals = read_gait(args.gait, args.fmu, args.body_mass)
+    if args.gait and gait_csv_in_body_weight(open(args.gait).read(), args.gait):
+        print(f"drive_fmu: note: the forces in %BW are scaled by --body-mass {args.body_mass:g} kg", file=sys.stderr)
     stop = float(signals["time"][-1])
-    result = simulate_fmu(
-        args.fmu,
-        stop_time=stop,
-        step_size=args.step,
-        output_interval=args.step,
-        input=signals,
-        start_values={"accuracy": args.accuracy, "cycle_period": stop, "body_mass": args.body_mass},
-        output=["contact_force", "wear_volume", "annual_wear_depth", "annual_wear_volume", "annual_creep_depth"],
-    )
+    try:
+        result = simulate_fmu(
+            args.fmu,
+            stop_time=stop,
+            step_size=args.step,
+            output_interval=args.step,
+            input=signals,
+            start_values={"accuracy": args.accuracy, "cycle_period": stop, "body_mass": args.body_mass},
+            output=["contact_force", "wear_volume", "annual_wear_depth", "annual_wear_volume", "annual_creep_depth"],
+        )
+    except Exception as e:  # FMPy raises FMICallException, or Exception for what it refuses itself
+        # Refused before the first step: a setting (bad input); after it, a failed run.
+        status = 1 if "fmi2DoStep" in str(e) else 2
+        fail(f"the FMU stopped the run ({str(e).rstrip('.')}); the FMU's own message is printed above", status)
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
     top.plot(result["time"], result["contact_force"])
     top.set_ylabel("contact force [N]")

@@ -6,6 +6,8 @@ import subprocess
 import sys
 import zipfile
 
+import pytest
+
 from conftest import ROOT
 
 ALLOWED = {"libc.so.6", "libm.so.6", "libgcc_s.so.1", "libpthread.so.0", "libdl.so.2", "ld-linux-x86-64.so.2"}
@@ -71,3 +73,17 @@ def test_the_readme_example_runs_and_plots(fmu, tmp_path):
     assert out.returncode == 0, out.stderr
     assert "annual volumetric wear" in out.stdout
     assert plot.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("args, needle, status", [
+    (["--out", "{tmp}/no/such/folder/hip.png"], "is not a folder that can be written", 2),
+    (["--out", "{tmp}"], "is a folder; give the plot's file name", 2),
+    (["--accuracy", "5", "--out", "{tmp}/hip.png"], "the FMU stopped the run (fmi2ExitInitializationMode", 2),
+])
+def test_the_readme_example_refuses_bad_input_in_one_sentence(fmu, tmp_path, args, needle, status):
+    args = [a.replace("{tmp}", str(tmp_path)) for a in args]
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "drive_fmu.py"), "--fmu", fmu, *args],
+                         capture_output=True, text=True)
+    assert out.returncode == status, out.stderr
+    assert needle in out.stderr and len(out.stderr.strip().splitlines()) == 1, out.stderr
+    assert not (tmp_path / "hip.png").exists()
