@@ -53,6 +53,26 @@ impl TabulatedGait {
         Ok(())
     }
 
+    /// The hip angles' content above `cutoff` Hz, rad: for each angle the root mean square of
+    /// its samples less their zero-lag low-pass at `cutoff` ([`super::lowpass`]), the largest
+    /// of the three. `None` where an angle's samples are not evenly spaced or their rate is
+    /// below four times the cutoff (the check then cannot tell noise from motion).
+    pub fn angle_content_above(&self, cutoff: f64) -> Option<f64> {
+        let mut largest: f64 = 0.0;
+        for spline in &self.angles {
+            let knots = spline.knots();
+            let interval = even_interval(knots).ok()?;
+            if 1.0 / interval < 4.0 * cutoff {
+                return None;
+            }
+            let values = spline.knot_values();
+            let smooth = zero_lag_lowpass(&values, interval, cutoff);
+            let square: f64 = values.iter().zip(&smooth).map(|(v, s)| (v - s) * (v - s)).sum();
+            largest = largest.max((square / values.len() as f64).sqrt());
+        }
+        Some(largest)
+    }
+
     /// Time inside the data: shifted into the first period when the gait repeats.
     fn local_time(&self, t: f64) -> f64 {
         match self.period {

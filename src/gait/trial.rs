@@ -128,6 +128,31 @@ pub fn check_peak_load(gait: &TabulatedGait, run: (f64, f64), body_weight: f64, 
     Ok(())
 }
 
+/// Frequency above which walking's hip angles carry almost nothing, Hz: the angle-noise
+/// check looks at the angles' content above it.
+pub const ANGLE_NOISE_CUTOFF: f64 = 12.0;
+
+/// Content of the hip angles above [`ANGLE_NOISE_CUTOFF`] that is warned of, rad (0.02 deg;
+/// the builtin cycle sampled at 200 Hz has 0.006 deg): noise in the motion slides the head
+/// back and forth across its path. Two strides of the builtin cycle as an OpenSim motion at
+/// 100 Hz with Gaussian noise on the three hip angles give, against the noise-free motion,
+/// +1.2% linear wear and +4% cross-shear at 0.03 deg, +12% and +41% at 0.1 deg, and +72% and
+/// +207% at 0.3 deg (`python3 scripts/angle_noise.py`; docs/studies.md, "Noise in the motion").
+pub const ANGLE_NOISE_WARNING: f64 = 0.02 * std::f64::consts::PI / 180.0;
+
+/// The warning of hip angles whose content above [`ANGLE_NOISE_CUTOFF`] passes
+/// [`ANGLE_NOISE_WARNING`], if they do (`None` also where the samples are too sparse or uneven
+/// to tell).
+pub fn check_angle_noise(gait: &TabulatedGait, label: &str) -> Option<String> {
+    let noise = gait.angle_content_above(ANGLE_NOISE_CUTOFF)?;
+    (noise > ANGLE_NOISE_WARNING).then(|| {
+        format!(
+            "{label}: the hip angles carry {:.3} deg RMS above {ANGLE_NOISE_CUTOFF} Hz, where walking has almost nothing: noise in the motion slides the head back and forth, which adds to the wear and the cross-shear (noise of 0.03 deg: about +1% linear wear; 0.1 deg: +12%, cross-shear +41%); low-pass filter the angles first, e.g. at 6 Hz (docs/studies.md, \"Noise in the motion\")",
+            noise * 180.0 / std::f64::consts::PI
+        )
+    })
+}
+
 /// The flexion of each stride (s) against [`FLEXION_RANGE_MIN`]: an error when every stride
 /// is under it (no walking trial is; this is radians read as degrees), else a warning naming
 /// the first stride under it, if any.
@@ -191,6 +216,41 @@ mod tests {
             span: (from, to),
             period: None,
         }
+    }
+
+    #[test]
+    fn noise_on_the_hip_angles_is_warned_of_and_walking_is_not() {
+        // The builtin cycle sampled at 200 Hz: walking's own content above 12 Hz.
+        let clean = builtin_trial(0.0, 2.0 * WALKING_PERIOD);
+        let own = clean.angle_content_above(ANGLE_NOISE_CUTOFF).expect("evenly spaced");
+        assert!(own < 0.5 * ANGLE_NOISE_WARNING, "walking's own content {own:e} rad");
+        assert_eq!(check_angle_noise(&clean, "ik.mot"), None);
+        // Alternating +-0.1 deg on every sample: all of it at the Nyquist rate, above the cutoff.
+        let mut noisy = clean.clone();
+        let step = 0.1f64.to_radians();
+        for spline in &mut noisy.angles {
+            let values: Vec<f64> = spline
+                .knot_values()
+                .iter()
+                .enumerate()
+                .map(|(k, v)| v + if k % 2 == 0 { step } else { -step })
+                .collect();
+            *spline = Spline::not_a_knot(spline.knots(), &values);
+        }
+        let content = noisy.angle_content_above(ANGLE_NOISE_CUTOFF).unwrap();
+        assert!((content - step).abs() < 0.05 * step, "{content:e} against {step:e}");
+        let warning = check_angle_noise(&noisy, "ik.mot").expect("noise of 0.1 deg");
+        assert!(warning.starts_with("ik.mot: the hip angles carry 0.1"), "{warning}");
+        // Samples too sparse to tell noise from motion: no check.
+        let sparse = TabulatedGait {
+            angles: clean.angles.clone().map(|s| {
+                let knots: Vec<f64> = s.knots().iter().step_by(8).copied().collect();
+                let values: Vec<f64> = knots.iter().map(|&t| s.value(t)).collect();
+                Spline::not_a_knot(&knots, &values)
+            }),
+            ..clean.clone()
+        };
+        assert_eq!(sparse.angle_content_above(ANGLE_NOISE_CUTOFF), None);
     }
 
     #[test]

@@ -113,6 +113,7 @@ fn file_plan(
         plan.strides.clone()
     };
     plan.warnings.extend(trial::check_flexion(gait, &strides, label)?);
+    plan.warnings.extend(trial::check_angle_noise(gait, label));
     Ok(plan)
 }
 
