@@ -4,9 +4,11 @@ of the builtin cycle (`hipwear cycle builtin_walking`) written as an OpenSim mot
 with Gaussian noise of the given standard deviations on the three hip angles, and the hip load
 as the reaction on the femur in ground at 1 kHz; each run by `hipwear simulate` at the default
 accuracy. Prints a Markdown table of the annual figures against the noise-free motion and the
-angles' content above 12 Hz that the run warns of.
+angles' content above 12 Hz that the run warns of; with `--lowpass HZ` every run filters the
+angles first (`hipwear simulate --lowpass-angles HZ`), and the figures are against the
+noise-free motion unfiltered.
 
-    python3 scripts/angle_noise.py [--seed 3]   (after `cargo build --release`)
+    python3 scripts/angle_noise.py [--seed 3] [--lowpass 6]   (after `cargo build --release`)
 """
 import argparse
 import json
@@ -46,19 +48,24 @@ def write_trial(folder, noise_deg, seed):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seed", type=int, default=3, help="seed of the noise (default 3)")
+    parser.add_argument("--lowpass", type=float, help="filter the angles below this frequency first, Hz")
     args = parser.parse_args()
     print("| noise | content above 12 Hz | linear wear | volume | cross-shear | warned |")
     print("|---|---|---|---|---|---|")
     clean = None
-    for noise in NOISE_DEG:
+    for noise in ([0.0] if args.lowpass else []) + NOISE_DEG:
         with tempfile.TemporaryDirectory() as folder:
             write_trial(folder, noise, args.seed)
+            extra = ["--lowpass-angles", str(args.lowpass)] if args.lowpass and clean else []
             run = subprocess.run([CLI, "simulate", "--json", "--quiet", "--motion", os.path.join(folder, "ik.mot"),
-                                  "--forces", os.path.join(folder, "jr.sto")], capture_output=True, text=True,
-                                 check=True)
+                                  "--forces", os.path.join(folder, "jr.sto"), *extra], capture_output=True,
+                                 text=True, check=True)
         s = json.loads(run.stdout)
         figures = (s["linear_wear_mm_per_year"]["kang2008"], s["volumetric_wear_mm3_per_year"]["kang2008"],
                    s["cross_shear_ratio"])
+        if clean is None and args.lowpass:
+            clean = figures  # the noise-free motion unfiltered: the reference
+            continue
         clean = clean or figures
         said = re.search(r"carry ([0-9.]+) deg RMS", run.stderr)
         changes = " | ".join(f"{100 * (f / c - 1):+.1f}%" for f, c in zip(figures, clean))

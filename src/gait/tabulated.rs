@@ -29,28 +29,39 @@ pub fn millisecond_times(a: f64, b: f64) -> impl Iterator<Item = f64> {
     (0..=n).map(move |k| a + (b - a) * k as f64 / n as f64)
 }
 
+/// `splines` low-pass filtered at `cutoff` Hz without lag and splined again on their knots;
+/// `option` and `what` name them in the errors (uneven samples, a cutoff not below half the
+/// rate).
+fn lowpass_splines(splines: &mut [Spline; 3], cutoff: f64, option: &str, what: &str) -> Result<(), String> {
+    for spline in splines.iter_mut() {
+        let knots = spline.knots().to_vec();
+        let interval = even_interval(&knots).map_err(|(low, high)| {
+            format!("{option} needs evenly spaced {what} samples; their intervals run from {low} to {high} s")
+        })?;
+        let rate = 1.0 / interval;
+        if !(cutoff > 0.0 && cutoff < 0.5 * rate) {
+            return Err(format!(
+                "{option} {cutoff} Hz must lie between 0 and half the {what} samples' rate, {} Hz",
+                0.5 * rate
+            ));
+        }
+        *spline = Spline::not_a_knot(&knots, &zero_lag_lowpass(&spline.knot_values(), interval, cutoff));
+    }
+    Ok(())
+}
+
 impl TabulatedGait {
     /// The three loads low-pass filtered at `cutoff` Hz without lag (`--lowpass-forces`,
     /// [`super::lowpass`]) and splined again on their knots. The load samples must be evenly
     /// spaced and the cutoff below half their rate; the error says which is not.
     pub fn lowpass_forces(&mut self, cutoff: f64) -> Result<(), String> {
-        for spline in &mut self.forces {
-            let knots = spline.knots().to_vec();
-            let interval = even_interval(&knots).map_err(|(low, high)| {
-                format!(
-                    "--lowpass-forces needs evenly spaced force samples; their intervals run from {low} to {high} s"
-                )
-            })?;
-            let rate = 1.0 / interval;
-            if !(cutoff > 0.0 && cutoff < 0.5 * rate) {
-                return Err(format!(
-                    "--lowpass-forces {cutoff} Hz must lie between 0 and half the force samples' rate, {} Hz",
-                    0.5 * rate
-                ));
-            }
-            *spline = Spline::not_a_knot(&knots, &zero_lag_lowpass(&spline.knot_values(), interval, cutoff));
-        }
-        Ok(())
+        lowpass_splines(&mut self.forces, cutoff, "--lowpass-forces", "force")
+    }
+
+    /// The three hip angles low-pass filtered at `cutoff` Hz without lag (`--lowpass-angles`),
+    /// as [`TabulatedGait::lowpass_forces`] filters the loads.
+    pub fn lowpass_angles(&mut self, cutoff: f64) -> Result<(), String> {
+        lowpass_splines(&mut self.angles, cutoff, "--lowpass-angles", "angle")
     }
 
     /// The hip angles' content above `cutoff` Hz, rad: for each angle the root mean square of

@@ -147,7 +147,7 @@ pub fn check_angle_noise(gait: &TabulatedGait, label: &str) -> Option<String> {
     let noise = gait.angle_content_above(ANGLE_NOISE_CUTOFF)?;
     (noise > ANGLE_NOISE_WARNING).then(|| {
         format!(
-            "{label}: the hip angles carry {:.3} deg RMS above {ANGLE_NOISE_CUTOFF} Hz, where walking has almost nothing: noise in the motion slides the head back and forth, which adds to the wear and the cross-shear (noise of 0.03 deg: about +1% linear wear; 0.1 deg: +12%, cross-shear +41%); low-pass filter the angles first, e.g. at 6 Hz (docs/studies.md, \"Noise in the motion\")",
+            "{label}: the hip angles carry {:.3} deg RMS above {ANGLE_NOISE_CUTOFF} Hz, where walking has almost nothing: noise in the motion slides the head back and forth, which adds to the wear and the cross-shear (noise of 0.03 deg: about +1% linear wear; 0.1 deg: +12%, cross-shear +41%); low-pass filter the angles, e.g. at 6 Hz (the CLI's --lowpass-angles 6; docs/studies.md, \"Noise in the motion\")",
             noise * 180.0 / std::f64::consts::PI
         )
     })

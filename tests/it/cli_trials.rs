@@ -24,6 +24,8 @@ struct TrialSpec {
     forces_hz: f64,
     /// Force noise, N (deterministic).
     noise: f64,
+    /// Noise on the hip angles, deg (deterministic, uniform with this standard deviation).
+    angle_noise: f64,
     side: Side,
     /// Angles written in degrees (with inDegrees=yes) or radians (inDegrees=no).
     degrees: bool,
@@ -42,6 +44,7 @@ impl Default for TrialSpec {
             motion_hz: 100.0,
             forces_hz: 200.0,
             noise: 0.0,
+            angle_noise: 0.0,
             side: Side::Right,
             degrees: true,
             header_degrees: true,
@@ -100,11 +103,20 @@ impl TrialSpec {
             motion_rows + 1,
             if self.header_degrees { "yes" } else { "no" }
         );
+        let mut angle_seed = 11u64;
         for k in 0..=motion_rows {
             let t = a + k as f64 / self.motion_hz;
             let x = self.sample(t);
             let p = self.pelvis.map(|v| v * scale);
-            let h = x.angles.map(|v| v * scale);
+            let mut h = x.angles.map(|v| v * scale);
+            for a in h.iter_mut() {
+                // Uniform noise of standard deviation `angle_noise` (half-width sqrt(3) sd).
+                angle_seed = angle_seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let u = (angle_seed >> 11) as f64 / (1u64 << 53) as f64;
+                *a += self.angle_noise.to_radians() * scale * 3f64.sqrt() * (2.0 * u - 1.0);
+            }
             let _ = writeln!(
                 motion,
                 "{t:.6}\t{}\t{}\t{}\t{}\t{}\t{}",
@@ -491,6 +503,51 @@ fn noisy_forces_at_1_khz_drive_the_swing_and_are_warned_of() {
         "{} against {}",
         wear(&noisy),
         wear(&quiet)
+    );
+}
+
+/// Noise on the hip angles adds sliding and cross-shear (docs/studies.md, "Noise in the
+/// motion"): the run warns of it, and `--lowpass-angles 6` gives the noise-free figures back.
+#[test]
+fn noise_on_the_angles_is_warned_of_and_a_low_pass_removes_it() {
+    let trial = |name: &str, angle_noise: f64| {
+        let spec = TrialSpec {
+            angle_noise,
+            ..TrialSpec::default()
+        };
+        spec.write(&scratch(name), GROUND_R)
+    };
+    let (quiet, noisy) = (trial("angles-quiet", 0.0), trial("angles-noisy", 0.2));
+    let reference = json(&run(&quiet, &[]));
+    let warned = |s: &serde_json::Value| {
+        s["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("the hip angles carry"))
+    };
+    assert!(!warned(&reference), "{}", reference["warnings"]);
+    let raw = json(&run(&noisy, &[]));
+    assert!(warned(&raw), "{}", raw["warnings"]);
+    let wear = ["linear_wear_mm_per_year", "kang2008"];
+    assert!(
+        figure(&raw, &wear) > 1.05 * figure(&reference, &wear),
+        "the noise adds wear"
+    );
+    let filtered = json(&run(&noisy, &["--lowpass-angles", "6"]));
+    assert!(!warned(&filtered), "{}", filtered["warnings"]);
+    let quiet_filtered = json(&run(&quiet, &["--lowpass-angles", "6"]));
+    for key in KEYS {
+        assert!(rel(figure(&filtered, key), figure(&reference, key)) < 2e-2, "{key:?}");
+        assert!(
+            rel(figure(&quiet_filtered, key), figure(&reference, key)) < 2e-3,
+            "{key:?}"
+        );
+    }
+    let (code, stderr) = failure(&noisy, &["--lowpass-angles", "60"]);
+    assert!(
+        code == 2 && stderr.contains("half the angle samples' rate, 50 Hz"),
+        "{stderr}"
     );
 }
 

@@ -63,6 +63,8 @@ pub struct RunOptions {
     pub strides: Option<StrideChoice>,
     /// Cutoff of the zero-lag low-pass filter on a gait file's forces (`--lowpass-forces`), Hz.
     pub lowpass_forces: Option<f64>,
+    /// Cutoff of the zero-lag low-pass filter on a gait file's hip angles (`--lowpass-angles`), Hz.
+    pub lowpass_angles: Option<f64>,
     /// The parameters (validated).
     pub params: Params,
     /// Whether `cycle_period` was set by the user (else the gait sets it).
@@ -189,6 +191,8 @@ struct RunArgs {
     strides: Option<StrideChoice>,
     #[arg(long = "lowpass-forces", value_parser = cutoff, allow_negative_numbers = true)]
     lowpass_forces: Option<f64>,
+    #[arg(long = "lowpass-angles", value_parser = cutoff, allow_negative_numbers = true)]
+    lowpass_angles: Option<f64>,
     #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     sets: Vec<String>,
 }
@@ -495,6 +499,9 @@ fn run_options(a: RunArgs, activity_texts: Vec<String>, sweep_axes: Option<&[Str
         if a.lowpass_forces.is_some() {
             return Err("`--lowpass-forces` filters the forces of a gait file; the builtin cycle's are smooth".into());
         }
+        if a.lowpass_angles.is_some() {
+            return Err("`--lowpass-angles` filters the angles of a gait file; the builtin cycle's are smooth".into());
+        }
         if period.is_some() {
             return Err(
                 "`--period` repeats a gait file's span as a cycle; the builtin cycle is one (use `--cycles`)".into(),
@@ -551,6 +558,7 @@ fn run_options(a: RunArgs, activity_texts: Vec<String>, sweep_axes: Option<&[Str
         window: (from, to),
         strides,
         lowpass_forces: a.lowpass_forces,
+        lowpass_angles: a.lowpass_angles,
         params,
         cycle_period_given,
         json: a.json,

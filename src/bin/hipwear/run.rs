@@ -82,17 +82,27 @@ fn repeated(gait: &mut TabulatedGait, o: &RunOptions, window: (f64, f64), label:
     })
 }
 
-/// The plan of a file gait: its window, its strides and the checks on its content.
-/// The gait's forces low-pass filtered at `cutoff` Hz where given (`--lowpass-forces`), before
-/// its strides are found; returns the gait's label, which then says so. Errors name the file.
-fn filtered(gait: &mut TabulatedGait, cutoff: Option<f64>, label: String) -> Result<String, String> {
-    let Some(cutoff) = cutoff else {
-        return Ok(label);
-    };
-    gait.lowpass_forces(cutoff).map_err(|e| format!("{label}: {e}"))?;
-    Ok(format!("{label} (forces low-pass filtered at {cutoff} Hz)"))
+/// The gait's forces and hip angles low-pass filtered where the options ask
+/// (`--lowpass-forces`, `--lowpass-angles`), before its strides are found; returns the gait's
+/// label, which then says so. Errors name the file.
+fn filtered(gait: &mut TabulatedGait, o: &RunOptions, label: String) -> Result<String, String> {
+    let mut said = Vec::new();
+    if let Some(cutoff) = o.lowpass_forces {
+        gait.lowpass_forces(cutoff).map_err(|e| format!("{label}: {e}"))?;
+        said.push(format!("forces low-pass filtered at {cutoff} Hz"));
+    }
+    if let Some(cutoff) = o.lowpass_angles {
+        gait.lowpass_angles(cutoff).map_err(|e| format!("{label}: {e}"))?;
+        said.push(format!("angles low-pass filtered at {cutoff} Hz"));
+    }
+    Ok(if said.is_empty() {
+        label
+    } else {
+        format!("{label} ({})", said.join(", "))
+    })
 }
 
+/// The plan of a file gait: its window, its strides and the checks on its content.
 fn file_plan(
     gait: &mut TabulatedGait,
     o: &RunOptions,
@@ -152,7 +162,7 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
             };
             let read = csv::read(path, params.body_weight(), spec, window).map_err(|e| e.to_string())?;
             let mut gait = read.gait;
-            let shown = filtered(&mut gait, o.lowpass_forces, path.clone())?;
+            let shown = filtered(&mut gait, o, path.clone())?;
             let mut plan = file_plan(&mut gait, o, window, params.body_weight(), path)?;
             if read.forces_in_body_weight {
                 plan.notes.push(format!(
@@ -176,7 +186,7 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
             params.load_convention = gait.spec.convention;
             params.load_frame = gait.spec.frame;
             let label = format!("{motion} + {forces}");
-            let shown = filtered(&mut gait, o.lowpass_forces, label.clone())?;
+            let shown = filtered(&mut gait, o, label.clone())?;
             let plan = file_plan(&mut gait, o, window, params.body_weight(), &label)?;
             (Box::new(gait), plan, shown)
         }

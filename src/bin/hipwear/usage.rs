@@ -40,6 +40,9 @@ simulate   runs a gait (default: the builtin walking cycle, docs/model.md sectio
   --lowpass-forces HZ  filter a gait file's forces below HZ first: a zero-lag fourth-order
                    Butterworth (evenly spaced samples); noise above about 200 Hz drives the
                    head's swing in the cup (docs/coupling.md), 30 Hz keeps the hip's loading
+  --lowpass-angles HZ  filter a gait file's hip angles below HZ first, with the same filter;
+                   noise on the angles adds sliding and cross-shear (docs/studies.md, \"Noise
+                   in the motion\"), 6 Hz keeps walking's motion
   --activity GAIT[@T0:T1]:CYCLES_PER_YEAR
                    one activity of a year of service (repeatable, up to 16): GAIT is
                    builtin_walking, FILE.csv or MOTION.mot+FORCES.sto (with the force options
