@@ -25,7 +25,7 @@ from fmpy import simulate_fmu  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from hipwear_fmu import INPUTS, InputError, gait_csv_in_body_weight, parse_gait_csv, read_gait_csv  # noqa: E402
+from hipwear_fmu import INPUTS, InputError, gait_csv_in_body_weight, gait_csv_text, parse_gait_csv  # noqa: E402
 
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
 
@@ -37,21 +37,25 @@ def fail(sentence, status=2):
 
 
 def read_gait(path, fmu, body_mass):
-    """The gait table as FMPy's structured input array (N and rad)."""
+    """The gait table as FMPy's structured input array (N and rad), and whether its forces
+    were in %BW (scaled by `body_mass`)."""
     try:
         if path:
-            times, values = read_gait_csv(path, body_mass)
+            text = gait_csv_text(path)
+            times, values = parse_gait_csv(text, path, body_mass)
+            in_body_weight = gait_csv_in_body_weight(text, path)
         else:
             with zipfile.ZipFile(fmu) as z:
                 text = z.read("resources/builtin_walking.csv").decode()
             times, values = parse_gait_csv(text, "the builtin cycle", body_mass)
+            in_body_weight = False
     except InputError as e:
         fail(str(e))
     signals = np.zeros(len(times), dtype=[("time", float)] + [(n, float) for n in INPUTS])
     signals["time"] = times
     for name, column in zip(INPUTS, values):
         signals[name] = column
-    return signals
+    return signals, in_body_weight
 
 
 def main(argv=None):
@@ -73,8 +77,8 @@ def main(argv=None):
         fail(f"--out {args.out} is a folder; give the plot's file name, e.g. {os.path.join(args.out, 'hip.png')}")
     if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
         fail(f"--out {args.out}: {folder} is not a folder that can be written")
-    signals = read_gait(args.gait, args.fmu, args.body_mass)
-    if args.gait and gait_csv_in_body_weight(open(args.gait).read(), args.gait):
+    signals, in_body_weight = read_gait(args.gait, args.fmu, args.body_mass)
+    if in_body_weight:
         print(f"drive_fmu: note: the forces in %BW are scaled by --body-mass {args.body_mass:g} kg", file=sys.stderr)
     stop = float(signals["time"][-1])
     try:

@@ -229,12 +229,17 @@ FORCE_UNITS = {"N": 1.0, "kN": 1e3}
 ANGLE_UNITS = {"deg": np.pi / 180, "rad": 1.0}
 
 
-def read_gait_csv(path, body_mass=None):
-    """A CSV gait file as [`parse_gait_csv`] reads it; errors name the file."""
+def gait_csv_text(path):
+    """The text of a CSV gait file; a missing file is an InputError naming it."""
     if not os.path.isfile(path):
         raise InputError(f"{path}: no such file")
     with open(path, newline="") as f:
-        return parse_gait_csv(f.read(), path, body_mass)
+        return f.read()
+
+
+def read_gait_csv(path, body_mass=None):
+    """A CSV gait file as [`parse_gait_csv`] reads it; errors name the file."""
+    return parse_gait_csv(gait_csv_text(path), path, body_mass)
 
 
 def gait_csv_rows(text, path):

@@ -167,10 +167,11 @@ def choose_force_columns(labels, path, side, motion_labels=()):
                          f"{default[0]}); name the force columns with --force-columns X,Y,Z (it has "
                          f"{', '.join(labels) or 'none'})")
     if len(stems) > 1:
+        on_femur = on_the_femur(stems, motion_side(motion_labels))
         if default[0][:-3] in stems:
             stems = [default[0][:-3]]
-        elif on_the_femur(stems, motion_side(motion_labels)):
-            stems = [on_the_femur(stems, motion_side(motion_labels))]
+        elif on_femur:
+            stems = [on_femur]
         else:
             listed = "; ".join(f"{s}_fx,_fy,_fz" for s in stems)
             raise InputError(f"{path}: the file has {len(stems)} hip joint reactions ({listed}); choose one with "

@@ -269,16 +269,13 @@ pub fn read_text(path: &str) -> Result<String, ReadError> {
         column: None,
         message: format!("cannot be read: {e}"),
     })?;
-    let text = String::from_utf8(bytes).map_err(|e| ReadError {
+    let text = std::str::from_utf8(&bytes).map_err(|e| ReadError {
         file: path.into(),
         line: None,
         column: None,
         message: format!("is not UTF-8 text ({e})"),
     })?;
-    let text = match text.strip_prefix('\u{feff}') {
-        Some(rest) => rest.to_string(),
-        None => text,
-    };
+    let text = without_byte_order_mark(text);
     if text.trim().is_empty() {
         return Err(ReadError {
             file: path.into(),
@@ -287,5 +284,5 @@ pub fn read_text(path: &str) -> Result<String, ReadError> {
             message: "the file is empty".into(),
         });
     }
-    Ok(text)
+    Ok(text.to_string())
 }
