@@ -25,7 +25,8 @@ from fmpy import simulate_fmu  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from hipwear_fmu import INPUTS, InputError, gait_csv_in_body_weight, gait_csv_text, parse_gait_csv  # noqa: E402
+from hipwear_fmu import (INPUTS, InputError, angle_noise_warning, gait_csv_in_body_weight, gait_csv_text,  # noqa: E402
+                         parse_gait_csv, zero_lag_lowpass)
 
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
 
@@ -36,26 +37,33 @@ def fail(sentence, status=2):
     sys.exit(status)
 
 
-def read_gait(path, fmu, body_mass):
-    """The gait table as FMPy's structured input array (N and rad), and whether its forces
-    were in %BW (scaled by `body_mass`)."""
+def read_gait(path, fmu, body_mass, lowpass_angles=None):
+    """The gait table as FMPy's structured input array (N and rad), its hip angles low-pass
+    filtered at `lowpass_angles` Hz where given; whether its forces were in %BW (scaled by
+    `body_mass`); and the warning of noise on its hip angles, as `hipwear simulate` gives it,
+    or None."""
     try:
         if path:
             text = gait_csv_text(path)
             times, values = parse_gait_csv(text, path, body_mass)
             in_body_weight = gait_csv_in_body_weight(text, path)
         else:
+            path = "the builtin cycle"
             with zipfile.ZipFile(fmu) as z:
                 text = z.read("resources/builtin_walking.csv").decode()
-            times, values = parse_gait_csv(text, "the builtin cycle", body_mass)
+            times, values = parse_gait_csv(text, path, body_mass)
             in_body_weight = False
+        values = list(values)
+        if lowpass_angles is not None:
+            values[3:] = [zero_lag_lowpass(times, a, lowpass_angles, path, "--lowpass-angles", "angle")
+                          for a in values[3:]]
     except InputError as e:
         fail(str(e))
     signals = np.zeros(len(times), dtype=[("time", float)] + [(n, float) for n in INPUTS])
     signals["time"] = times
     for name, column in zip(INPUTS, values):
         signals[name] = column
-    return signals, in_body_weight
+    return signals, in_body_weight, angle_noise_warning(times, values[3:], path)
 
 
 def main(argv=None):
@@ -66,6 +74,9 @@ def main(argv=None):
     parser.add_argument("--accuracy", type=float, default=1e-3,
                         help="relative error target of the figures; the FMU chooses its grid from it (default 1e-3)")
     parser.add_argument("--body-mass", type=float, default=85.0, help="body mass for loads in %%BW, kg (default 85)")
+    parser.add_argument("--lowpass-angles", type=float, metavar="HZ",
+                        help="filter the hip angles below HZ first, as the CLI's --lowpass-angles (zero-lag "
+                             "fourth-order Butterworth; e.g. 6: noise on the angles adds sliding and cross-shear)")
     parser.add_argument("--out", default="hipwear_fmu.png", help="plot file")
     args = parser.parse_args(argv)
 
@@ -77,9 +88,11 @@ def main(argv=None):
         fail(f"--out {args.out} is a folder; give the plot's file name, e.g. {os.path.join(args.out, 'hip.png')}")
     if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
         fail(f"--out {args.out}: {folder} is not a folder that can be written")
-    signals, in_body_weight = read_gait(args.gait, args.fmu, args.body_mass)
+    signals, in_body_weight, noise = read_gait(args.gait, args.fmu, args.body_mass, args.lowpass_angles)
     if in_body_weight:
         print(f"drive_fmu: note: the forces in %BW are scaled by --body-mass {args.body_mass:g} kg", file=sys.stderr)
+    if noise:
+        print(f"drive_fmu: warning: {noise}", file=sys.stderr)
     stop = float(signals["time"][-1])
     try:
         result = simulate_fmu(

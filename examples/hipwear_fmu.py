@@ -459,35 +459,85 @@ def add_trial_options(parser, of=""):
     parser.add_argument("--lowpass-forces", type=float, metavar="HZ",
                         help=f"filter the forces{of} below HZ first, as the CLI's --lowpass-forces (zero-lag "
                              "fourth-order Butterworth; e.g. 30 for forces recorded with noise above about 200 Hz)")
+    parser.add_argument("--lowpass-angles", type=float, metavar="HZ",
+                        help=f"filter the hip angles{of} below HZ first, as the CLI's --lowpass-angles (the same "
+                             "filter; e.g. 6: noise on the angles adds sliding and cross-shear)")
 
 
 def trial_options(args):
-    """The trial options of `add_trial_options` as (side, force columns, frame, on, low-pass
-    cutoff in Hz); each None where not given."""
+    """The trial options of `add_trial_options` as (side, force columns, frame, on, forces'
+    low-pass cutoff, angles' low-pass cutoff in Hz); each None where not given."""
     columns = None
     if args.force_columns:
         columns = [c.strip() for c in args.force_columns.split(",")]
         if len(columns) != 3:
             raise InputError(f"--force-columns needs three names X,Y,Z, not `{args.force_columns}`")
-    return args.side, columns, args.force_frame, args.force_on, args.lowpass_forces
+    return args.side, columns, args.force_frame, args.force_on, args.lowpass_forces, args.lowpass_angles
 
 
-def zero_lag_lowpass(times, values, cutoff, where):
-    """`values` (evenly spaced at `times`, s) low-pass filtered at `cutoff` Hz without lag: the
-    CLI's `--lowpass-forces` (src/gait/lowpass.rs, the same formulas): a second-order
-    Butterworth section (bilinear, prewarped) run forward and backward over the samples padded
-    by their odd reflection (6 f_s / f_c samples), each pass starting at rest on its first
-    value. `where` names the file in errors."""
-    times, values = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
-    intervals = np.diff(times)
+#: Largest spread of the sample intervals around their mean that counts as evenly spaced, 1
+#: (src/gait/lowpass.rs, `EVEN_SPACING`).
+EVEN_SPACING = 0.01
+
+#: The hip angles' content above this frequency is noise, Hz: walking has almost none there
+#: (src/gait/trial.rs, `ANGLE_NOISE_CUTOFF`).
+ANGLE_NOISE_CUTOFF = 12.0
+
+#: Content of the hip angles above `ANGLE_NOISE_CUTOFF` that is warned of, deg RMS
+#: (src/gait/trial.rs, `ANGLE_NOISE_WARNING`; docs/studies.md, "Noise in the motion").
+ANGLE_NOISE_WARNING_DEG = 0.02
+
+
+def even_interval(times):
+    """The mean sample interval of `times` (s) if they are evenly spaced, else None."""
+    intervals = np.diff(np.asarray(times, dtype=float))
     mean = (times[-1] - times[0]) / (len(times) - 1)
-    if abs(intervals.max() - mean) > 0.01 * mean or abs(mean - intervals.min()) > 0.01 * mean:
-        raise InputError(f"{where}: --lowpass-forces needs evenly spaced force samples; their intervals run from "
+    even = abs(intervals.max() - mean) <= EVEN_SPACING * mean and abs(mean - intervals.min()) <= EVEN_SPACING * mean
+    return mean if even else None
+
+
+def zero_lag_lowpass(times, values, cutoff, where, option="--lowpass-forces", samples="force"):
+    """`values` (evenly spaced at `times`, s) low-pass filtered at `cutoff` Hz without lag: the
+    CLI's `--lowpass-forces` and `--lowpass-angles` (src/gait/lowpass.rs, the same formulas). `where`
+    names the file, `option` the option and `samples` what was sampled, in errors."""
+    times, values = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
+    interval = even_interval(times)
+    if interval is None:
+        intervals = np.diff(times)
+        raise InputError(f"{where}: {option} needs evenly spaced {samples} samples; their intervals run from "
                          f"{intervals.min():g} to {intervals.max():g} s")
-    rate = 1.0 / mean
+    rate = 1.0 / interval
     if not 0.0 < cutoff < 0.5 * rate:
-        raise InputError(f"{where}: --lowpass-forces {cutoff:g} Hz must lie between 0 and half the force samples' "
+        raise InputError(f"{where}: {option} {cutoff:g} Hz must lie between 0 and half the {samples} samples' "
                          f"rate, {0.5 * rate:g} Hz")
+    return _zero_lag(values, rate, cutoff)
+
+
+def angle_noise_warning(times, angles, where):
+    """The warning of hip angles (rad, sampled at `times`, s) whose content above
+    `ANGLE_NOISE_CUTOFF` passes `ANGLE_NOISE_WARNING_DEG`, as `hipwear simulate` gives it, or
+    None. The content is each angle's samples less their zero-lag low-pass at the cutoff, RMS;
+    the largest of the three counts. Samples uneven or slower than four times the cutoff are
+    not checked."""
+    interval = even_interval(times)
+    if interval is None or 1.0 / interval < 4.0 * ANGLE_NOISE_CUTOFF:
+        return None
+    noise = max(float(np.sqrt(np.mean((a - _zero_lag(np.asarray(a, dtype=float), 1.0 / interval,
+                                                                ANGLE_NOISE_CUTOFF)) ** 2)))
+                for a in angles)
+    if np.degrees(noise) <= ANGLE_NOISE_WARNING_DEG:
+        return None
+    return (f"{where}: the hip angles carry {np.degrees(noise):.3f} deg RMS above {ANGLE_NOISE_CUTOFF:g} Hz, where "
+            "walking has almost nothing: noise in the motion slides the head back and forth, which adds to the wear "
+            "and the cross-shear (noise of 0.03 deg: about +1% linear wear; 0.1 deg: +12%, cross-shear +41%); "
+            "low-pass filter the angles, e.g. at 6 Hz (--lowpass-angles 6; docs/studies.md, \"Noise in the motion\")")
+
+
+def _zero_lag(values, rate, cutoff):
+    """`values` sampled at `rate` Hz, low-pass filtered at `cutoff` Hz (below half the rate)
+    without lag: a second-order Butterworth section (bilinear, prewarped) run forward and
+    backward over the samples padded by their odd reflection (6 f_s / f_c samples), each pass
+    starting at rest on its first value (src/gait/lowpass.rs)."""
     k = np.tan(np.pi * cutoff / rate)
     norm = 1.0 / (1.0 + np.sqrt(2.0) * k + k * k)
     b0 = k * k * norm

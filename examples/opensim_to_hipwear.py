@@ -34,8 +34,8 @@ import sys
 
 import numpy as np
 
-from hipwear_fmu import (InputError, NotAKnotSpline, Session, add_trial_options, parse_settings, trial_on_grid,
-                         trial_options, whole_strides, zero_lag_lowpass)
+from hipwear_fmu import (InputError, NotAKnotSpline, Session, add_trial_options, angle_noise_warning, parse_settings,
+                         trial_on_grid, trial_options, whole_strides, zero_lag_lowpass)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
@@ -205,13 +205,15 @@ def force_meaning(labels, path, side, columns, frame, on, motion_labels=()):
     return side, columns, frame, on
 
 
-def fmu_inputs(motion, forces, side=None, force_columns=None, frame=None, on=None, lowpass=None):
+def fmu_inputs(motion, forces, side=None, force_columns=None, frame=None, on=None, lowpass=None,
+               lowpass_angles=None):
     """The FMU's inputs on the motion's and the force file's own time bases; the forces, in
-    the frame the FMU takes, low-pass filtered at `lowpass` Hz where given (as the CLI's
-    `--lowpass-forces`). Side, force columns, frame and body: `force_meaning` (None: what the
-    column names say).
+    the frame the FMU takes, low-pass filtered at `lowpass` Hz and the hip angles at
+    `lowpass_angles` Hz where given (as the CLI's `--lowpass-forces` and `--lowpass-angles`).
+    Side, force columns, frame and body: `force_meaning` (None: what the column names say).
 
-    Returns (angle_times, angles[3][n] in rad, force_times, forces[3][m] in N, parameters)."""
+    Returns (angle_times, angles[3][n] in rad, force_times, forces[3][m] in N, parameters,
+    warnings): the warning of noise on the hip angles, as the CLI gives it, if they carry it."""
     t_motion, motion_cols, meta = read_table(motion)
     t_forces, force_cols, _ = read_table(forces)
     side, force_columns, frame, on = force_meaning(list(force_cols), forces, side, force_columns, frame, on,
@@ -220,6 +222,9 @@ def fmu_inputs(motion, forces, side=None, force_columns=None, frame=None, on=Non
     in_degrees = meta.get("inDegrees", "no").strip().lower() == "yes"
     to_rad = np.radians if in_degrees else (lambda v: v)
     angles = [to_rad(column(motion_cols, f"hip_{n}_{s}", motion)) for n in ("flexion", "adduction", "rotation")]
+    if lowpass_angles is not None:
+        angles = [zero_lag_lowpass(t_motion, a, lowpass_angles, motion, "--lowpass-angles", "angle") for a in angles]
+    warnings = [w for w in [angle_noise_warning(t_motion, angles, motion)] if w]
     force = np.stack([column(force_cols, name, forces) for name in force_columns])
     load_frame = frame
     if frame == "ground":
@@ -236,7 +241,7 @@ def fmu_inputs(motion, forces, side=None, force_columns=None, frame=None, on=Non
         "load_frame": load_frame,
         "load_convention": "joint_reaction" if on == "femur" else "drive",
     }
-    return t_motion, angles, t_forces, force, parameters
+    return t_motion, angles, t_forces, force, parameters, warnings
 
 
 def window_inside(window, motion, t_motion, forces, t_forces):
@@ -256,38 +261,40 @@ def window_inside(window, motion, t_motion, forces, t_forces):
 
 
 def run(fmu_path, motion, forces, side=None, force_columns=None, frame=None, on=None, step=1e-3,
-        start_values=None, window=(None, None), lowpass=None):
+        start_values=None, window=(None, None), lowpass=None, lowpass_angles=None):
     """Drives the FMU step by step over the files' shared time, or `window` (from, to, s):
     over the whole strides in it, annualised per stride, as `hipwear simulate` does (a span
     without two heel strikes runs as one cycle). Returns (times, outputs, flags, strikes): the
-    heel strikes that bound the strides run, s ([] for one cycle)."""
-    grid, signals, derivatives, strikes, note, parameters = trial_inputs(
-        motion, forces, (side, force_columns, frame, on, lowpass), window, step)
+    heel strikes that bound the strides run, s ([] for one cycle). The flags' warnings begin
+    with the trial's own (noise on the hip angles)."""
+    grid, signals, derivatives, strikes, note, parameters, warnings = trial_inputs(
+        motion, forces, (side, force_columns, frame, on, lowpass, lowpass_angles), window, step)
     if note:
         print(f"opensim_to_hipwear: note: {note}", file=sys.stderr)
     start, stop = grid[0], grid[-1]
     values = {"cycle_period": (stop - start) / max(len(strikes) - 1, 1), **parameters, **(start_values or {})}
     times, outputs, flags = Session(fmu_path).run(values, start, stop, grid_signals=(grid, signals),
                                                   grid_slopes=derivatives)
+    flags["warnings"] = warnings + list(flags["warnings"])
     return times, outputs, flags, strikes
 
 
 def trial_inputs(motion, forces, options, window, step):
     """A recorded trial as the FMU's inputs, as `hipwear simulate` runs it: the files read with
-    `options` (side, force columns, frame, body, low-pass cutoff: `fmu_inputs`), each file's
+    `options` (side, force columns, frame, body, low-pass cutoffs: `fmu_inputs`), each file's
     signals as not-a-knot splines on its own time base, the heel strikes found in |F| over the
     files' whole shared time and the whole strides inside `window` (from, to, s; None: the
     shared time) on a communication grid of about `step` s. Returns (grid, values[6][n],
-    derivatives[3][6][n-1], strikes, note, parameters) as `trial_on_grid` and `whole_strides`
-    give them."""
-    t_motion, angles, t_forces, force, parameters = fmu_inputs(motion, forces, *options)
+    derivatives[3][6][n-1], strikes, note, parameters, warnings) as `trial_on_grid`,
+    `whole_strides` and `fmu_inputs` give them."""
+    t_motion, angles, t_forces, force, parameters, warnings = fmu_inputs(motion, forces, *options)
     start, stop = window_inside(window, motion, t_motion, forces, t_forces)
     if stop - start < 10 * step:
         raise InputError(f"{motion} and {forces} share only {max(stop - start, 0):.4g} s of time")
     splines = trial_splines(t_motion, angles, t_forces, force)
     shared = max(t_motion[0], t_forces[0]), min(t_motion[-1], t_forces[-1])
     start, stop, strikes, note = whole_strides(splines, shared, (start, stop))
-    return (*trial_on_grid(splines, start, stop, step), strikes, note, parameters)
+    return (*trial_on_grid(splines, start, stop, step), strikes, note, parameters, warnings)
 
 
 def trial_splines(t_motion, angles, t_forces, force):
@@ -389,12 +396,13 @@ def main(argv=None):
     except InputError as e:
         parser.error(str(e))
     try:
-        side, columns, force_frame, force_on, lowpass = trial_options(args)
+        side, columns, force_frame, force_on, lowpass, lowpass_angles = trial_options(args)
         writable_folder(args.out, "--out")
         if args.json:
             writable_folder(args.json, "--json")
         times, outputs, flags, strikes = run(args.fmu, args.motion, args.forces, side, columns, force_frame, force_on,
-                                             args.step, start_values, (args.start, args.stop), lowpass)
+                                             args.step, start_values, (args.start, args.stop), lowpass,
+                                             lowpass_angles)
     except InputError as e:
         print(f"opensim_to_hipwear: {e}", file=sys.stderr)
         sys.exit(2)

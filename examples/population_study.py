@@ -15,8 +15,9 @@ A recorded gait is rebuilt as `hipwear simulate` rebuilds it: not-a-knot splines
 on its own time base, handed to the FMU piece by piece (input derivatives of orders 1 to 3),
 and the whole strides between its heel strikes, annualised per stride (a span without two heel
 strikes is one cycle). The trial options `--side`, `--force-columns`, `--force-frame`,
-`--force-on` and `--lowpass-forces` are those of examples/opensim_to_hipwear.py and apply to
-every trial (`--lowpass-forces` to the CSV gaits' forces too). One Dask task is one patient with one design: it runs
+`--force-on`, `--lowpass-forces` and `--lowpass-angles` are those of
+examples/opensim_to_hipwear.py and apply to every trial (the two filters to the CSV gaits
+too); a gait whose hip angles carry noise is warned of, as `hipwear simulate` warns of it. One Dask task is one patient with one design: it runs
 the FMU once per activity and combines the activities as `hipwear simulate --activity` does
 (docs/coupling.md): wear adds up element by element, creep is Eq. 34 of the year's total loaded
 time at the time-weighted mean pressure, from the maps the FMU writes at fmi2Terminate.
@@ -54,9 +55,9 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import hipwear_fmu  # noqa: E402
-from hipwear_fmu import (InputError, NotAKnotSpline, Session, add_trial_options, gait_csv_in_body_weight,  # noqa: E402
-                         parse_gait_csv, parse_settings, trial_on_grid, trial_options, whole_strides,
-                         zero_lag_lowpass)
+from hipwear_fmu import (InputError, NotAKnotSpline, Session, add_trial_options, angle_noise_warning,  # noqa: E402
+                         gait_csv_in_body_weight, parse_gait_csv, parse_settings, trial_on_grid, trial_options,
+                         whole_strides, zero_lag_lowpass)
 
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
 BUILTIN = "builtin_walking"
@@ -105,13 +106,16 @@ def parse_activity(text):
     return gait, share
 
 
-def csv_signals(text, gait, body_mass, lowpass):
+def csv_signals(text, gait, body_mass, lowpass, lowpass_angles=None):
     """A CSV gait's times and six signals (`parse_gait_csv`), the forces low-pass filtered at
-    `lowpass` Hz where given."""
+    `lowpass` Hz and the angles at `lowpass_angles` Hz where given."""
     times, signals = parse_gait_csv(text, gait, body_mass)
+    forces, angles = signals[:3], signals[3:]
     if lowpass is not None:
-        signals = np.vstack([zero_lag_lowpass(times, s, lowpass, gait) for s in signals[:3]] + [signals[3:]])
-    return times, signals
+        forces = [zero_lag_lowpass(times, s, lowpass, gait) for s in forces]
+    if lowpass_angles is not None:
+        angles = [zero_lag_lowpass(times, s, lowpass_angles, gait, "--lowpass-angles", "angle") for s in angles]
+    return times, np.vstack([*forces, *angles])
 
 
 def trial_files(gait):
@@ -125,23 +129,23 @@ def trial_files(gait):
 def load_activities(specs, trial_options, step):
     """The activities as (name, share, gait); shares are normalised to sum 1. The gait is None
     for the builtin cycle; for a CSV gait {"csv": its text, "start", "stop" (s), "strides",
-    "lowpass" (Hz or None)},
-    the whole strides the patient's run covers (the text is parsed per patient, whose body
-    mass a %BW force needs); for a recorded trial {"grid", "values", "derivatives",
+    "lowpass", "lowpass_angles" (Hz or None)}, the whole strides the patient's run covers
+    (the text is parsed per patient, whose body mass a %BW force needs); for a recorded trial {"grid", "values", "derivatives",
     "parameters", "strides"}, its inputs on the communication grid of `step` s. Files are read
-    here, once, and sent to the workers; a note names the partial strides left out."""
+    here, once, and sent to the workers; a note names the partial strides left out, and a
+    warning noise on a gait's hip angles."""
     from opensim_to_hipwear import trial_inputs
 
     parsed = [parse_activity(s) for s in specs] or [(BUILTIN, 1.0)]
     total = sum(share for _, share in parsed)
-    lowpass = trial_options[-1]
+    lowpass, lowpass_angles = trial_options[-2:]
     activities = []
     for gait, share in parsed:
-        table, note = None, None
+        table, note, warnings = None, None, []
         files = trial_files(gait)
         if files is not None:
-            grid, values, derivatives, strikes, note, parameters = trial_inputs(*files, trial_options, (None, None),
-                                                                                 step)
+            grid, values, derivatives, strikes, note, parameters, warnings = trial_inputs(
+                *files, trial_options, (None, None), step)
             strides = max(len(strikes) - 1, 1)
             table = {"grid": grid, "values": values, "derivatives": derivatives, "parameters": parameters,
                      "strides": strides}
@@ -150,12 +154,15 @@ def load_activities(specs, trial_options, step):
                 raise InputError(f"{gait}: no such file")
             with open(gait) as f:
                 text = f.read()
-            times, signals = csv_signals(text, gait, 80.0, lowpass)  # the strikes do not depend on the scale
+            # The strikes and the angles do not depend on the forces' scale.
+            times, signals = csv_signals(text, gait, 80.0, lowpass, lowpass_angles)
+            warnings = [w for w in [angle_noise_warning(times, signals[3:], gait)] if w]
             splines = [NotAKnotSpline(times, s) for s in signals]
             start, stop, strikes, note = whole_strides(splines, (times[0], times[-1]), (times[0], times[-1]))
             strides = max(len(strikes) - 1, 1)
             if gait_csv_in_body_weight(text, gait):
-                table = {"csv": text, "start": start, "stop": stop, "strides": strides, "lowpass": lowpass}
+                table = {"csv": text, "start": start, "stop": stop, "strides": strides, "lowpass": lowpass,
+                         "lowpass_angles": lowpass_angles}
             else:
                 # Forces in N or kN: every patient's inputs are these, put on the grid once.
                 grid, values, derivatives = trial_on_grid(splines, start, stop, step)
@@ -163,6 +170,8 @@ def load_activities(specs, trial_options, step):
                          "strides": strides}
         if note:
             print(f"population_study: note: {gait}: {note}", file=sys.stderr)
+        for w in warnings:
+            print(f"population_study: warning: {w}", file=sys.stderr)
         activities.append((gait, share / total, table))
     return activities
 
@@ -286,7 +295,8 @@ def year_of(session, parameters, patient, activities, step, wear_law, liner):
                 _, outputs, flags = session.run(values, 0.0, BUILTIN_PERIOD, BUILTIN_PERIOD, record=False)
             else:
                 if "csv" in table:
-                    times, signals = csv_signals(table["csv"], gait, patient["body_mass"], table["lowpass"])
+                    times, signals = csv_signals(table["csv"], gait, patient["body_mass"], table["lowpass"],
+                                                 table["lowpass_angles"])
                     splines = [NotAKnotSpline(times, s) for s in signals]
                     grid, signals, derivatives = trial_on_grid(splines, table["start"], table["stop"], step)
                 else:

@@ -6,6 +6,7 @@ import subprocess
 import sys
 import zipfile
 
+import numpy as np
 import pytest
 
 from conftest import ROOT
@@ -75,10 +76,27 @@ def test_the_readme_example_runs_and_plots(fmu, tmp_path):
     assert plot.stat().st_size > 10_000
 
 
+def test_the_readme_example_warns_of_noisy_hip_angles_unless_filtered(fmu, tmp_path):
+    with open(os.path.join(ROOT, "examples", "gait", "walking_10ms.csv")) as f:
+        header, *rows = f.read().splitlines()
+    noise = np.random.default_rng(5).normal(0.0, 0.1, (len(rows), 3))
+    noisy = [",".join(v[:4] + [f"{float(x) + n:.6f}" for x, n in zip(v[4:], e)])
+             for v, e in zip((r.split(",") for r in rows), noise)]
+    gait = tmp_path / "noisy.csv"
+    gait.write_text("\n".join([header, *noisy]) + "\n")
+    for args, warned in (([], True), (["--lowpass-angles", "6"], False)):
+        out = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "drive_fmu.py"), "--fmu", fmu,
+                              "--gait", str(gait), "--accuracy", "3e-3", "--out", str(tmp_path / "hip.png"), *args],
+                             capture_output=True, text=True)
+        assert out.returncode == 0, out.stderr
+        assert (f"drive_fmu: warning: {gait}: the hip angles carry" in out.stderr) == warned, out.stderr
+
+
 @pytest.mark.parametrize("args, needle, status", [
     (["--out", "{tmp}/no/such/folder/hip.png"], "is not a folder that can be written", 2),
     (["--out", "{tmp}"], "is a folder; give the plot's file name", 2),
     (["--accuracy", "5", "--out", "{tmp}/hip.png"], "the FMU stopped the run (fmi2ExitInitializationMode", 2),
+    (["--lowpass-angles", "-1", "--out", "{tmp}/hip.png"], "--lowpass-angles -1 Hz must lie between 0 and half", 2),
 ])
 def test_the_readme_example_refuses_bad_input_in_one_sentence(fmu, tmp_path, args, needle, status):
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]

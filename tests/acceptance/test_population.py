@@ -219,3 +219,29 @@ def test_a_spreadsheets_csv_utf8_reads_like_the_plain_file_and_other_separators_
     for separator, named in [(";", "separated by `;`"), ("\t", "separated by tabs")]:
         with pytest.raises(InputError, match=named):
             parse_gait_csv(walk.replace(",", separator), "separated.csv")
+
+
+def test_a_gait_with_noisy_hip_angles_is_warned_of_unless_filtered(tmp_path, capsys):
+    # The study reads each gait once (`load_activities`) and warns of noise on its hip angles
+    # as `hipwear simulate` does; `--lowpass-angles` filters them before the patients' runs.
+    with open(os.path.join(EXAMPLES, "gait", "walking_10ms.csv")) as f:
+        header, *rows = f.read().splitlines()
+    noise = np.random.default_rng(5).normal(0.0, 0.1, (len(rows), 3))
+    noisy = [",".join(v[:4] + [f"{float(x) + n:.6f}" for x, n in zip(v[4:], e)])
+             for v, e in zip((r.split(",") for r in rows), noise)]
+    path = tmp_path / "noisy.csv"
+    path.write_text("\n".join([header, *noisy]) + "\n")
+    cli_run = cli("--gait", str(path))
+    [cli_warning] = [w for w in cli_run["warnings"] if "hip angles carry" in w]
+    measure = cli_warning.split("carry ")[1].split(" deg")[0]
+
+    population_study.load_activities([f"{path}:1"], (None, None, None, None, None, None), 1e-3)
+    assert f"warning: {path}: the hip angles carry {measure} deg RMS above 12 Hz" in capsys.readouterr().err
+    [(_, _, table)] = population_study.load_activities([f"{path}:1"], (None, None, None, None, None, 6.0), 1e-3)
+    assert "hip angles" not in capsys.readouterr().err
+    # The angles on the grid are the filtered ones: of the noise's 0.1 deg RMS, what lies below
+    # 6 Hz is left (about a third of it, 6 of the 50 Hz the samples hold).
+    clean = population_study.load_activities([os.path.join(EXAMPLES, "gait", "walking_10ms.csv") + ":1"],
+                                             (None, None, None, None, None, 6.0), 1e-3)[0][2]
+    left = np.degrees(np.sqrt(np.mean((np.asarray(table["values"][3:]) - np.asarray(clean["values"][3:])) ** 2)))
+    assert left < 0.05, left

@@ -22,10 +22,11 @@ def figure(summary, path):
 
 
 def write_trial(fmu_path, directory, strides, side="r", lead=0.35, tail=0.45, motion_hz=60.0, forces_hz=200.0,
-                noise_n=15.0):
+                noise_n=15.0, angle_noise_deg=0.0):
     """The builtin cycle as `strides` cycles (plus `lead` and `tail` shares of a cycle before
-    and after) recorded as OpenSim writes them: motion at `motion_hz` in degrees, the reaction on
-    the femur in ground at `forces_hz` with Gaussian noise. Returns the two paths."""
+    and after) recorded as OpenSim writes them: motion at `motion_hz` in degrees (with Gaussian
+    noise of `angle_noise_deg` on the hip angles), the reaction on the femur in ground at
+    `forces_hz` with Gaussian noise. Returns the two paths."""
     cycle = builtin_table(fmu_path)
     t_cycle = np.asarray(cycle["time"], dtype=float)
     phase = lambda t: np.mod(t, PERIOD)
@@ -40,8 +41,9 @@ def write_trial(fmu_path, directory, strides, side="r", lead=0.35, tail=0.45, mo
         "pelvis_list": np.full(len(t_motion), np.degrees(pelvis[1])),
         "pelvis_rotation": np.full(len(t_motion), np.degrees(pelvis[2])),
     }
-    for name in ("flexion", "adduction", "rotation"):
-        motion[f"hip_{name}_{side}"] = np.degrees(sample(f"hip_{name}", t_motion))
+    angle_noise = np.random.default_rng(5).normal(0.0, angle_noise_deg, (3, len(t_motion)))
+    for k, name in enumerate(("flexion", "adduction", "rotation")):
+        motion[f"hip_{name}_{side}"] = np.degrees(sample(f"hip_{name}", t_motion)) + angle_noise[k]
     drive = np.stack([sample(f"hip_force_{a}", t_forces) for a in "xyz"])
     ground = -(rotation(*pelvis) @ drive) + np.random.default_rng(3).normal(0.0, noise_n, drive.shape)
     columns = [f"hip_{side}_on_femur_{side}_in_ground_f{a}" for a in "xyz"]
@@ -165,3 +167,36 @@ def test_forces_recorded_at_1_khz_with_noise_are_filtered_as_the_cli_filters_the
         example = json.load(f)
     for key in KEYS:
         assert rel(example[key[0]], figure(cli_run, key)) < 5e-3, (key, example[key[0]], figure(cli_run, key))
+
+
+def test_noise_on_the_hip_angles_is_warned_of_and_filtered_as_the_cli_does_it(fmu, tmp_path):
+    # 0.1 deg of noise on 100 Hz angles adds about 12% to the linear wear (docs/studies.md,
+    # "Noise in the motion"): the example warns of it with the CLI's measure of it, and
+    # `--lowpass-angles 6` in both removes the warning and gives the same figures.
+    motion, forces = write_trial(fmu, tmp_path, strides=2, motion_hz=100.0, noise_n=0.0, angle_noise_deg=0.1)
+    columns = ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz")
+
+    def example(*args):
+        out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
+                              "--set", "mesh_resolution=90", "--out", str(tmp_path / "plot.png"),
+                              "--json", str(tmp_path / "example.json"), *args], capture_output=True, text=True)
+        assert out.returncode == 0, out.stderr
+        with open(tmp_path / "example.json") as f:
+            return json.load(f), out.stderr
+
+    cli_noisy = json.loads(cli("--motion", motion, "--forces", forces).stdout)
+    [cli_warning] = [w for w in cli_noisy["warnings"] if "hip angles carry" in w]
+    measure = cli_warning.split("carry ")[1].split(" deg")[0]
+    _, stderr = example()
+    assert f"warning: {motion}: the hip angles carry {measure} deg RMS above 12 Hz" in stderr, stderr
+    assert "--lowpass-angles 6" in stderr, stderr
+
+    cli_filtered = json.loads(cli("--motion", motion, "--forces", forces, "--lowpass-angles", "6").stdout)
+    assert not cli_filtered["warnings"], cli_filtered["warnings"]
+    filtered, stderr = example("--lowpass-angles", "6", "--force-columns", columns)
+    assert "hip angles" not in stderr, stderr
+    for key in KEYS:
+        assert rel(filtered[key[0]], figure(cli_filtered, key)) < 5e-3, (key, filtered[key[0]],
+                                                                         figure(cli_filtered, key))
+    # The noise is what the warning says it is: filtered, the wear is lower.
+    assert figure(cli_filtered, KEYS[0]) < 0.97 * figure(cli_noisy, KEYS[0])
