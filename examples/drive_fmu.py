@@ -8,8 +8,11 @@ The gait is a CSV table with a header of names and units, as `hipwear cycle buil
 writes it: time[s], hip_force_x[N], hip_force_y[N], hip_force_z[N] (the drive on the head in
 the pelvis frame), hip_flexion[deg], hip_adduction[deg], hip_rotation[deg]; columns in any
 order, times in s or ms, forces in N, kN or %BW (of --body-mass), angles in deg or rad
-(docs/studies.md). The FMU receives the six inputs in N and rad at every
-communication step and returns the contact force and the wear accumulated so far.
+(docs/studies.md). The table is rebuilt as `hipwear simulate` rebuilds it (not-a-knot
+splines, the whole strides between its heel strikes), and at every communication step the FMU
+receives the splines' piece: the six inputs in N and rad with their time derivatives of
+orders 1 to 3 (`fmi2SetRealInputDerivatives`, through FMPy's `FMU2Slave`), so that its figures
+are the CLI's on the same file. It returns the contact force and the wear accumulated so far.
 """
 import argparse
 import os
@@ -20,13 +23,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from fmpy import simulate_fmu  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from hipwear_fmu import (INPUTS, InputError, angle_noise_warning, gait_csv_in_body_weight, gait_csv_text,  # noqa: E402
-                         parse_gait_csv, zero_lag_lowpass)
+from hipwear_fmu import (InputError, NotAKnotSpline, Session, angle_noise_warning,  # noqa: E402
+                         gait_csv_in_body_weight, gait_csv_text, parse_gait_csv, trial_on_grid, whole_strides,
+                         zero_lag_lowpass)
 
 DEFAULT_FMU = os.path.join(HERE, "..", "target", "fmu", "hipwear.fmu")
 
@@ -38,7 +40,7 @@ def fail(sentence, status=2):
 
 
 def read_gait(path, fmu, body_mass, lowpass_angles=None):
-    """The gait table as FMPy's structured input array (N and rad), its hip angles low-pass
+    """The gait table's times (s) and six signals (N and rad), its hip angles low-pass
     filtered at `lowpass_angles` Hz where given; whether its forces were in %BW (scaled by
     `body_mass`); and the warning of noise on its hip angles, as `hipwear simulate` gives it,
     or None."""
@@ -59,11 +61,7 @@ def read_gait(path, fmu, body_mass, lowpass_angles=None):
                           for a in values[3:]]
     except InputError as e:
         fail(str(e))
-    signals = np.zeros(len(times), dtype=[("time", float)] + [(n, float) for n in INPUTS])
-    signals["time"] = times
-    for name, column in zip(INPUTS, values):
-        signals[name] = column
-    return signals, in_body_weight, angle_noise_warning(times, values[3:], path)
+    return times, values, in_body_weight, angle_noise_warning(times, values[3:], path)
 
 
 def main(argv=None):
@@ -88,41 +86,40 @@ def main(argv=None):
         fail(f"--out {args.out} is a folder; give the plot's file name, e.g. {os.path.join(args.out, 'hip.png')}")
     if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
         fail(f"--out {args.out}: {folder} is not a folder that can be written")
-    signals, in_body_weight, noise = read_gait(args.gait, args.fmu, args.body_mass, args.lowpass_angles)
+    times, values, in_body_weight, noise = read_gait(args.gait, args.fmu, args.body_mass, args.lowpass_angles)
     if in_body_weight:
         print(f"drive_fmu: note: the forces in %BW are scaled by --body-mass {args.body_mass:g} kg", file=sys.stderr)
     if noise:
         print(f"drive_fmu: warning: {noise}", file=sys.stderr)
-    stop = float(signals["time"][-1])
+    splines = [NotAKnotSpline(times, v) for v in values]
+    start, stop, strikes, note = whole_strides(splines, (times[0], times[-1]), (times[0], times[-1]))
+    if note:
+        print(f"drive_fmu: note: {note}", file=sys.stderr)
+    grid, signals, derivatives = trial_on_grid(splines, start, stop, args.step)
+    parameters = {"accuracy": args.accuracy, "cycle_period": (stop - start) / max(len(strikes) - 1, 1),
+                  "body_mass": args.body_mass}
     try:
-        result = simulate_fmu(
-            args.fmu,
-            stop_time=stop,
-            step_size=args.step,
-            output_interval=args.step,
-            input=signals,
-            start_values={"accuracy": args.accuracy, "cycle_period": stop, "body_mass": args.body_mass},
-            output=["contact_force", "wear_volume", "annual_wear_depth", "annual_wear_volume", "annual_creep_depth"],
-        )
-    except Exception as e:  # FMPy raises FMICallException, or Exception for what it refuses itself
-        # Refused before the first step: a setting (bad input); after it, a failed run.
-        status = 1 if "fmi2DoStep" in str(e) else 2
-        fail(f"the FMU stopped the run ({str(e).rstrip('.')}); the FMU's own message is printed above", status)
+        fmu = Session(args.fmu)
+        grid, outputs, flags = fmu.run(parameters, start, stop, grid_signals=(grid, signals), grid_slopes=derivatives)
+    except InputError as e:
+        # The FMU's own sentence: a setting it refused (exit 2) or a validity limit of the run (1).
+        fail(f"the FMU stopped the run: {e}", 2 if "fmi2DoStep" not in str(e) else 1)
+    for w in flags["warnings"]:
+        print(f"drive_fmu: warning: {w}", file=sys.stderr)
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
-    top.plot(result["time"], result["contact_force"])
+    top.plot(grid, outputs["contact_force"])
     top.set_ylabel("contact force [N]")
-    bottom.plot(result["time"], result["wear_volume"] * 1e9)
+    bottom.plot(grid, outputs["wear_volume"] * 1e9)
     bottom.set_ylabel("wear volume so far [mm$^3$]")
     bottom.set_xlabel("time [s]")
     fig.suptitle("hipwear.fmu driven by FMPy")
     fig.tight_layout()
     fig.savefig(args.out, dpi=100)
-    last = result[-1]
-    print(f"annual linear wear {last['annual_wear_depth'] * 1e3:.4f} mm/yr")
-    print(f"annual volumetric wear {last['annual_wear_volume'] * 1e9:.3f} mm^3/yr")
-    print(f"creep after one year {last['annual_creep_depth'] * 1e3:.4f} mm")
+    print(f"annual linear wear {outputs['annual_wear_depth'][-1] * 1e3:.4f} mm/yr")
+    print(f"annual volumetric wear {outputs['annual_wear_volume'][-1] * 1e9:.3f} mm^3/yr")
+    print(f"creep after one year {outputs['annual_creep_depth'][-1] * 1e3:.4f} mm")
     print(f"plot written to {args.out}")
-    return result
+    return grid, outputs
 
 
 if __name__ == "__main__":

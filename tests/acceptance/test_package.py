@@ -1,5 +1,6 @@
 """The packaged file itself: zip layout, the library's dependencies and exports, the tools'
 checks, and the README's FMPy example."""
+import json
 import os
 import re
 import subprocess
@@ -9,7 +10,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import CLI, ROOT
 
 ALLOWED = {"libc.so.6", "libm.so.6", "libgcc_s.so.1", "libpthread.so.0", "libdl.so.2", "ld-linux-x86-64.so.2"}
 FUNCTIONS = """GetTypesPlatform GetVersion SetDebugLogging Instantiate FreeInstance SetupExperiment
@@ -76,6 +77,24 @@ def test_the_readme_example_runs_and_plots(fmu, tmp_path):
     assert plot.stat().st_size > 10_000
 
 
+def test_the_readme_example_gives_the_clis_figures_on_a_gait_file(fmu, tmp_path):
+    # The example hands the FMU the splines' pieces, as the CLI reads the file: no swing of the
+    # head from inputs held over a step (docs/coupling.md), and the CLI's figures.
+    gait = os.path.join(ROOT, "examples", "gait", "walking_10ms.csv")
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "drive_fmu.py"), "--fmu", fmu,
+                          "--gait", gait, "--accuracy", "3e-3", "--out", str(tmp_path / "hip.png")],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "warning" not in out.stderr, out.stderr
+    cli = json.loads(subprocess.run([CLI, "simulate", "--gait", gait, "--json", "--quiet", "--set", "accuracy=3e-3"],
+                                    capture_output=True, text=True, check=True).stdout)
+    printed = dict(re.findall(r"^(annual volumetric wear|creep after one year) ([0-9.]+)", out.stdout, re.M))
+    # Within 1e-4 of the CLI's, and the rounding of the printed figures (3 and 4 decimals).
+    volume = cli["volumetric_wear_mm3_per_year"]["kang2008"]
+    assert abs(float(printed["annual volumetric wear"]) - volume) < 1e-4 * volume + 5e-4, (printed, volume)
+    assert abs(float(printed["creep after one year"]) - cli["creep_mm"]) < 1e-4 * cli["creep_mm"] + 5e-5
+
+
 def test_the_readme_example_warns_of_noisy_hip_angles_unless_filtered(fmu, tmp_path):
     with open(os.path.join(ROOT, "examples", "gait", "walking_10ms.csv")) as f:
         header, *rows = f.read().splitlines()
@@ -95,7 +114,7 @@ def test_the_readme_example_warns_of_noisy_hip_angles_unless_filtered(fmu, tmp_p
 @pytest.mark.parametrize("args, needle, status", [
     (["--out", "{tmp}/no/such/folder/hip.png"], "is not a folder that can be written", 2),
     (["--out", "{tmp}"], "is a folder; give the plot's file name", 2),
-    (["--accuracy", "5", "--out", "{tmp}/hip.png"], "the FMU stopped the run (fmi2ExitInitializationMode", 2),
+    (["--accuracy", "5", "--out", "{tmp}/hip.png"], "the FMU stopped the run: fmi2ExitInitializationMode: parameter `accuracy`", 2),
     (["--lowpass-angles", "-1", "--out", "{tmp}/hip.png"], "--lowpass-angles -1 Hz must lie between 0 and half", 2),
 ])
 def test_the_readme_example_refuses_bad_input_in_one_sentence(fmu, tmp_path, args, needle, status):
