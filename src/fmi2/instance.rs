@@ -338,11 +338,10 @@ impl Instance {
             return s;
         }
         self.current.state = FmiState::Terminated;
-        let swing = self
-            .current
-            .model
-            .as_ref()
-            .and_then(|m| m.stats().swing_warning(m.params()));
+        let swing = self.current.model.as_ref().and_then(|m| {
+            m.stats()
+                .swing_warning(m.params(), m.host_input().and_then(|h| h.held_share()))
+        });
         let done = match &swing {
             Some(w) => {
                 self.log

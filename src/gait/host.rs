@@ -37,7 +37,16 @@ pub struct HostInput {
     pub angles_implausible: bool,
     /// Whether the host's load is above [`HOST_LOAD_MAX_BW`] since the last warning.
     pub load_implausible: bool,
+    /// Communication points after the first at which the forces differ from the last point's.
+    pub changed_points: u64,
+    /// Those of them at which the host gave no force derivatives: the forces held over the
+    /// step, so that they jump at the next point.
+    pub held_points: u64,
 }
+
+/// Share of the communication points with new forces but no force derivatives above which a
+/// swing warning names the held inputs as its cause, 1.
+pub const HELD_SHARE_FOR_SWING: f64 = 0.5;
 
 /// Largest plausible hip load from a host, in body weights: in vivo hip loads peak at 2.5 to
 /// 5 in walking and stairs and below 9 in stumbling; above 12 the load is in other units or
@@ -56,7 +65,15 @@ impl HostInput {
             spec,
             angles_implausible: false,
             load_implausible: false,
+            changed_points: 0,
+            held_points: 0,
         }
+    }
+
+    /// Of the communication points with new forces, the share at which the host gave no
+    /// force derivatives (the forces held over the step), 1; `None` before any such point.
+    pub fn held_share(&self) -> Option<f64> {
+        (self.changed_points > 0).then(|| self.held_points as f64 / self.changed_points as f64)
     }
 
     /// A warning for each episode of implausible values at this communication point: a hip
@@ -103,6 +120,13 @@ impl HostInput {
         if dt > 0.0 {
             for k in 0..3 {
                 self.history_rates[k] = (values[3 + k] - self.values[3 + k]) / dt;
+            }
+            if values[..3] != self.values[..3] {
+                self.changed_points += 1;
+                let slopes = derivatives.map_or([0.0; 3], |d| [d[0][0], d[1][0], d[2][0]]);
+                if slopes == [0.0; 3] {
+                    self.held_points += 1;
+                }
             }
         }
         self.time = time;
@@ -164,6 +188,24 @@ mod tests {
             frame: LoadFrame::Pelvis,
         };
         HostInput::new(0.0, spec)
+    }
+
+    /// New forces without their derivatives count as held; with them, or unchanged, not.
+    #[test]
+    fn forces_set_without_derivatives_are_counted_as_held() {
+        let mut host = host();
+        assert_eq!(host.held_share(), None);
+        let values = |f: f64| [f, 2.0 * f, -f, 0.1, 0.0, 0.0];
+        host.advance(0.0, values(100.0), None, false);
+        host.advance(1e-3, values(100.0), None, false);
+        assert_eq!(host.held_share(), None, "the same forces again are no change");
+        host.advance(2e-3, values(110.0), None, false);
+        let mut slopes = [[0.0; MAX_INPUT_ORDER]; HOST_INPUTS];
+        slopes[1][0] = 2e4;
+        host.advance(3e-3, values(120.0), Some(slopes), true);
+        host.advance(4e-3, values(130.0), Some([[0.0; MAX_INPUT_ORDER]; HOST_INPUTS]), true);
+        assert_eq!((host.changed_points, host.held_points), (3, 2));
+        assert_eq!(host.held_share(), Some(2.0 / 3.0));
     }
 
     /// With derivatives of orders 1 to 3 the input over the step is the Taylor cubic, and the

@@ -458,7 +458,7 @@ struct Snapshot {
 }
 
 /// Magic bytes and format version at the head of a serialized model.
-const SNAPSHOT_MAGIC: &[u8; 8] = b"HIPWEAR4";
+const SNAPSHOT_MAGIC: &[u8; 8] = b"HIPWEAR5";
 
 impl HipModel {
     /// The host input, if the model is driven by a host.

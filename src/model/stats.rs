@@ -2,6 +2,9 @@
 //! radius range, contact-path length, edge loading.
 
 use crate::contact::ContactLaw;
+#[cfg(doc)]
+use crate::gait::host::HostInput;
+use crate::gait::host::HELD_SHARE_FOR_SWING;
 use crate::params::{InputSource, Params};
 use crate::surface::{ContactSample, CupFrame};
 use serde::{Deserialize, Serialize};
@@ -83,8 +86,13 @@ impl RunStats {
     /// host or a file (the builtin cycle's are smooth), the rim where it cut the patch for more
     /// than [`RIM_SHARE_FOR_SWING`] of the time, and friction where `friction_coefficient` is
     /// above 0 (its force on the head moves it across the normal: 15% of the path at 0.1 on
-    /// the builtin cycle). The wear and cross-shear then follow the swing as well as the gait.
-    pub fn swing_warning(&self, params: &Params) -> Option<String> {
+    /// the builtin cycle). `held_share` is the share of a host's communication points with new
+    /// forces but no force derivatives ([`HostInput::held_share`]): above
+    /// [`HELD_SHARE_FOR_SWING`] the forces held over each step, which jump at every point, come
+    /// first, with their remedy (9% of the path for FMPy's `simulate_fmu` on the builtin cycle
+    /// at 1 ms, none with the derivatives). The wear and cross-shear then follow the swing as
+    /// well as the gait.
+    pub fn swing_warning(&self, params: &Params, held_share: Option<f64>) -> Option<String> {
         let share = self.swing_share();
         if share <= SWING_SHARE_WARNING {
             return None;
@@ -95,7 +103,15 @@ impl RunStats {
             0.0
         };
         let forces = params.input_source != InputSource::BuiltinWalking;
+        let held = forces && held_share.is_some_and(|h| h > HELD_SHARE_FOR_SWING);
         let mut causes = Vec::new();
+        if held {
+            causes.push(
+                "the host's forces held over each communication step (set without their time derivatives, they \
+                 jump at every communication point)"
+                    .to_string(),
+            );
+        }
         if forces {
             causes.push(
                 "high-frequency content of the forces (noise recorded above about 200 Hz, or the corners of \
@@ -120,7 +136,12 @@ impl RunStats {
         if causes.is_empty() {
             causes.push("the head's own ringing on the liner".to_string());
         }
-        let remedy = if forces {
+        let remedy = if held {
+            " (noise at 10% of the path adds about 1% to the volume, at 20% about 10%); give the FMU the inputs' \
+             time derivatives with each step (fmi2SetRealInputDerivatives: the chords to the next point, or a \
+             spline's piece), and low-pass filter noisy forces, e.g. at 30 Hz (docs/coupling.md, \"How a host \
+             should feed the FMU\")"
+        } else if forces {
             " (noise at 10% of the path adds about 1% to the volume, at 20% about 10%); low-pass filter the \
              forces, e.g. at 30 Hz (the CLI's --lowpass-forces 30; docs/coupling.md, \"The head's swing in the cup\")"
         } else {
@@ -193,8 +214,8 @@ mod tests {
             input_source: InputSource::BuiltinWalking,
             ..Params::default()
         };
-        assert_eq!(stats(0.049, 0.0).swing_warning(&host), None);
-        let plain = stats(0.2, 0.05).swing_warning(&host).expect("a swing of 20%");
+        assert_eq!(stats(0.049, 0.0).swing_warning(&host, None), None);
+        let plain = stats(0.2, 0.05).swing_warning(&host, None).expect("a swing of 20%");
         assert!(
             plain.contains("over 20% of its sliding path")
                 && plain.contains("high-frequency content of the forces")
@@ -203,7 +224,7 @@ mod tests {
                 && !plain.contains("friction"),
             "{plain}"
         );
-        let steep = stats(0.07, 0.9).swing_warning(&builtin).expect("a swing of 7%");
+        let steep = stats(0.07, 0.9).swing_warning(&builtin, None).expect("a swing of 7%");
         assert!(
             steep.contains("the rim (which cuts the patch over 90% of the time)")
                 && !steep.contains("forces")
@@ -214,12 +235,32 @@ mod tests {
             friction_coefficient: 0.1,
             ..builtin.clone()
         };
-        let rubbed = stats(0.15, 0.0).swing_warning(&rubbing).expect("a swing of 15%");
+        let rubbed = stats(0.15, 0.0).swing_warning(&rubbing, None).expect("a swing of 15%");
         assert!(
             rubbed.contains("driven by friction (friction_coefficient 0.1,") && !rubbed.contains("forces"),
             "{rubbed}"
         );
-        let alone = stats(0.06, 0.0).swing_warning(&builtin).expect("a swing of 6%");
+        let held = stats(0.09, 0.0)
+            .swing_warning(&host, Some(0.99))
+            .expect("a swing of 9%");
+        assert!(
+            held.contains("driven by the host's forces held over each communication step")
+                && held.contains("fmi2SetRealInputDerivatives")
+                && held.contains("or by high-frequency content of the forces")
+                && !held.contains("--lowpass-forces"),
+            "{held}"
+        );
+        assert_eq!(
+            stats(0.09, 0.0).swing_warning(&host, Some(0.3)),
+            stats(0.09, 0.0).swing_warning(&host, None),
+            "a host that mostly gives derivatives"
+        );
+        assert_eq!(
+            stats(0.07, 0.9).swing_warning(&builtin, Some(1.0)),
+            stats(0.07, 0.9).swing_warning(&builtin, None),
+            "no host"
+        );
+        let alone = stats(0.06, 0.0).swing_warning(&builtin, None).expect("a swing of 6%");
         assert!(alone.contains("the head's own ringing on the liner"), "{alone}");
         assert_eq!(RunStats::default().swing_share(), 0.0);
     }

@@ -107,6 +107,25 @@ def test_input_derivatives_agree_with_the_cli_within_0_2_percent(fmu):
     assert rel(creep * 1e3, cli["creep_mm"]) < 0.002
 
 
+def test_forces_held_over_the_steps_are_named_as_the_swings_cause(fmu):
+    # The builtin table set at 1 ms without derivatives (what FMPy's simulate_fmu does with an
+    # `input`): the forces jump at every step and the head swings over about 9% of its path;
+    # the FMU's warning names the held forces and their remedy. With the derivatives, no swing.
+    table = builtin_table(fmu)
+    found = {}
+    for derivatives in (False, True):
+        messages, warnings = [], []
+        s = initialized(fmu, table, callbacks=collecting_callbacks(messages, warnings))
+        drive(s, table, 1100, derivatives=derivatives)
+        s.slave.terminate()
+        s.free()
+        found[derivatives] = [w for w in warnings if "swings across the contact normal" in w]
+    [held] = found[False]
+    assert "driven by the host's forces held over each communication step" in held, held
+    assert "fmi2SetRealInputDerivatives" in held, held
+    assert found[True] == [], found[True]
+
+
 def test_two_instances_reset_and_serialized_state(fmu):
     table = builtin_table(fmu)
     a, b = initialized(fmu, table, rho=45, name="a"), initialized(fmu, table, rho=45, name="b")

@@ -91,7 +91,7 @@ fn run_one(
     let swing = prepared
         .model
         .stats()
-        .swing_warning(prepared.model.params())
+        .swing_warning(prepared.model.params(), None)
         .map(|w| format!("{prefix}{w}"));
     for w in prepared.model.take_warnings().into_iter().chain(swing) {
         eprintln!("hipwear: warning: {w}");

@@ -75,7 +75,9 @@ pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summa
             let mut summary = crate::run::summarize(&p.model, started, &mut Progress::new(false))
                 .map_err(|e| (1, format!("design {}: {e}", describe(&design.values))))?;
             summary.warnings = p.model.take_warnings();
-            summary.warnings.extend(p.model.stats().swing_warning(p.model.params()));
+            summary
+                .warnings
+                .extend(p.model.stats().swing_warning(p.model.params(), None));
             Ok(crate::run::with_span(summary, &p))
         })
     })
