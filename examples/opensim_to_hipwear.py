@@ -21,7 +21,9 @@ and every step hands the FMU the splines' piece over the step: the inputs at its
 their time derivatives of orders 1 to 3 (`fmi2SetRealInputDerivatives`), so that the FMU's
 inputs are continuous in value and slope, as the CLI's are (docs/coupling.md, "How a host should
 feed the FMU"). The run covers the whole strides inside the time both files share, annualised
-per stride, like `hipwear simulate --motion ... --forces ...`; the FMU's warnings are printed.
+per stride, like `hipwear simulate --motion ... --forces ...`; the FMU's warnings are printed,
+after the one `hipwear simulate` gives of noise on the hip angles. `--lowpass-forces HZ` and
+`--lowpass-angles HZ` filter the forces and the angles first, with the CLI's zero-lag filter.
 
 The plot shows the contact force and the wear volume accumulated so far against the gait
 cycle; the summary (annual linear and volumetric wear, creep after a year) is printed, and
