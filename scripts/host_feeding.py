@@ -18,7 +18,11 @@ one of five ways, and the FMU runs the stride (mesh_resolution 90):
 The reference is `hipwear simulate` on the same 1 kHz files; with `--noise`, on the host's own
 samples written as a CSV gait (the CLI's splines of what the host has). Prints a Markdown table.
 
-    .venv/bin/python scripts/host_feeding.py [--fmu target/fmu/hipwear.fmu] [--noise 15]
+With `--start-shift S` the run starts S s after the stride's heel strike and lasts as long (a
+whole period of the cycle, the reference on the same span as one stride): the FMU's start,
+at rest in equilibrium, then falls elsewhere in the cycle.
+
+    .venv/bin/python scripts/host_feeding.py [--fmu target/fmu/hipwear.fmu] [--noise 15] [--start-shift 0.35]
 """
 import argparse
 import json
@@ -68,7 +72,11 @@ def main():
     parser.add_argument("--fmu", default=os.path.join(ROOT, "target", "fmu", "hipwear.fmu"))
     parser.add_argument("--noise", type=float, default=0.0, help="noise on the recorded forces, N (default 0)")
     parser.add_argument("--step", type=float, default=1e-3, help="communication step, s (default 1e-3)")
+    parser.add_argument("--start-shift", type=float, default=0.0,
+                        help="start the run this long after the stride's heel strike, s (default 0)")
     args = parser.parse_args()
+    if not 0.0 <= args.start_shift < 1.0:
+        parser.error(f"--start-shift {args.start_shift} must lie in [0, 1) s: the trial holds one more stride")
     from conftest import rotation  # the pelvis rotation written out independently of OpenSim
     from test_real_trials import write_trial
 
@@ -79,10 +87,12 @@ def main():
     trial = json.loads(subprocess.run([cli, "simulate", "--json", "--quiet", "--motion", motion, "--forces", forces,
                                        "--set", "mesh_resolution=90"], check=True, capture_output=True).stdout)
     first = trial["strides"][0]
-    start, stop = first["start_s"], first["start_s"] + first["duration_s"]
+    start = first["start_s"] + args.start_shift
+    stop = start + first["duration_s"]
     reference = json.loads(subprocess.run(
         [cli, "simulate", "--json", "--quiet", "--motion", motion, "--forces", forces, "--from", str(start),
-         "--to", str(stop), "--set", "mesh_resolution=90"], check=True, capture_output=True).stdout)
+         "--to", str(stop), "--strides", "1", "--set", "mesh_resolution=90"], check=True,
+        capture_output=True).stdout)
     # The trial's inputs in the pelvis frame, as the FMU takes them (drive convention).
     import opensim as osim
 
