@@ -91,3 +91,16 @@ def write_builtin_as_opensim(fmu_path, directory):
     ground = -(rotation(*pelvis) @ drive)
     write_table(forces_path, cycle["time"][every], dict(zip(GROUND_COLUMNS, ground)))
     return motion_path, forces_path
+
+
+def write_noisy_gait_csv(path, noise_deg=0.1, seed=5):
+    """examples/gait/walking_10ms.csv (the builtin cycle at 100 Hz) with Gaussian noise of
+    `noise_deg` on its three hip angles, written to `path`; returns the path."""
+    with open(os.path.join(ROOT, "examples", "gait", "walking_10ms.csv")) as f:
+        header, *rows = f.read().splitlines()
+    noise = np.random.default_rng(seed).normal(0.0, noise_deg, (len(rows), 3))
+    noisy = [",".join(v[:4] + [f"{float(x) + n:.6f}" for x, n in zip(v[4:], e)])
+             for v, e in zip((r.split(",") for r in rows), noise)]
+    with open(path, "w") as f:
+        f.write("\n".join([header, *noisy]) + "\n")
+    return path

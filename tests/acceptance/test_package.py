@@ -7,10 +7,9 @@ import subprocess
 import sys
 import zipfile
 
-import numpy as np
 import pytest
 
-from conftest import CLI, ROOT
+from conftest import CLI, ROOT, write_noisy_gait_csv
 
 ALLOWED = {"libc.so.6", "libm.so.6", "libgcc_s.so.1", "libpthread.so.0", "libdl.so.2", "ld-linux-x86-64.so.2"}
 FUNCTIONS = """GetTypesPlatform GetVersion SetDebugLogging Instantiate FreeInstance SetupExperiment
@@ -96,13 +95,7 @@ def test_the_readme_example_gives_the_clis_figures_on_a_gait_file(fmu, tmp_path)
 
 
 def test_the_readme_example_warns_of_noisy_hip_angles_unless_filtered(fmu, tmp_path):
-    with open(os.path.join(ROOT, "examples", "gait", "walking_10ms.csv")) as f:
-        header, *rows = f.read().splitlines()
-    noise = np.random.default_rng(5).normal(0.0, 0.1, (len(rows), 3))
-    noisy = [",".join(v[:4] + [f"{float(x) + n:.6f}" for x, n in zip(v[4:], e)])
-             for v, e in zip((r.split(",") for r in rows), noise)]
-    gait = tmp_path / "noisy.csv"
-    gait.write_text("\n".join([header, *noisy]) + "\n")
+    gait = write_noisy_gait_csv(tmp_path / "noisy.csv")
     for args, warned in (([], True), (["--lowpass-angles", "6"], False)):
         out = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "drive_fmu.py"), "--fmu", fmu,
                               "--gait", str(gait), "--accuracy", "3e-3", "--out", str(tmp_path / "hip.png"), *args],

@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import CLI, ROOT, rel
+from conftest import CLI, ROOT, rel, write_noisy_gait_csv
 
 EXAMPLES = os.path.join(ROOT, "examples")
 STUDY = os.path.join(EXAMPLES, "population_study.py")
@@ -224,13 +224,7 @@ def test_a_spreadsheets_csv_utf8_reads_like_the_plain_file_and_other_separators_
 def test_a_gait_with_noisy_hip_angles_is_warned_of_unless_filtered(tmp_path, capsys):
     # The study reads each gait once (`load_activities`) and warns of noise on its hip angles
     # as `hipwear simulate` does; `--lowpass-angles` filters them before the patients' runs.
-    with open(os.path.join(EXAMPLES, "gait", "walking_10ms.csv")) as f:
-        header, *rows = f.read().splitlines()
-    noise = np.random.default_rng(5).normal(0.0, 0.1, (len(rows), 3))
-    noisy = [",".join(v[:4] + [f"{float(x) + n:.6f}" for x, n in zip(v[4:], e)])
-             for v, e in zip((r.split(",") for r in rows), noise)]
-    path = tmp_path / "noisy.csv"
-    path.write_text("\n".join([header, *noisy]) + "\n")
+    path = write_noisy_gait_csv(tmp_path / "noisy.csv")
     cli_run = cli("--gait", str(path))
     [cli_warning] = [w for w in cli_run["warnings"] if "hip angles carry" in w]
     measure = cli_warning.split("carry ")[1].split(" deg")[0]
