@@ -152,16 +152,21 @@ def multiyear_values(s):
     return {k: v for k, v in last.items() if k != "year" and isinstance(v, (int, float)) and not isinstance(v, bool)}
 
 
-def reference_grid(name):
-    """The finest grid of a case: rho 720 and 2.5e-5 s, but rho 360 and 5e-5 s for the
-    ten-year run, whose ten surface updates each simulate a cycle on that grid."""
-    return (360, 5e-5) if name == "ten_years_updated" else (FINE_RHO, FINE_DT)
+def reference_grid(cache, name, args):
+    """The finest grid of a case: rho 720 and 2.5e-5 s, rho 1440 where the grid the case gets at
+    accuracy 1e-4 is finer than rho 720 (so that the check compares it with a finer one), and
+    rho 360 and 5e-5 s for the ten-year run, whose ten surface updates each simulate a cycle on
+    that grid."""
+    if name == "ten_years_updated":
+        return 360, 5e-5
+    chosen = run(cache, name, args, {"accuracy": 1e-4})["parameters"]["mesh_resolution"]
+    return (2 * FINE_RHO if chosen > FINE_RHO else FINE_RHO), FINE_DT
 
 
 def reference(cache):
     out = {"cases": {}}
     for name, args in cases().items():
-        rho, dt = reference_grid(name)
+        rho, dt = reference_grid(cache, name, args)
         fine = run(cache, name, args, {"rho": rho, "dt": dt})
         coarse_mesh = run(cache, name, args, {"rho": rho // 2, "dt": dt})
         coarse_time = run(cache, name, args, {"rho": rho, "dt": 2 * dt})
@@ -255,6 +260,11 @@ def check(cache, targets=(1e-3, 1e-4)):
             if name == "ten_years_updated" and target < 1e-3:
                 continue  # its reference is good to about 1e-2 (reference.json), and a finer run takes an hour
             s = run(cache, name, args, {"accuracy": target})
+            finest = ref["cases"][name]["grid"]["mesh_resolution"]
+            if s["parameters"]["mesh_resolution"] >= finest:
+                sys.exit(f"accuracy_study: {name} at accuracy {target:g} runs on rho "
+                         f"{s['parameters']['mesh_resolution']}, not below its reference's {finest}: run "
+                         "`reference` again, whose grid follows the rule's")
             errs = relative_errors(s, ref["cases"][name])
             inside = {k: v for k, v in errs.items() if k not in OUTSIDE_MODEL}
             k = max(inside, key=inside.get)
@@ -292,7 +302,7 @@ def plot(cache):
             if e > 0:
                 pts.append((s["run_time_s"], e))
         for key, s in cache.items():
-            if key.startswith(name + "|accuracy="):
+            if key in (f"{name}|accuracy=0.001", f"{name}|accuracy=0.0001"):
                 e = largest_inside(relative_errors(s, ref["cases"][name]))
                 ax.scatter([s["run_time_s"]], [max(e, 1e-8)], marker="*", s=60, color="black", zorder=3)
         if pts:

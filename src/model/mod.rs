@@ -131,6 +131,7 @@ impl HipModel {
     /// the values used.
     pub fn new(params: Params, signal: Box<dyn GaitSignal>, window: RunWindow) -> Result<HipModel, ModelError> {
         params.validate().map_err(ModelError::Parameter)?;
+        let warnings = params.grid_shortfall().into_iter().collect();
         let (params, grid_chosen_by) = params.with_grid();
         if !window.start.is_finite() || window.end.is_some_and(|e| !e.is_finite()) {
             return Err(ModelError::NonFiniteTime);
@@ -145,7 +146,7 @@ impl HipModel {
             stats: RunStats::default(),
             time: window.start,
             limits: LimitMonitor::new(&params),
-            warnings: Vec::new(),
+            warnings,
             grid_chosen_by,
             params,
             signal,

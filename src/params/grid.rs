@@ -34,8 +34,11 @@ pub const C_TIME: f64 = 3300.0;
 /// Load at which the reference patch radius `a` is taken, body weights.
 pub const REFERENCE_LOAD_BW: f64 = 1.0;
 
-/// Coarsest and finest mesh resolution the rule chooses, 1.
-pub const CHOSEN_MESH_RANGE: (u32, u32) = (24, 720);
+/// Coarsest and finest mesh resolution the rule chooses, 1. The finest is the finest mesh of
+/// the study's references (docs/accuracy.md), so that every grid the rule gives the study's
+/// cases at 1e-4 is checked against a finer one; a target that asks for more gets the finest
+/// and a warning ([`Params::grid_shortfall`]).
+pub const CHOSEN_MESH_RANGE: (u32, u32) = (24, 1440);
 /// Shortest and longest wear sample interval the rule chooses, s. The longest is about the
 /// default accuracy's interval (3.89e-4 s): longer ones alias the head's vibration into errors
 /// above 1e-3 on a cup whose patch the rim cuts all cycle (the 70/40 deg cup of the study: 1.4e-3
@@ -86,21 +89,46 @@ impl Params {
                 chosen_by: GridChosenBy::User,
             };
         }
-        let law = ContactLaw::from_params(self);
-        let load = REFERENCE_LOAD_BW * self.body_mass * BODY_WEIGHT_GRAVITY;
-        let a = law.contact_radius(law.penetration_for_force(load));
-        let r_c = self.cup_radius();
-        let share = 0.5 * self.accuracy;
-        // h / a = sqrt(share / C_MESH)  =>  rho = pi R_c / h.
-        let h = a * (share / C_MESH).sqrt();
-        let rho = (std::f64::consts::PI * r_c / h).ceil();
-        // C_TIME dt_w^2 = share.
-        let dt = (share / C_TIME).sqrt();
+        // C_TIME dt_w^2 = half the target.
+        let dt = (0.5 * self.accuracy / C_TIME).sqrt();
         Grid {
-            mesh_resolution: (rho as u32).clamp(CHOSEN_MESH_RANGE.0, CHOSEN_MESH_RANGE.1),
+            mesh_resolution: (self.mesh_resolution_for_accuracy() as u32)
+                .clamp(CHOSEN_MESH_RANGE.0, CHOSEN_MESH_RANGE.1),
             wear_sample_interval: dt.clamp(CHOSEN_INTERVAL_RANGE.0, CHOSEN_INTERVAL_RANGE.1),
             chosen_by: GridChosenBy::Accuracy,
         }
+    }
+
+    /// The mesh resolution whose mesh term is half of `accuracy` by the error model,
+    /// `ceil(pi R_c / (a sqrt(accuracy / (2 C_MESH))))`, before [`CHOSEN_MESH_RANGE`], 1.
+    fn mesh_resolution_for_accuracy(&self) -> f64 {
+        let law = ContactLaw::from_params(self);
+        let load = REFERENCE_LOAD_BW * self.body_mass * BODY_WEIGHT_GRAVITY;
+        let a = law.contact_radius(law.penetration_for_force(load));
+        // h / a = sqrt(share / C_MESH)  =>  rho = pi R_c / h.
+        let h = a * (0.5 * self.accuracy / C_MESH).sqrt();
+        (std::f64::consts::PI * self.cup_radius() / h).ceil()
+    }
+
+    /// The warning of a grid chosen from `accuracy` whose mesh is capped at the finest the rule
+    /// chooses, so that the error model no longer promises the target: the resolution wanted
+    /// and the mesh term at the cap, `accuracy / 2 (rho_wanted / rho_max)^2`. `None` for a grid
+    /// set by the user or one within the range.
+    pub fn grid_shortfall(&self) -> Option<String> {
+        if !self.grid_from_accuracy() {
+            return None;
+        }
+        let wanted = self.mesh_resolution_for_accuracy();
+        let finest = f64::from(CHOSEN_MESH_RANGE.1);
+        (wanted > finest).then(|| {
+            format!(
+                "accuracy {:e} asks this design for a mesh of rho {wanted} by the error model, above the finest the \
+                 rule chooses ({finest}); the run uses {finest}, whose mesh term alone is {:.1e}, so the figures may \
+                 miss the target (docs/accuracy.md, \"The error model\")",
+                self.accuracy,
+                0.5 * self.accuracy * (wanted / finest).powi(2)
+            )
+        })
     }
 
     /// These parameters with the grid of [`Params::grid`] written in: the values a run uses.
@@ -182,8 +210,30 @@ mod tests {
         assert!(fine.wear_sample_interval < coarse.wear_sample_interval);
         // A larger clearance is a less conforming joint: a smaller patch, more elements.
         assert!(at(1e-3, 300e-6).mesh_resolution > coarse.mesh_resolution);
-        // The finest grid the rule gives stays within the mesh's limit.
-        assert!(at(1e-5, 300e-6).mesh_resolution <= CHOSEN_MESH_RANGE.1);
+        // The finest grid the rule gives stays within the mesh's limit, and says so.
+        let finest = Params {
+            accuracy: 1e-5,
+            radial_clearance: 300e-6,
+            ..Params::default()
+        };
+        assert_eq!(finest.grid().mesh_resolution, CHOSEN_MESH_RANGE.1);
+        let warning = finest.grid_shortfall().expect("capped");
+        assert!(
+            warning.starts_with("accuracy 1e-5 asks this design for a mesh of rho ")
+                && warning.contains("the run uses 1440, whose mesh term alone is"),
+            "{warning}"
+        );
+        assert_eq!(Params::default().grid_shortfall(), None);
+        assert_eq!(
+            Params {
+                mesh_resolution: 90,
+                accuracy: 1e-5,
+                ..Params::default()
+            }
+            .grid_shortfall(),
+            None,
+            "a grid set by hand"
+        );
         // A coarser target than the default coarsens the mesh, not the sample interval.
         let (loose, default) = (at(1e-2, 80e-6), at(1e-3, 80e-6));
         assert!(loose.mesh_resolution < default.mesh_resolution);

@@ -90,3 +90,27 @@ fn accuracy_1e_4_meets_its_target_on_the_paper_design() {
     let (error, label) = largest_error("table4_head28mm", |_| {}, 1e-4, &[]);
     assert!(error <= 1e-4, "{label} is {error:.2e} from the reference");
 }
+
+#[test]
+fn a_target_beyond_the_finest_mesh_runs_on_it_and_says_so() {
+    let params = Params {
+        accuracy: 1e-5,
+        radial_clearance: 300e-6,
+        ..Params::default()
+    };
+    let mut model = HipModel::builtin_walking(params, 1.0).expect("a valid design");
+    assert_eq!(model.params().mesh_resolution, 1440);
+    let warnings = model.take_warnings();
+    assert!(
+        warnings.len() == 1 && warnings[0].contains("above the finest the rule chooses (1440); the run uses 1440"),
+        "{warnings:?}"
+    );
+    let within = Params {
+        accuracy: 1e-4,
+        ..Params::default()
+    };
+    assert!(HipModel::builtin_walking(within, 1.0)
+        .expect("valid")
+        .take_warnings()
+        .is_empty());
+}

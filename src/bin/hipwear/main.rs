@@ -93,7 +93,12 @@ fn run_one(
         .stats()
         .swing_warning(prepared.model.params(), None)
         .map(|w| format!("{prefix}{w}"));
-    for w in prepared.model.take_warnings().into_iter().chain(swing) {
+    let model_warnings = prepared
+        .model
+        .take_warnings()
+        .into_iter()
+        .map(|w| format!("{prefix}{w}"));
+    for w in model_warnings.chain(swing) {
         eprintln!("hipwear: warning: {w}");
         warnings.push(w);
     }
