@@ -91,6 +91,21 @@ fn the_yearly_rates_are_drawn_and_tabled() {
 }
 
 #[test]
+fn a_grid_chosen_from_accuracy_notes_that_the_years_are_outside_it() {
+    let note = "the accuracy target covers the figures of one cycle, not the year-by-year figures";
+    let years = ["--set", "service_years=1", "--set", "geometry_update_cycles=1000000"];
+    let mut chosen = vec!["simulate", "--json", "--quiet", "--set", "accuracy=1e-2"];
+    chosen.extend_from_slice(&years);
+    let out = hipwear(&chosen);
+    assert!(out.status.success() && String::from_utf8_lossy(&out.stderr).contains(note));
+    let mut by_hand = vec!["simulate", "--json", "--quiet"];
+    by_hand.extend_from_slice(&SETTINGS);
+    by_hand.extend_from_slice(&years);
+    let out = hipwear(&by_hand);
+    assert!(out.status.success() && !String::from_utf8_lossy(&out.stderr).contains(note));
+}
+
+#[test]
 fn what_cannot_update_the_surface_says_so() {
     for (args, needle) in [
         (&["--set", "geometry_update_cycles=999"][..], "1000 to 10000000"),

@@ -136,7 +136,7 @@ pub fn prepare(o: &RunOptions) -> Result<Prepared, String> {
 /// [`prepare`] with the window given (an activity's own).
 pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, String> {
     let mut params: Params = o.params.clone();
-    let (signal, plan, label): (Box<dyn GaitSignal>, Plan, String) = match &o.gait {
+    let (signal, mut plan, label): (Box<dyn GaitSignal>, Plan, String) = match &o.gait {
         GaitChoice::Builtin => {
             params.input_source = InputSource::BuiltinWalking;
             let signal = hipwear::model::builtin_signal(&params).expect("builtin");
@@ -199,6 +199,9 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
         LoadConvention::Drive | LoadConvention::JointReaction
     ));
     debug_assert!(matches!(params.load_frame, LoadFrame::Pelvis | LoadFrame::Femur));
+    if params.geometry_update_cycles > 0 && params.grid_from_accuracy() {
+        plan.notes.push(YEARS_OUTSIDE_ACCURACY.to_string());
+    }
     let (start, end) = plan.run;
     let mut model = HipModel::new(params, signal, RunWindow { start, end: Some(end) }).map_err(|e| e.to_string())?;
     model.set_kernel_threads(o.kernel_threads);
@@ -213,6 +216,11 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
         notes: plan.notes,
     })
 }
+
+/// The note of a run on an updated surface whose grid is chosen from `accuracy`: the target
+/// covers its one-cycle figures, not the year-by-year ones (docs/accuracy.md, the check's
+/// ten-year case).
+const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target covers the figures of one cycle, not the year-by-year figures of the updated surface, whose mesh errors compound over the updates (at the default accuracy the study's tenth year has its linear wear 2.7e-3 and its largest mean pressure 1.5e-2 from the reference; docs/accuracy.md)";
 
 /// Adds the span keys of a run to its summary: `window_s`, `stride_count`, the gait's
 /// `warnings`, and `strides` when the run is one stride (its own figures).
