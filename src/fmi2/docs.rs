@@ -29,14 +29,18 @@ two communication points.</li>
 command line does, and send at every communication point its value and the derivatives of
 orders 1 to 3 of the spline's piece over the step (the cubic with the spline's values and slopes
 at both ends). Holding a recorded sample until the next one arrives (a zero-order hold of
-60-200 Hz data) over-predicts wear by 38-77% on a walking stride. With 15 N of noise on 200 Hz
-forces, a first-order hold (the slope to the next point) wears up to 19% more than the command
-line, and the spline's pieces give its figures (docs/coupling.md of the HipWear repository, "How
+60-200 Hz data) over-predicts wear by 38-77% on a walking stride; even smooth inputs at 1 ms set
+without derivatives (FMPy's <code>simulate_fmu</code> with an input table) wear up to 2% more,
+depending on where the run starts. With 15 N of noise on 200 Hz forces, a first-order hold (the
+slope to the next point) wears up to 19% more than the command line, and the spline's pieces
+give its figures (docs/coupling.md of the HipWear repository, "How
 a host should feed the FMU").</li>
 <li>The head swings in the cup undamped (near 2 kHz for the paper's implant): forces with
 high-frequency content (noise recorded above about 200 Hz, the corners of a first-order hold)
-drive the swing, and the wear follows it. <code>fmi2Terminate</code> warns where the swing
-exceeds 5% of the sliding path; low-pass filter such forces.</li>
+drive the swing, and the wear follows it, as do forces set without derivatives, which jump at
+every communication point. <code>fmi2Terminate</code> warns where the swing exceeds 5% of the
+sliding path, naming the held forces where the host sent no derivatives at most points; send
+the derivatives, and low-pass filter noisy forces.</li>
 <li>Inputs that cannot be a hip's (an angle beyond pi rad, a load above 12 body weights) are
 logged as <code>fmi2Warning</code> once per episode.</li>
 <li><code>input_source = builtin_walking</code> runs the builtin walking cycle (1.1 s, 85 kg body
