@@ -173,6 +173,29 @@ fn out_writes_every_result_file() {
 }
 
 #[test]
+fn a_sweep_prints_each_designs_warnings_with_the_design() {
+    // Friction 0.1 swings the head over 15% of its path on the builtin cycle (docs/coupling.md).
+    let out = hipwear(&[
+        "sweep",
+        "friction_coefficient=0,0.1",
+        "--set",
+        "mesh_resolution=45",
+        "--set",
+        "wear_sample_interval=7e-4",
+        "--quiet",
+    ]);
+    assert!(out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert!(
+        lines.len() == 1
+            && lines[0].starts_with("hipwear: warning: design friction_coefficient=0.1: the head swings")
+            && lines[0].contains("driven by friction"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn a_2_by_2_sweep_equals_four_single_runs() {
     let out = hipwear(&[
         "sweep",

@@ -301,6 +301,11 @@ fn sweep(axes: &[(String, Vec<String>)], o: &RunOptions, jobs: usize) -> ExitCod
             return ExitCode::from(status);
         }
     };
+    for (design, summary) in designs.iter().zip(&summaries) {
+        for w in &summary.warnings {
+            eprintln!("hipwear: warning: design {}: {w}", sweep::describe(&design.values));
+        }
+    }
     let written = o.out.as_ref().map_or(Ok(()), |dir| {
         let json = serde_json::to_string_pretty(&summaries).unwrap_or_default() + "\n";
         std::fs::create_dir_all(dir)

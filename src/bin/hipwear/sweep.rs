@@ -47,7 +47,8 @@ pub fn designs(axes: &[(String, Vec<String>)], base: &RunOptions) -> Result<Vec<
         .collect()
 }
 
-fn describe(values: &[(String, String)]) -> String {
+/// A design's values as `name=value name=value`.
+pub fn describe(values: &[(String, String)]) -> String {
     values
         .iter()
         .map(|(n, v)| format!("{n}={v}"))
