@@ -17,8 +17,8 @@ and the whole strides between its heel strikes, annualised per stride (a span wi
 strikes is one cycle). The trial options `--side`, `--force-columns`, `--force-frame`,
 `--force-on`, `--lowpass-forces` and `--lowpass-angles` are those of
 examples/opensim_to_hipwear.py and apply to every trial (the two filters to the CSV gaits
-too); a gait whose hip angles carry noise is warned of, as `hipwear simulate` warns of it. One Dask task is one patient with one design: it runs
-the FMU once per activity and combines the activities as `hipwear simulate --activity` does
+too); a gait whose hip angles carry noise is warned of, as `hipwear simulate` warns of it.
+One Dask task is one patient with one design: it runs the FMU once per activity and combines the activities as `hipwear simulate --activity` does
 (docs/coupling.md): wear adds up element by element, creep is Eq. 34 of the year's total loaded
 time at the time-weighted mean pressure, from the maps the FMU writes at fmi2Terminate.
 
@@ -36,7 +36,8 @@ Distributions (docs/model.md parameter names; clipped to the ranges given):
 
 Output (with --out DIR): population.csv (one row per patient and design: the drawn values and
 the annual linear wear, volumetric wear, creep and total penetration; a run stopped at a
-validity limit keeps its row, with the FMU's sentence in `failure`), population.json (the
+validity limit keeps its row, with the FMU's sentence in `failure`, and the FMU's warnings of
+a run that finished are in `warnings`, counted under the table), population.json (the
 same with the distributions and the summary), population.png (histograms of the annual linear
 wear, the volume and the creep per design, with the threshold), and a table on stdout: per
 design the median and 5-95% range of each figure and the share of patients above
@@ -266,7 +267,7 @@ def simulate_patient(session, patient, design, activities, common, step):
     parameters = {name: patient[name] for name in PATIENT_PARAMETERS} | common | overrides
     wear_law = parameters.get("wear_law", "kang2008")
     liner = float(parameters.get("liner_thickness", 0.008))
-    row = dict(patient) | {"design": label, "failure": ""}
+    row = dict(patient) | {"design": label, "failure": "", "warnings": ""}
     try:
         return row | year_of(session, parameters, patient, activities, step, wear_law, liner)
     except InputError as e:
@@ -281,9 +282,10 @@ RESULT_KEYS = ["linear_wear_mm_per_year", "volumetric_wear_mm3_per_year", "creep
 
 
 def year_of(session, parameters, patient, activities, step, wear_law, liner):
-    """A patient's year: each activity through the FMU, combined; the figures and the flag."""
+    """A patient's year: each activity through the FMU, combined; the figures, the flag and
+    the FMU's warnings (joined by `; `, each after its activity's name in a mix)."""
     row = {}
-    maps, single = [], None
+    maps, single, warnings = [], None, []
     with tempfile.TemporaryDirectory(prefix="hipwear-patient-") as scratch:
         for k, (gait, share, table) in enumerate(activities):
             values = dict(parameters, cycles_per_year=share * patient["cycles_per_year"])
@@ -306,6 +308,8 @@ def year_of(session, parameters, patient, activities, step, wear_law, liner):
                 _, outputs, flags = session.run(values, grid[0], grid[-1], step, (grid, signals), record=False,
                                                 grid_slopes=derivatives)
             row["edge_loading"] = row.get("edge_loading", False) or flags["edge_loading"]
+            prefix = f"{gait}: " if len(activities) > 1 else ""
+            warnings += [prefix + " ".join(w.split()) for w in flags["warnings"]]
             if len(activities) == 1:
                 single = outputs
             else:
@@ -320,6 +324,7 @@ def year_of(session, parameters, patient, activities, step, wear_law, liner):
             }
         else:
             row |= combine(maps, wear_law, liner)
+    row["warnings"] = "; ".join(dict.fromkeys(warnings))
     return row
 
 
@@ -335,7 +340,7 @@ def summarise(rows, designs, threshold):
     for label, _ in designs:
         mine = [r for r in rows if r["design"] == label and not r["failure"]]
         failed = sum(1 for r in rows if r["design"] == label and r["failure"])
-        entry = {"patients": len(mine), "failed": failed}
+        entry = {"patients": len(mine), "failed": failed, "warned": sum(1 for r in mine if r["warnings"])}
         if not mine:
             out[label] = entry
             continue
@@ -365,6 +370,10 @@ def summary_table(summary, threshold):
     failed = sum(e["failed"] for e in summary.values())
     if failed:
         lines.append(f"{failed} run(s) stopped at a validity limit and are left out (see the `failure` column)")
+    warned = sum(e.get("warned", 0) for e in summary.values())
+    if warned:
+        lines.append(f"{warned} run(s) finished with a warning of the FMU, kept in the figures (see the `warnings` "
+                     "column)")
     return "\n".join(lines)
 
 
@@ -431,7 +440,7 @@ def write_outputs(out, rows, summary, meta, designs, threshold):
     os.makedirs(out, exist_ok=True)
     keys = ["patient", "design", "body_mass", "cycles_per_year", "cup_inclination", "cup_anteversion", "head_diameter",
             "radial_clearance", "linear_wear_mm_per_year", "volumetric_wear_mm3_per_year", "creep_mm",
-            "total_penetration_mm", "mean_pressure_max_MPa", "edge_loading", "failure"]
+            "total_penetration_mm", "mean_pressure_max_MPa", "edge_loading", "failure", "warnings"]
 
     def atomic(name, write):
         temporary = os.path.join(out, f".{os.getpid()}.tmp.{name}")

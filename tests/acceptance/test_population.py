@@ -239,3 +239,18 @@ def test_a_gait_with_noisy_hip_angles_is_warned_of_unless_filtered(tmp_path, cap
                                              (None, None, None, None, None, 6.0), 1e-3)[0][2]
     left = np.degrees(np.sqrt(np.mean((np.asarray(table["values"][3:]) - np.asarray(clean["values"][3:])) ** 2)))
     assert left < 0.05, left
+
+
+def test_the_fmus_warnings_of_a_patient_are_kept_in_its_row(fmu, tmp_path):
+    # Friction 0.1 swings the head over 15% of its path (docs/coupling.md): every run of the
+    # rough design warns, none of the smooth one does, and the table counts them.
+    result, run = study(fmu, tmp_path, "--patients", "3", "--design", "smooth:",
+                        "--design", "rough:friction_coefficient=0.1")
+    rows = result["patients"]
+    rough = [r for r in rows if r["design"] == "rough"]
+    assert len(rough) == 3 and all("driven by friction" in r["warnings"] for r in rough), rough
+    assert all(r["warnings"] == "" for r in rows if r["design"] == "smooth")
+    assert result["summary"]["rough"]["warned"] == 3 and result["summary"]["smooth"]["warned"] == 0
+    assert "3 run(s) finished with a warning of the FMU" in run.stdout, run.stdout
+    with open(tmp_path / "population.csv") as f:
+        assert f.read().splitlines()[2].endswith(",warnings")
