@@ -137,7 +137,7 @@ def test_a_run_stopped_at_a_limit_is_reported_not_lost(fmu, tmp_path):
     limited = [r for r in result["patients"] if r["design"] == "limited"]
     assert len(limited) == 2 and all("contact_pressure_limit" in r["failure"] for r in limited)
     assert all(r["linear_wear_mm_per_year"] is None for r in limited)
-    assert result["summary"]["limited"] == {"patients": 0, "failed": 2}
+    assert result["summary"]["limited"] == {"patients": 0, "failed": 2, "warned": 0}
     assert result["summary"]["paper"]["failed"] == 0 and "every run failed (2)" in run.stdout
 
 
