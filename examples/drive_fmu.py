@@ -39,9 +39,9 @@ def fail(sentence, status=2):
     sys.exit(status)
 
 
-def read_gait(path, fmu, body_mass, lowpass_angles=None):
+def read_gait(path, fmu, body_mass, lowpass_angles=None, lowpass_forces=None):
     """The gait table's times (s) and six signals (N and rad), its hip angles low-pass
-    filtered at `lowpass_angles` Hz where given; whether its forces were in %BW (scaled by
+    filtered at `lowpass_angles` Hz and its forces at `lowpass_forces` Hz where given; whether its forces were in %BW (scaled by
     `body_mass`); and the warning of noise on its hip angles, as `hipwear simulate` gives it,
     or None."""
     try:
@@ -56,6 +56,8 @@ def read_gait(path, fmu, body_mass, lowpass_angles=None):
             times, values = parse_gait_csv(text, path, body_mass)
             in_body_weight = False
         values = list(values)
+        if lowpass_forces is not None:
+            values[:3] = [zero_lag_lowpass(times, f, lowpass_forces, path) for f in values[:3]]
         if lowpass_angles is not None:
             values[3:] = [zero_lag_lowpass(times, a, lowpass_angles, path, "--lowpass-angles", "angle")
                           for a in values[3:]]
@@ -72,6 +74,9 @@ def main(argv=None):
     parser.add_argument("--accuracy", type=float, default=1e-3,
                         help="relative error target of the figures; the FMU chooses its grid from it (default 1e-3)")
     parser.add_argument("--body-mass", type=float, default=85.0, help="body mass for loads in %%BW, kg (default 85)")
+    parser.add_argument("--lowpass-forces", type=float, metavar="HZ",
+                        help="filter the forces below HZ first, as the CLI's --lowpass-forces (zero-lag fourth-order "
+                             "Butterworth; e.g. 30 for forces recorded with noise above about 200 Hz)")
     parser.add_argument("--lowpass-angles", type=float, metavar="HZ",
                         help="filter the hip angles below HZ first, as the CLI's --lowpass-angles (zero-lag "
                              "fourth-order Butterworth; e.g. 6: noise on the angles adds sliding and cross-shear)")
@@ -86,7 +91,8 @@ def main(argv=None):
         fail(f"--out {args.out} is a folder; give the plot's file name, e.g. {os.path.join(args.out, 'hip.png')}")
     if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
         fail(f"--out {args.out}: {folder} is not a folder that can be written")
-    times, values, in_body_weight, noise = read_gait(args.gait, args.fmu, args.body_mass, args.lowpass_angles)
+    times, values, in_body_weight, noise = read_gait(args.gait, args.fmu, args.body_mass, args.lowpass_angles,
+                                                     args.lowpass_forces)
     if in_body_weight:
         print(f"drive_fmu: note: the forces in %BW are scaled by --body-mass {args.body_mass:g} kg", file=sys.stderr)
     if noise:

@@ -109,6 +109,7 @@ def test_the_readme_example_warns_of_noisy_hip_angles_unless_filtered(fmu, tmp_p
     (["--out", "{tmp}"], "is a folder; give the plot's file name", 2),
     (["--accuracy", "5", "--out", "{tmp}/hip.png"], "the FMU stopped the run: fmi2ExitInitializationMode: parameter `accuracy`", 2),
     (["--lowpass-angles", "-1", "--out", "{tmp}/hip.png"], "--lowpass-angles -1 Hz must lie between 0 and half", 2),
+    (["--lowpass-forces", "600", "--out", "{tmp}/hip.png"], "--lowpass-forces 600 Hz must lie between 0 and half", 2),
 ])
 def test_the_readme_example_refuses_bad_input_in_one_sentence(fmu, tmp_path, args, needle, status):
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]
