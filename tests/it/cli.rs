@@ -158,6 +158,20 @@ fn a_spreadsheets_csv_utf8_is_read_like_the_plain_file_and_other_separators_are_
         v
     };
     assert_eq!(run(&plain_path), run(&marked_path));
+    // What R's write.csv writes: every name quoted, and a first column of quoted row names.
+    let r_path = dir.join("r.csv");
+    let mut r = String::new();
+    for (k, line) in plain.lines().enumerate() {
+        let cells: Vec<String> = if k == 0 {
+            line.split(',').map(|c| format!("\"{c}\"")).collect()
+        } else {
+            vec![line.to_string()]
+        };
+        let name = if k == 0 { String::new() } else { k.to_string() };
+        r += &format!("\"{name}\",{}\n", cells.join(","));
+    }
+    std::fs::write(&r_path, r).unwrap();
+    assert_eq!(run(&plain_path), run(&r_path));
     let params = dir.join("marked.json");
     std::fs::write(&params, "\u{feff}{\"wear_law\": \"kang2009\", \"mesh_resolution\": 45}").unwrap();
     let out = hipwear(&["simulate", "--json", "--quiet", "--params", params.to_str().unwrap()]);

@@ -2,10 +2,11 @@
 //! `time[s],hip_force_x[N],hip_force_y[N],hip_force_z[N],hip_flexion[deg],hip_adduction[deg],hip_rotation[deg]`
 //! (forces in N or %BW, angles in deg or rad, time in s or ms), one row per sample.
 //!
-//! Read by hand rather than with the `csv` crate: the format has no quoting or embedded
-//! separators (numbers and `name[unit]` headers only), and the reader's job is the messages,
-//! which name the file, the 1-based line of the text (comment and blank lines counted) and the
-//! column for every fault; the whole reader is [`parse_table`] and [`super::parse_rows`].
+//! Read by hand rather than with the `csv` crate: the format has no embedded separators
+//! (numbers and `name[unit]` headers only), and the reader's job is the messages, which name
+//! the file, the 1-based line of the text (comment and blank lines counted) and the column for
+//! every fault; the whole reader is [`parse_table`] and [`super::parse_rows`]. A cell in double
+//! quotes, as R's `write.csv` writes every name, is read without them.
 
 use super::{name_and_unit, parse_rows, read_text, ReadError, Table};
 use crate::gait::spline::Spline;
@@ -70,10 +71,17 @@ pub fn parse_table(file: &str, text: &str) -> Result<Table, ReadError> {
 }
 
 /// A line's cells: split at commas, a comma at the end of the line (as spreadsheets and
-/// MATLAB's writers leave it) ending the last cell rather than opening an empty one.
-fn cells(line: &str) -> std::str::Split<'_, char> {
+/// MATLAB's writers leave it) ending the last cell rather than opening an empty one, and a
+/// cell's surrounding double quotes taken off.
+fn cells(line: &str) -> impl Iterator<Item = &str> {
     let line = line.trim_end();
-    line.strip_suffix(',').unwrap_or(line).split(',')
+    line.strip_suffix(',').unwrap_or(line).split(',').map(unquoted)
+}
+
+/// `cell` without its surrounding blanks and one pair of surrounding double quotes.
+fn unquoted(cell: &str) -> &str {
+    let cell = cell.trim();
+    cell.strip_prefix('"').and_then(|c| c.strip_suffix('"')).unwrap_or(cell)
 }
 
 /// Scale of a unit to SI for a column of the given kind, or `None` if the unit is unknown.
@@ -224,6 +232,25 @@ mod tests {
         );
         let m = message(&format!("{HEADER}\n"));
         assert!(m.contains("no data rows"), "{m}");
+    }
+
+    #[test]
+    fn quoted_cells_read_like_plain_ones() {
+        // R's write.csv: every name quoted, and a first column of quoted row names.
+        let text = format!("{HEADER}\n0,1,2,3,4,5,6\n0.1,1,2,3,4,5,6\n");
+        let plain = parse_table("gait.csv", &text).unwrap();
+        let quoted_header: Vec<String> = HEADER.split(',').map(|c| format!("\"{c}\"")).collect();
+        let r = format!(
+            "\"\",{}\n\"1\",0,1,2,3,4,5,6\n\"2\",0.1,1,2,3,4,5,6\n",
+            quoted_header.join(",")
+        );
+        let quoted = parse_table("gait.csv", &r).unwrap();
+        assert_eq!(&quoted.names[1..], &plain.names[..]);
+        assert_eq!(
+            quoted.rows.iter().map(|r| r[1..].to_vec()).collect::<Vec<_>>(),
+            plain.rows
+        );
+        assert_eq!(gait_from_table(&quoted, 833.85, SPEC).unwrap().span, (0.0, 0.1));
     }
 
     #[test]
