@@ -262,7 +262,24 @@ def gait_csv_rows(text, path):
     for k, cell in enumerate(rows[0]):
         name, _, unit = cell.strip().partition("[")
         header[name.strip()] = (k, unit.rstrip("]").strip())
+    if all(not unit for _, unit in header.values()) and len(rows[1]) == len(rows[0]) and \
+            all(cell.strip() and not _is_number(cell) for cell in rows[1]):
+        # A header of bare names over a row of units (as motion-capture exports write them), as
+        # the CLI reads it.
+        header = {name: (k, rows[1][k].strip().strip("[]").strip()) for name, (k, _) in header.items()}
+        rows = [rows[0]] + rows[2:]
+        if len(rows) < 3:
+            raise InputError(f"{path}: needs a header and at least two rows")
     return rows, header
+
+
+def _is_number(cell):
+    """Whether a CSV cell reads as a number."""
+    try:
+        float(cell)
+        return True
+    except ValueError:
+        return False
 
 
 def gait_csv_in_body_weight(text, path):
@@ -291,6 +308,10 @@ def parse_gait_csv(text, path, body_mass=None):
             if body_mass is None:
                 raise InputError(f"{path}: `{name}` is in %BW, which needs a body mass")
             return data[:, k] * 0.01 * body_mass * 9.81
+        if not unit:
+            raise InputError(f"{path}: `{name}` has no unit: name it with its unit in brackets, e.g. "
+                             f"`{name}[{next(iter(units))}]` ({', '.join(units)}), or give a row of units under "
+                             "the header")
         if unit not in units:
             raise InputError(f"{path}: `{name}` has the unit `{unit}`, not one of {', '.join(units)}")
         return data[:, k] * units[unit]

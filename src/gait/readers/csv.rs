@@ -51,7 +51,21 @@ pub fn parse_table(file: &str, text: &str) -> Result<Table, ReadError> {
             });
         }
     }
-    let (names, units): (Vec<String>, Vec<String>) = cells(header).map(name_and_unit).unzip();
+    let (names, mut units): (Vec<String>, Vec<String>) = cells(header).map(name_and_unit).unzip();
+    let mut lines = lines.peekable();
+    if units.iter().all(String::is_empty) {
+        // A header of bare names over a row of units (as motion-capture exports write them).
+        if let Some(&(_, next)) = lines.peek() {
+            let row: Vec<&str> = cells(next).collect();
+            if row.len() == names.len() && row.iter().all(|c| !c.is_empty() && c.parse::<f64>().is_err()) {
+                units = row
+                    .iter()
+                    .map(|u| u.trim_start_matches('[').trim_end_matches(']').trim().to_string())
+                    .collect();
+                lines.next();
+            }
+        }
+    }
     let (rows, row_lines) = parse_rows(file, &names, lines, |l| cells(l).collect())?;
     if rows.is_empty() {
         return Err(ReadError {
@@ -109,11 +123,16 @@ pub fn gait_from_table(table: &Table, body_weight: f64, spec: LoadSpec) -> Resul
                 "force" => "N, kN or %BW",
                 _ => "deg or rad",
             };
-            table.error(
-                header,
-                Some(&table.names[k]),
-                format!("unknown unit `[{}]`; it must be one of {allowed}", table.units[k]),
-            )
+            let message = if table.units[k].is_empty() {
+                format!(
+                    "the column has no unit: name it with its unit in brackets, e.g. `{}[{}]` ({allowed}), or give a row of units under the header",
+                    table.names[k],
+                    allowed.split([' ', ',']).next().unwrap_or("")
+                )
+            } else {
+                format!("unknown unit `[{}]`; it must be one of {allowed}", table.units[k])
+            };
+            table.error(header, Some(&table.names[k]), message)
         })
     };
     let t_scale = unit_of(time, "time")?;
@@ -232,6 +251,32 @@ mod tests {
         );
         let m = message(&format!("{HEADER}\n"));
         assert!(m.contains("no data rows"), "{m}");
+    }
+
+    #[test]
+    fn a_row_of_units_under_bare_names_reads_like_bracketed_units() {
+        let text = format!("{HEADER}\n0,1,2,3,4,5,6\n0.1,1,2,3,4,5,6\n");
+        let plain = parse_table("gait.csv", &text).unwrap();
+        let bare = HEADER
+            .split(',')
+            .map(|c| c.split('[').next().unwrap())
+            .collect::<Vec<_>>()
+            .join(",");
+        let under = parse_table(
+            "gait.csv",
+            &format!("{bare}\ns,N,N,N,deg,deg,deg\n0,1,2,3,4,5,6\n0.1,1,2,3,4,5,6\n"),
+        )
+        .unwrap();
+        assert_eq!(
+            (&under.names, &under.units, &under.rows),
+            (&plain.names, &plain.units, &plain.rows)
+        );
+        assert_eq!(under.lines, vec![3, 4], "the data lines keep their numbers");
+        let m = message(&format!("{bare}\n0,1,2,3,4,5,6\n0.1,1,2,3,4,5,6\n"));
+        assert!(
+            m.contains("line 1, column `time`: the column has no unit") && m.contains("`time[s]` (s or ms)"),
+            "{m}"
+        );
     }
 
     #[test]
