@@ -282,10 +282,19 @@ def _is_number(cell):
         return False
 
 
+def column_named(header, name):
+    """The header's name for the column `name`: itself, else the one name that differs from it
+    in case alone (`Time`), as the CLI finds it; None where there is neither."""
+    if name in header:
+        return name
+    alike = [n for n in header if n.lower() == name.lower()]
+    return alike[0] if len(alike) == 1 else None
+
+
 def gait_csv_in_body_weight(text, path):
     """Whether a CSV gait gives a force in %BW, which a body mass scales."""
     _, header = gait_csv_rows(text, path)
-    return any(header.get(name, (None, ""))[1] == "%BW" for name in INPUTS[:3])
+    return any(header[found][1] == "%BW" for found in (column_named(header, n) for n in INPUTS[:3]) if found)
 
 
 def parse_gait_csv(text, path, body_mass=None):
@@ -301,8 +310,10 @@ def parse_gait_csv(text, path, body_mass=None):
         raise InputError(f"{path}: every row needs {len(rows[0])} finite numbers")
 
     def scaled(name, units):
-        if name not in header:
+        found = column_named(header, name)
+        if found is None:
             raise InputError(f"{path}: no column `{name}`")
+        name = found
         k, unit = header[name]
         if unit == "%BW" and units is FORCE_UNITS:
             if body_mass is None:

@@ -256,7 +256,7 @@ def test_the_fmus_warnings_of_a_patient_are_kept_in_its_row(fmu, tmp_path):
         assert f.read().splitlines()[2].endswith(",warnings")
 
 
-def test_the_examples_reader_takes_a_row_of_units_as_the_cli_does(tmp_path):
+def test_the_examples_reader_takes_a_row_of_units_and_any_case_as_the_cli_does(tmp_path):
     with open(os.path.join(EXAMPLES, "gait", "walking_10ms.csv")) as f:
         header, *rows = f.read().splitlines()
     names = [c.split("[")[0] for c in header.split(",")]
@@ -264,5 +264,7 @@ def test_the_examples_reader_takes_a_row_of_units_as_the_cli_does(tmp_path):
     plain = population_study.parse_gait_csv("\n".join([header, *rows]), "plain.csv", 80.0)
     under = population_study.parse_gait_csv("\n".join([",".join(names), ",".join(units), *rows]), "under.csv", 80.0)
     assert np.array_equal(plain[0], under[0]) and np.array_equal(plain[1], under[1])
+    capitalised = population_study.parse_gait_csv("\n".join([header.replace("time", "Time"), *rows]), "cap.csv", 80.0)
+    assert np.array_equal(plain[0], capitalised[0]) and np.array_equal(plain[1], capitalised[1])
     with pytest.raises(population_study.InputError, match="`time` has no unit: name it with its unit in brackets"):
         population_study.parse_gait_csv("\n".join([",".join(names), *rows]), "bare.csv", 80.0)

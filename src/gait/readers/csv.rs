@@ -280,6 +280,24 @@ mod tests {
     }
 
     #[test]
+    fn names_that_differ_in_case_alone_are_found() {
+        let text = format!("{HEADER}\n0,1,2,3,4,5,6\n0.1,1,2,3,4,5,6\n");
+        let plain = parse(&text).unwrap();
+        let capitalised = parse(
+            &text
+                .replacen("time[s]", "Time[s]", 1)
+                .replacen("hip_force_x", "Hip_Force_X", 1),
+        );
+        assert_eq!(capitalised.unwrap().span, plain.span);
+        // Two columns alike in case: neither is taken for the other.
+        let m = message(&format!(
+            "Time[s],TIME[s],{}\n0,0,1,2,3,4,5,6\n0.1,0.1,1,2,3,4,5,6\n",
+            &HEADER[8..]
+        ));
+        assert!(m.contains("column `time`: the column is missing"), "{m}");
+    }
+
+    #[test]
     fn quoted_cells_read_like_plain_ones() {
         // R's write.csv: every name quoted, and a first column of quoted row names.
         let text = format!("{HEADER}\n0,1,2,3,4,5,6\n0.1,1,2,3,4,5,6\n");
