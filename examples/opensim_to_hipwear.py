@@ -62,6 +62,21 @@ def read_table(path):
     return times, columns, meta
 
 
+def with_coordinate_names(columns):
+    """A states table's columns (OpenSim 4's `/jointset/hip_r/hip_flexion_r/value`, as the
+    states of a forward simulation or Moco write them) under their coordinate's name
+    (`hip_flexion_r`) where the table has no column of that name already, as `hipwear
+    simulate` reads them; the speeds and every other column keep theirs."""
+    renamed = dict(columns)
+    for name in columns:
+        path = name[:-len("/value")] if name.endswith("/value") else None
+        if path and "/" in path:
+            short = path.rsplit("/", 1)[-1]
+            if short and short not in columns and short not in renamed:
+                renamed[short] = renamed.pop(name)
+    return renamed
+
+
 def column(columns, name, path):
     if name not in columns:
         raise InputError(f"{path}: no column `{name}` (it has {', '.join(sorted(columns)) or 'none'})")
@@ -217,6 +232,7 @@ def fmu_inputs(motion, forces, side=None, force_columns=None, frame=None, on=Non
     Returns (angle_times, angles[3][n] in rad, force_times, forces[3][m] in N, parameters,
     warnings): the warning of noise on the hip angles, as the CLI gives it, if they carry it."""
     t_motion, motion_cols, meta = read_table(motion)
+    motion_cols = with_coordinate_names(motion_cols)
     t_forces, force_cols, _ = read_table(forces)
     side, force_columns, frame, on = force_meaning(list(force_cols), forces, side, force_columns, frame, on,
                                                    list(motion_cols))

@@ -200,3 +200,35 @@ def test_noise_on_the_hip_angles_is_warned_of_and_filtered_as_the_cli_does_it(fm
                                                                          figure(cli_filtered, key))
     # The noise is what the warning says it is: filtered, the wear is lower.
     assert figure(cli_filtered, KEYS[0]) < 0.97 * figure(cli_noisy, KEYS[0])
+
+
+def test_a_states_table_with_coordinate_paths_reads_like_the_ik_motion(fmu, tmp_path):
+    # OpenSim 4's states tables (a forward simulation's, Moco's) name each coordinate by its
+    # path, `/jointset/hip_r/hip_flexion_r/value`, in radians, beside its speed.
+    import opensim as osim
+
+    motion, forces = write_trial(fmu, tmp_path, strides=2, noise_n=0.0)
+    ik = osim.TimeSeriesTable(motion)
+    joints = {"hip": "hip_r", "pelvis": "ground_pelvis"}
+    states = {}
+    for label in ik.getColumnLabels():
+        path = f"/jointset/{joints[label.split('_')[0]]}/{label}"
+        values = np.radians(ik.getDependentColumn(label).to_numpy())
+        states[f"{path}/value"] = values
+        states[f"{path}/speed"] = np.gradient(values, np.array(ik.getIndependentColumn()))
+    states_path = tmp_path / "states.sto"
+    write_table(states_path, np.array(ik.getIndependentColumn()), states, in_degrees=False)
+    from_ik = json.loads(cli("--motion", motion, "--forces", forces).stdout)
+    run = cli("--motion", str(states_path), "--forces", forces)
+    assert run.returncode == 0, run.stderr
+    from_states = json.loads(run.stdout)
+    for key in KEYS:
+        assert rel(figure(from_states, key), figure(from_ik, key)) < 1e-6, key
+    out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", str(states_path), "--forces", forces,
+                          "--set", "mesh_resolution=90", "--out", str(tmp_path / "plot.png"),
+                          "--json", str(tmp_path / "example.json")], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    with open(tmp_path / "example.json") as f:
+        example = json.load(f)
+    for key in KEYS:
+        assert rel(example[key[0]], figure(from_ik, key)) < 5e-3, (key, example[key[0]], figure(from_ik, key))

@@ -1,5 +1,6 @@
 //! OpenSim files: an inverse-kinematics motion (`.mot`, columns `hip_flexion_r`,
-//! `hip_adduction_r`, `hip_rotation_r` or `_l`; `inDegrees` honoured) with a JointReaction
+//! `hip_adduction_r`, `hip_rotation_r` or `_l`, or a states table's
+//! `/jointset/hip_r/hip_flexion_r/value`; `inDegrees` honoured) with a JointReaction
 //! storage (`.sto`, user-chosen force columns; frame ground, pelvis or femur; the force on the
 //! femur or on the pelvis). Both time bases are kept: each channel is its own spline.
 
@@ -278,6 +279,29 @@ fn on_the_femur(stems: &[String], side: Option<Side>) -> Option<String> {
     }
 }
 
+/// Renames the columns of a states table (OpenSim 4's `/jointset/hip_r/hip_flexion_r/value`,
+/// as the states of a forward simulation or Moco write them) to their coordinate's name
+/// (`hip_flexion_r`) where the table has no column of that name already; the speeds
+/// (`.../speed`) and every other column keep theirs.
+fn with_coordinate_names(motion: &mut Table) {
+    let short: Vec<Option<String>> = motion
+        .names
+        .iter()
+        .map(|n| {
+            let path = n.strip_suffix("/value")?;
+            path.contains('/')
+                .then(|| path.rsplit('/').next().unwrap_or(path).to_string())
+        })
+        .collect();
+    for (k, name) in short.into_iter().enumerate() {
+        if let Some(name) = name {
+            if !name.is_empty() && !motion.names.contains(&name) {
+                motion.names[k] = name;
+            }
+        }
+    }
+}
+
 /// The hip whose three coordinates (`hip_flexion_r`, `hip_adduction_r`, `hip_rotation_r` or
 /// `_l`) the motion has, where it has one hip's only.
 fn motion_side(motion: &Table) -> Option<Side> {
@@ -487,7 +511,8 @@ fn check_time_bases(motion: &Table, forces: &Table, window_given: bool) -> Resul
 
 /// Reads the motion and the forces as one gait.
 pub fn read(motion_path: &str, forces_path: &str, options: &OpenSimOptions) -> Result<Trial, ReadError> {
-    let (motion, degrees) = parse_storage(motion_path, &read_text(motion_path)?)?;
+    let (mut motion, degrees) = parse_storage(motion_path, &read_text(motion_path)?)?;
+    with_coordinate_names(&mut motion);
     let (forces, _) = parse_storage(forces_path, &read_text(forces_path)?)?;
     let (km, kf) = (motion.column("time")?, forces.column("time")?);
     motion.check_time(km)?;
@@ -587,6 +612,27 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("ik.mot, line 3, column `x`"), "{err}");
+    }
+
+    #[test]
+    fn a_states_tables_coordinate_paths_are_read_as_coordinate_names() {
+        let text = "states\ninDegrees=no\nendheader\ntime\t/jointset/hip_r/hip_flexion_r/value\t\
+                    /jointset/hip_r/hip_flexion_r/speed\t/jointset/ground_pelvis/pelvis_tilt/value\thip_adduction_r\t\
+                    /jointset/hip_l/hip_adduction_r/value\n0\t0.1\t1\t0.2\t0.3\t0.4\n";
+        let (mut table, _) = parse_storage("states.sto", text).unwrap();
+        with_coordinate_names(&mut table);
+        assert_eq!(
+            table.names,
+            [
+                "time",
+                "hip_flexion_r",
+                "/jointset/hip_r/hip_flexion_r/speed",
+                "pelvis_tilt",
+                "hip_adduction_r",
+                "/jointset/hip_l/hip_adduction_r/value",
+            ],
+            "a name the table has already keeps its column"
+        );
     }
 
     #[test]
