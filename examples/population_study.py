@@ -120,9 +120,10 @@ def csv_signals(text, gait, body_mass, lowpass, lowpass_angles=None):
 
 
 def trial_files(gait):
-    """`MOTION.mot+FORCES.sto` -> (motion, forces), else None."""
+    """`MOTION.mot+FORCES.sto` (either file .mot or .sto: a states table is a .sto motion) ->
+    (motion, forces), else None."""
     motion, plus, forces = gait.partition("+")
-    if plus and motion.endswith(".mot") and forces.endswith((".sto", ".mot")):
+    if plus and motion.endswith((".mot", ".sto")) and forces.endswith((".sto", ".mot")):
         return motion, forces
     return None
 

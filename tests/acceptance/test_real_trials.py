@@ -224,6 +224,9 @@ def test_a_states_table_with_coordinate_paths_reads_like_the_ik_motion(fmu, tmp_
     from_states = json.loads(run.stdout)
     for key in KEYS:
         assert rel(figure(from_states, key), figure(from_ik, key)) < 1e-6, key
+    # As an activity of a year too, where the motion is a .sto.
+    mixed = json.loads(cli("--activity", f"{states_path}+{forces}:1e6").stdout)
+    assert rel(figure(mixed, KEYS[0]), figure(from_ik, KEYS[0])) < 1e-6
     out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", str(states_path), "--forces", forces,
                           "--set", "mesh_resolution=90", "--out", str(tmp_path / "plot.png"),
                           "--json", str(tmp_path / "example.json")], capture_output=True, text=True)

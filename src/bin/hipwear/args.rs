@@ -631,7 +631,8 @@ fn split_activity_window(text: &str, gait: &str) -> Result<(String, TimeWindow),
     Ok((gait.to_string(), (Some(time(a)?), Some(time(b)?))))
 }
 
-/// The gait of an activity: `builtin_walking`, `FILE.csv` or `MOTION.mot+FORCES.sto`.
+/// The gait of an activity: `builtin_walking`, `FILE.csv` or `MOTION.mot+FORCES.sto` (either
+/// file `.mot` or `.sto`: a states table is a `.sto` motion).
 fn activity_gait(text: &str, gait: &str, options: OpenSimOptions) -> Result<(String, GaitChoice), String> {
     if gait == "builtin_walking" {
         return Ok((gait.into(), GaitChoice::Builtin));
@@ -640,7 +641,8 @@ fn activity_gait(text: &str, gait: &str, options: OpenSimOptions) -> Result<(Str
         return Ok((gait.into(), GaitChoice::Csv(gait.into())));
     }
     if let Some((motion, forces)) = gait.split_once('+') {
-        if motion.ends_with(".mot") && forces.ends_with(".sto") {
+        let storage = |path: &str| path.ends_with(".mot") || path.ends_with(".sto");
+        if storage(motion) && storage(forces) {
             return Ok((
                 gait.into(),
                 GaitChoice::OpenSim {

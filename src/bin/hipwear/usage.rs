@@ -21,8 +21,9 @@ simulate   runs a gait (default: the builtin walking cycle, docs/model.md sectio
                    %BW, angles in deg or rad, time in s or ms); loads read with the parameters
                    load_convention and load_frame
   --motion FILE.mot --forces FILE.sto
-                   an OpenSim inverse-kinematics motion (hip_flexion_r ... or _l by `side`;
-                   inDegrees honoured) and a JointReaction storage
+                   an OpenSim inverse-kinematics motion (hip_flexion_r ... or _l by `side`,
+                   or a states table's /jointset/hip_r/hip_flexion_r/value ...; inDegrees
+                   honoured) and a JointReaction storage
   --force-columns X,Y,Z   force columns (default: the file's one hip joint reaction, or
                    hip_r_on_femur_r_in_femur_r_fx,_fy,_fz where it has several, else of
                    one hip's reactions the one on the femur)
@@ -45,8 +46,8 @@ simulate   runs a gait (default: the builtin walking cycle, docs/model.md sectio
                    in the motion\"), 6 Hz keeps walking's motion
   --activity GAIT[@T0:T1]:CYCLES_PER_YEAR
                    one activity of a year of service (repeatable, up to 16): GAIT is
-                   builtin_walking, FILE.csv or MOTION.mot+FORCES.sto (with the force options
-                   above), optionally with a window, e.g. --activity builtin_walking:1.2e6
+                   builtin_walking, FILE.csv or MOTION.mot+FORCES.sto (a states table may be
+                   the motion, as .sto; with the force options above), optionally with a window, e.g. --activity builtin_walking:1.2e6
                    --activity stairs.csv:5e4 --activity ik.mot+jr.sto@2.1:6.3:1e6;
                    wear adds up over the activities, creep follows the year's total loaded
                    time and time-weighted mean pressure (docs/coupling.md); the summary has
