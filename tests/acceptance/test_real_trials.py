@@ -59,6 +59,22 @@ def cli(*args):
     return out
 
 
+def example(fmu, tmp_path, motion, forces, *args):
+    """The OpenSim example's summary (its --json) on the two files at rho 90 with `args`, and
+    its standard error; the run must succeed."""
+    out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", str(motion), "--forces", str(forces),
+                          "--set", "mesh_resolution=90", "--out", str(tmp_path / "plot.png"),
+                          "--json", str(tmp_path / "example.json"), *args], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    with open(tmp_path / "example.json") as f:
+        return json.load(f), out.stderr
+
+
+#: The example's options that name the trial's force columns and what they are.
+GROUND_FEMUR = ["--force-frame", "ground", "--force-on", "femur",
+                "--force-columns", ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz")]
+
+
 def test_a_raw_trial_needs_only_its_two_files(fmu, tmp_path):
     motion, forces = write_trial(fmu, tmp_path, strides=3, noise_n=5.0)
     out = cli("--motion", motion, "--forces", forces)
@@ -88,16 +104,9 @@ def test_the_example_runs_a_stride_the_cli_found(fmu, tmp_path):
     assert one.returncode == 0, one.stderr
     one = json.loads(one.stdout)
     assert one["stride_count"] == 1
-    out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
-                          "--force-frame", "ground", "--force-on", "femur",
-                          "--force-columns", ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz"),
-                          "--set", "mesh_resolution=90", "--out", str(tmp_path / "plot.png"),
-                          "--json", str(tmp_path / "example.json"), *window], capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    with open(tmp_path / "example.json") as f:
-        example = json.load(f)
+    ran, _ = example(fmu, tmp_path, motion, forces, *GROUND_FEMUR, *window)
     for key in KEYS:
-        assert rel(example[key[0]], figure(one, key)) < 5e-3, key
+        assert rel(ran[key[0]], figure(one, key)) < 5e-3, key
     outside = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
                               "--force-frame", "ground",
                               "--force-columns", ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz"),
@@ -137,16 +146,9 @@ def test_noisy_forces_over_three_strides_agree_at_1_ms_steps(fmu, tmp_path):
     # as the example does, the FMU gives the CLI's figures.
     motion, forces = write_trial(fmu, tmp_path, strides=3, motion_hz=60.0, forces_hz=200.0, noise_n=15.0)
     cli_run = json.loads(cli("--motion", motion, "--forces", forces).stdout)
-    out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
-                          "--force-frame", "ground", "--force-on", "femur",
-                          "--force-columns", ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz"),
-                          "--set", "mesh_resolution=90", "--out", str(tmp_path / "plot.png"),
-                          "--json", str(tmp_path / "example.json")], capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    with open(tmp_path / "example.json") as f:
-        example = json.load(f)
+    ran, _ = example(fmu, tmp_path, motion, forces, *GROUND_FEMUR)
     for key in KEYS:
-        assert rel(example[key[0]], figure(cli_run, key)) < 5e-3, (key, example[key[0]], figure(cli_run, key))
+        assert rel(ran[key[0]], figure(cli_run, key)) < 5e-3, (key, ran[key[0]], figure(cli_run, key))
 
 
 def test_forces_recorded_at_1_khz_with_noise_are_filtered_as_the_cli_filters_them(fmu, tmp_path):
@@ -156,17 +158,10 @@ def test_forces_recorded_at_1_khz_with_noise_are_filtered_as_the_cli_filters_the
     motion, forces = write_trial(fmu, tmp_path, strides=3, motion_hz=200.0, forces_hz=1000.0, noise_n=5.0)
     cli_run = json.loads(cli("--motion", motion, "--forces", forces, "--lowpass-forces", "30").stdout)
     assert cli_run["swing_share"] < 0.02 and not cli_run["warnings"], cli_run["warnings"]
-    out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
-                          "--force-frame", "ground", "--force-on", "femur", "--lowpass-forces", "30",
-                          "--force-columns", ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz"),
-                          "--set", "mesh_resolution=90", "--out", str(tmp_path / "plot.png"),
-                          "--json", str(tmp_path / "example.json")], capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    assert "swings" not in out.stderr, out.stderr
-    with open(tmp_path / "example.json") as f:
-        example = json.load(f)
+    ran, stderr = example(fmu, tmp_path, motion, forces, *GROUND_FEMUR, "--lowpass-forces", "30")
+    assert "swings" not in stderr, stderr
     for key in KEYS:
-        assert rel(example[key[0]], figure(cli_run, key)) < 5e-3, (key, example[key[0]], figure(cli_run, key))
+        assert rel(ran[key[0]], figure(cli_run, key)) < 5e-3, (key, ran[key[0]], figure(cli_run, key))
 
 
 def test_noise_on_the_hip_angles_is_warned_of_and_filtered_as_the_cli_does_it(fmu, tmp_path):
@@ -174,26 +169,17 @@ def test_noise_on_the_hip_angles_is_warned_of_and_filtered_as_the_cli_does_it(fm
     # "Noise in the motion"): the example warns of it with the CLI's measure of it, and
     # `--lowpass-angles 6` in both removes the warning and gives the same figures.
     motion, forces = write_trial(fmu, tmp_path, strides=2, motion_hz=100.0, noise_n=0.0, angle_noise_deg=0.1)
-    columns = ",".join(f"hip_r_on_femur_r_in_ground_f{a}" for a in "xyz")
-
-    def example(*args):
-        out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", motion, "--forces", forces,
-                              "--set", "mesh_resolution=90", "--out", str(tmp_path / "plot.png"),
-                              "--json", str(tmp_path / "example.json"), *args], capture_output=True, text=True)
-        assert out.returncode == 0, out.stderr
-        with open(tmp_path / "example.json") as f:
-            return json.load(f), out.stderr
 
     cli_noisy = json.loads(cli("--motion", motion, "--forces", forces).stdout)
     [cli_warning] = [w for w in cli_noisy["warnings"] if "hip angles carry" in w]
     measure = cli_warning.split("carry ")[1].split(" deg")[0]
-    _, stderr = example()
+    _, stderr = example(fmu, tmp_path, motion, forces)
     assert f"warning: {motion}: the hip angles carry {measure} deg RMS above 12 Hz" in stderr, stderr
     assert "--lowpass-angles 6" in stderr, stderr
 
     cli_filtered = json.loads(cli("--motion", motion, "--forces", forces, "--lowpass-angles", "6").stdout)
     assert not cli_filtered["warnings"], cli_filtered["warnings"]
-    filtered, stderr = example("--lowpass-angles", "6", "--force-columns", columns)
+    filtered, stderr = example(fmu, tmp_path, motion, forces, "--lowpass-angles", "6", *GROUND_FEMUR)
     assert "hip angles" not in stderr, stderr
     for key in KEYS:
         assert rel(filtered[key[0]], figure(cli_filtered, key)) < 5e-3, (key, filtered[key[0]],
@@ -227,11 +213,6 @@ def test_a_states_table_with_coordinate_paths_reads_like_the_ik_motion(fmu, tmp_
     # As an activity of a year too, where the motion is a .sto.
     mixed = json.loads(cli("--activity", f"{states_path}+{forces}:1e6").stdout)
     assert rel(figure(mixed, KEYS[0]), figure(from_ik, KEYS[0])) < 1e-6
-    out = subprocess.run([sys.executable, EXAMPLE, "--fmu", fmu, "--motion", str(states_path), "--forces", forces,
-                          "--set", "mesh_resolution=90", "--out", str(tmp_path / "plot.png"),
-                          "--json", str(tmp_path / "example.json")], capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    with open(tmp_path / "example.json") as f:
-        example = json.load(f)
+    ran, _ = example(fmu, tmp_path, states_path, forces)
     for key in KEYS:
-        assert rel(example[key[0]], figure(from_ik, key)) < 5e-3, (key, example[key[0]], figure(from_ik, key))
+        assert rel(ran[key[0]], figure(from_ik, key)) < 5e-3, (key, ran[key[0]], figure(from_ik, key))
