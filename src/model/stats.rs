@@ -137,19 +137,24 @@ impl RunStats {
             causes.push("the head's own ringing on the liner".to_string());
         }
         let remedy = if held {
-            " (noise at 10% of the path adds about 1% to the volume, at 20% about 10%); give the FMU the inputs' \
-             time derivatives with each step (fmi2SetRealInputDerivatives: the chords to the next point, or a \
-             spline's piece), and low-pass filter noisy forces, e.g. at 30 Hz (docs/coupling.md, \"How a host \
-             should feed the FMU\")"
+            "; give the FMU the inputs' time derivatives with each step (fmi2SetRealInputDerivatives: the \
+             chords to the next point, or a spline's piece), and low-pass filter noisy forces, e.g. at 30 Hz \
+             (docs/coupling.md, \"How a host should feed the FMU\")"
         } else if forces {
-            " (noise at 10% of the path adds about 1% to the volume, at 20% about 10%); low-pass filter the \
-             forces, e.g. at 30 Hz (the CLI's --lowpass-forces 30; docs/coupling.md, \"The head's swing in the cup\")"
+            "; low-pass filter the forces, e.g. at 30 Hz (the CLI's --lowpass-forces 30; docs/coupling.md, \
+             \"The head's swing in the cup\")"
         } else {
             " (docs/coupling.md, \"The head's swing in the cup\")"
         };
+        // What a swing costs where the forces drive it: a host's or a file's.
+        let cost = if forces {
+            " (noise at 10% of the path adds about 1% to the volume, at 20% about 10%)"
+        } else {
+            ""
+        };
         Some(format!(
             "the head swings across the contact normal over {:.0}% of its sliding path (above {:.0}%), driven by \
-             {}; the swing adds sliding and cross-shear{remedy}",
+             {}; the swing adds sliding and cross-shear{cost}{remedy}",
             100.0 * share,
             100.0 * SWING_SHARE_WARNING,
             causes.join(", or by ")

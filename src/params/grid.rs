@@ -105,7 +105,7 @@ impl Params {
         let law = ContactLaw::from_params(self);
         let load = REFERENCE_LOAD_BW * self.body_mass * BODY_WEIGHT_GRAVITY;
         let a = law.contact_radius(law.penetration_for_force(load));
-        // h / a = sqrt(share / C_MESH)  =>  rho = pi R_c / h.
+        // C_MESH (h / a)^2 = half the target  =>  rho = pi R_c / h.
         let h = a * (0.5 * self.accuracy / C_MESH).sqrt();
         (std::f64::consts::PI * self.cup_radius() / h).ceil()
     }

@@ -47,8 +47,9 @@ simulate   runs a gait (default: the builtin walking cycle, docs/model.md sectio
   --activity GAIT[@T0:T1]:CYCLES_PER_YEAR
                    one activity of a year of service (repeatable, up to 16): GAIT is
                    builtin_walking, FILE.csv or MOTION.mot+FORCES.sto (a states table may be
-                   the motion, as .sto; with the force options above), optionally with a window, e.g. --activity builtin_walking:1.2e6
-                   --activity stairs.csv:5e4 --activity ik.mot+jr.sto@2.1:6.3:1e6;
+                   the motion, as .sto; with the force options above), optionally with a
+                   window, e.g. --activity builtin_walking:1.2e6 --activity stairs.csv:5e4
+                   --activity ik.mot+jr.sto@2.1:6.3:1e6;
                    wear adds up over the activities, creep follows the year's total loaded
                    time and time-weighted mean pressure (docs/coupling.md); the summary has
                    the total and `activities`, one summary per activity

@@ -65,17 +65,19 @@ impl Table {
     /// alone, such as `Time`), or an error naming it, the three closest names of the file and
     /// at most ten others.
     pub fn column(&self, name: &str) -> Result<usize, ReadError> {
-        let exact = self.names.iter().position(|n| n == name);
-        let mut alike = self
-            .names
-            .iter()
-            .enumerate()
-            .filter(|(_, n)| n.eq_ignore_ascii_case(name));
-        let in_case_alone = match (alike.next(), alike.next()) {
-            (Some((k, _)), None) => Some(k),
-            _ => None,
+        let in_case_alone = || {
+            let mut alike = self
+                .names
+                .iter()
+                .enumerate()
+                .filter(|(_, n)| n.eq_ignore_ascii_case(name));
+            match (alike.next(), alike.next()) {
+                (Some((k, _)), None) => Some(k),
+                _ => None,
+            }
         };
-        exact.or(in_case_alone).ok_or_else(|| {
+        let found = self.names.iter().position(|n| n == name).or_else(in_case_alone);
+        found.ok_or_else(|| {
             self.error(
                 Some(self.header_line()),
                 Some(name),
