@@ -225,6 +225,31 @@ pub struct ActivityRun<'a> {
 
 /// Whether two parameter sets describe the same implant and damage settings: equal but for
 /// what an activity sets (its cycles per year, cycle period and where its loads come from).
+/// The largest sliding distance per cycle of the year made of the runs of `models`, located
+/// between the element centres where every model kept its samples
+/// ([`crate::surface::sliding_peak`]), else the largest element's, m.
+fn sliding_distance_max(models: &[&HipModel], damage: &crate::surface::DamageFigures) -> f64 {
+    let cycles_per_year: f64 = models.iter().map(|m| m.params().cycles_per_year).sum();
+    let element_max = damage.distance_per_cycle_max * cycles_per_year;
+    let activities: Option<Vec<crate::surface::sliding_peak::PeakActivity>> = models
+        .iter()
+        .map(|m| match m.sample_record() {
+            crate::surface::SampleRecord::Whole(samples, _) => Some(crate::surface::sliding_peak::PeakActivity {
+                samples,
+                distance: &m.accumulators().distance,
+                weight: m.damage_settings().year_factor,
+            }),
+            _ => None,
+        })
+        .collect();
+    match activities {
+        Some(a) if cycles_per_year > 0.0 => {
+            crate::surface::sliding_peak::distance_max(&a, models[0].mesh(), element_max) / cycles_per_year
+        }
+        _ => damage.distance_per_cycle_max,
+    }
+}
+
 fn same_implant(a: &Params, b: &Params) -> bool {
     let activity_free = |p: &Params| Params {
         cycles_per_year: 1.0,
@@ -297,6 +322,7 @@ impl Summary {
             .collect();
         let mesh = models[0].mesh();
         let damage = mix_figures_threaded(&activities, mesh, threads);
+        let distance_max = sliding_distance_max(models, &damage);
         let cycles_per_year: f64 = models.iter().map(|m| m.params().cycles_per_year).sum();
         // Cycle-weighted means; with one model exactly its own values.
         let mean_period: f64 = models
@@ -332,7 +358,7 @@ impl Summary {
             mean_pressure_max_mpa: damage.mean_pressure_max * 1e-6,
             contact_radius_min_mm: if radius_min.is_finite() { radius_min * 1e3 } else { 0.0 },
             contact_radius_max_mm: max(&|s| s.contact_radius_max) * 1e3,
-            max_sliding_distance_mm: damage.distance_per_cycle_max * 1e3,
+            max_sliding_distance_mm: distance_max * 1e3,
             contact_path_length_mm: path_per_year / cycles_per_year * 1e3,
             cross_shear_ratio: damage.cross_shear,
             pmo_angle_deg: damage.pmo_angle.to_degrees(),

@@ -3,8 +3,9 @@
 //! once stepped through a walking cycle, and the most they held at once on the way (so that
 //! an FMU instance never holds two models, and a host rolling back through FMU states copies
 //! them in place), counted by a counting allocator (exact, whatever the machine;
-//! `cargo bench --bench memory` adds the resident memory). This binary holds one test, so
-//! that no other test allocates beside it.
+//! `cargo bench --bench memory` adds the resident memory); and that a million small steps of
+//! an FMU instance leave no more allocated than before them. The binary's tests hold
+//! [`ALONE`] while they count, so that no other test allocates beside them.
 #![allow(clippy::disallowed_methods)] // references computed with the standard library
 
 mod support;
@@ -19,6 +20,9 @@ use support::fmu::{
 
 #[global_allocator]
 static COUNTING: Counting = Counting;
+
+/// Held by each test of this binary while it counts: the counters are the whole process's.
+static ALONE: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// The performance issue's bound per model instance at rho = 360, bytes.
 const BUDGET: usize = 12_000_000;
@@ -44,6 +48,7 @@ fn held_by<T>(make: impl FnOnce() -> T) -> Made<T> {
 
 #[test]
 fn a_model_instance_at_rho_360_holds_less_than_12_mb() {
+    let _alone = ALONE.lock().unwrap_or_else(|e| e.into_inner());
     // The counter counts what stays allocated, forgets what is freed, and keeps the peak.
     let block = held_by(|| vec![1u8; 1 << 20]);
     assert!(block.held >= 1 << 20, "a live megabyte counted as {} bytes", block.held);
@@ -149,4 +154,24 @@ fn a_rolling_back_host_copies_states_in_place(model_bytes: usize) {
         "the saved state still holds {kept} bytes of its {size}"
     );
     unsafe { assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), OK) };
+}
+
+#[test]
+fn a_million_small_steps_do_not_grow_memory() {
+    let _alone = ALONE.lock().unwrap_or_else(|e| e.into_inner());
+    let fmu = Fmu::ours();
+    assert_eq!(fmu.set_integer("mesh_resolution", 8), OK);
+    assert_eq!(fmu.set_real("hip_force_y", 1500.0), OK);
+    fmu.init(0.0, None);
+    let h = 1e-6;
+    for k in 0..100_000 {
+        assert_eq!(fmu.step(k as f64 * h, h), OK);
+    }
+    let before = live_bytes();
+    for k in 100_000..1_000_000 {
+        let status = fmu.step(k as f64 * h, h);
+        assert_eq!(status, OK, "step {k}");
+    }
+    let grown = live_bytes().saturating_sub(before);
+    assert!(grown < 1024, "live memory grew by {grown} bytes over 900,000 steps");
 }

@@ -240,6 +240,8 @@ impl Instance {
         };
         let mut model = HipModel::new(params, signal, window).map_err(|e| e.to_string())?;
         model.set_kernel_threads(kernel_threads());
+        // The FMU gives no summary, so the samples are not kept (a host's run has no end).
+        model.stop_recording_samples();
         self.current.last_successful_time = model.time();
         self.current.model = Some(model);
         Ok(())

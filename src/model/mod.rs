@@ -131,7 +131,7 @@ impl HipModel {
     /// the values used.
     pub fn new(params: Params, signal: Box<dyn GaitSignal>, window: RunWindow) -> Result<HipModel, ModelError> {
         params.validate().map_err(ModelError::Parameter)?;
-        let warnings = params.grid_shortfall().into_iter().collect();
+        let mut warnings: Vec<String> = params.grid_shortfall().into_iter().collect();
         let (params, grid_chosen_by) = params.with_grid();
         if !window.start.is_finite() || window.end.is_some_and(|e| !e.is_finite()) {
             return Err(ModelError::NonFiniteTime);
@@ -139,8 +139,15 @@ impl HipModel {
         let spec = signal.load_spec();
         let body = HeadBody::from_params(&params);
         let dynamics = HeadDynamics::start(&params, &body, signal.as_ref(), spec, window.start);
+        let mut surface = Surface::new(&params);
+        if let Some(end) = window.end {
+            surface.expect_samples(((end - window.start) / params.wear_sample_interval).ceil().max(0.0) as usize + 2);
+            if *surface.sample_record() == crate::surface::SampleRecord::Full {
+                warnings.push(crate::surface::sliding_peak::RECORD_FULL.to_string());
+            }
+        }
         Ok(HipModel {
-            surface: Surface::new(&params),
+            surface,
             cup: CupFrame::from_params(&params),
             clock: SampleClock::new(window.start, params.wear_sample_interval, window.end),
             stats: RunStats::default(),
@@ -335,6 +342,17 @@ impl HipModel {
     /// The cup mesh.
     pub fn mesh(&self) -> &CupMesh {
         self.surface.mesh()
+    }
+
+    /// The samples kept of the run so far ([`crate::surface::Surface::sample_record`]).
+    pub fn sample_record(&self) -> &crate::surface::SampleRecord {
+        self.surface.sample_record()
+    }
+
+    /// Stops keeping the samples for the summary's largest sliding distance (a model whose
+    /// summary is never taken): see [`crate::surface::Surface::stop_recording`].
+    pub fn stop_recording_samples(&mut self) {
+        self.surface.stop_recording();
     }
 
     /// The per-element sums so far (of the samples applied: see

@@ -27,6 +27,8 @@ pub struct ElementFields {
     pub cross_shear: Vec<f64>,
     /// Wear factor of the selected law, mm^3/(N m).
     pub wear_factor: Vec<f64>,
+    /// Sliding distance per cycle, `sum ds` over the year's cycles over their number, mm.
+    pub sliding_distance: Vec<f64>,
 }
 
 impl ElementFields {
@@ -45,6 +47,20 @@ impl ElementFields {
         let mut d = Vec::with_capacity(models[0].mesh().len());
         for_each_element_damage(&activities, models[0].mesh().len(), |_, e| d.push(e));
         let field = |f: &dyn Fn(&crate::surface::ElementDamage) -> f64| d.iter().map(f).collect::<Vec<f64>>();
+        let cycles_per_year: f64 = models.iter().map(|m| m.params().cycles_per_year).sum();
+        let sliding_distance = (0..models[0].mesh().len())
+            .map(|j| {
+                let year: f64 = activities
+                    .iter()
+                    .map(|a| a.acc.distance[j] * a.settings.year_factor)
+                    .sum();
+                if cycles_per_year > 0.0 {
+                    year / cycles_per_year * 1e3
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         ElementFields {
             wear_kang2008: field(&|e| e.wear_kang2008 * 1e3),
             wear_kang2009: field(&|e| e.wear_kang2009 * 1e3),
@@ -55,10 +71,11 @@ impl ElementFields {
             loaded_time: field(&|e| e.loaded_time),
             cross_shear: field(&|e| e.cross_shear),
             wear_factor: field(&|e| e.wear_factor * 1e9),
+            sliding_distance,
         }
     }
 
-    fn named(&self) -> [(&'static str, &[f64]); 9] {
+    fn named(&self) -> [(&'static str, &[f64]); 10] {
         [
             ("wear_kang2008_mm_per_yr", &self.wear_kang2008),
             ("wear_kang2009_mm_per_yr", &self.wear_kang2009),
@@ -69,6 +86,7 @@ impl ElementFields {
             ("loaded_time_s_per_yr", &self.loaded_time),
             ("cross_shear", &self.cross_shear),
             ("wear_factor_mm3_per_Nm", &self.wear_factor),
+            ("sliding_distance_mm_per_cycle", &self.sliding_distance),
         ]
     }
 }
@@ -77,7 +95,7 @@ impl ElementFields {
 /// service (docs/model.md sections 5-7); positions in the cup frame (e1, e2, p), mm.
 pub fn maps_csv(mesh: &CupMesh, fields: &ElementFields) -> String {
     let mut out = String::with_capacity(mesh.len() * 160);
-    out.push_str("theta[deg],phi[deg],x[mm],y[mm],z[mm],area[mm2],wear_kang2008[mm/yr],wear_kang2009[mm/yr],wear_constant[mm/yr],creep[mm],total[mm],mean_pressure[MPa],loaded_time[s/yr],cross_shear[1],wear_factor[mm3/Nm]\n");
+    out.push_str("theta[deg],phi[deg],x[mm],y[mm],z[mm],area[mm2],wear_kang2008[mm/yr],wear_kang2009[mm/yr],wear_constant[mm/yr],creep[mm],total[mm],mean_pressure[MPa],loaded_time[s/yr],cross_shear[1],wear_factor[mm3/Nm],sliding_distance[mm/cycle]\n");
     for row in 0..mesh.rows() {
         for col in 0..mesh.cols() {
             let j = row * mesh.cols() + col;

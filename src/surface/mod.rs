@@ -10,6 +10,7 @@ pub mod evolved;
 pub mod frame;
 pub mod mesh;
 pub mod patch;
+pub mod sliding_peak;
 pub mod sums;
 pub mod wear;
 
@@ -18,7 +19,7 @@ pub use damage::{DamageFigures, DamageSettings, ElementDamage};
 pub use engine::threads::KernelThreads;
 pub use frame::CupFrame;
 pub use mesh::CupMesh;
-pub use sums::Surface;
+pub use sums::{SampleRecord, Surface};
 
 use nalgebra::Vector3;
 

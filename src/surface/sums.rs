@@ -7,6 +7,7 @@ use super::accumulate::{flush, flush_while, Accumulators, Batch};
 use super::damage::{damage_figures_threaded, selected_law_figures_threaded, DamageFigures, DamageSettings};
 use super::engine::threads::KernelThreads;
 use super::mesh::CupMesh;
+use super::sliding_peak::{PeakSample, MAX_RECORDED_SAMPLES};
 use crate::params::Params;
 
 /// The surface of a model: mesh, sums, pending samples and kernel threads.
@@ -22,6 +23,9 @@ pub struct Surface {
     applying: Batch,
     /// The threads of the kernel and the damage evaluation (a copy gets its own).
     threads: KernelThreads,
+    /// The samples applied to the sums, for the largest sliding distance between the element
+    /// centres ([`super::sliding_peak`]).
+    record: SampleRecord,
 }
 
 /// The parts of a [`Surface`] that apply a full batch, borrowed apart from the batch being
@@ -31,11 +35,43 @@ pub struct Applier<'a> {
     accumulators: &'a mut Accumulators,
     mesh: &'a CupMesh,
     threads: &'a KernelThreads,
+    record: &'a mut SampleRecord,
+}
+
+/// The samples a surface keeps of its run.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SampleRecord {
+    /// Every sample applied to the sums from zero, in time order, and how many the run is
+    /// expected to take (reserved when the first batch is kept, so that a model that stops
+    /// recording before it steps allocates nothing).
+    Whole(Vec<PeakSample>, usize),
+    /// None kept: sums read back from a serialized model, or a model whose summary is never
+    /// taken ([`Surface::stop_recording`]).
+    Off,
+    /// The run took more than [`MAX_RECORDED_SAMPLES`] samples.
+    Full,
+}
+
+impl SampleRecord {
+    /// Keeps the samples of `batch` (the next ones applied).
+    fn keep(&mut self, batch: &Batch) {
+        if let SampleRecord::Whole(kept, expected) = self {
+            if kept.len() + batch.terms.len() > MAX_RECORDED_SAMPLES {
+                *self = SampleRecord::Full;
+            } else {
+                if kept.capacity() == 0 {
+                    kept.reserve(*expected);
+                }
+                kept.extend(batch.terms.iter().map(PeakSample::of));
+            }
+        }
+    }
 }
 
 impl Applier<'_> {
     /// Takes the full batch `filling` to apply, and leaves it the emptied one.
     pub fn take(&mut self, filling: &mut Batch) {
+        self.record.keep(filling);
         std::mem::swap(filling, self.applying);
     }
 
@@ -51,7 +87,9 @@ impl Surface {
     /// angle), zero sums, empty batches and one kernel thread.
     pub fn new(params: &Params) -> Surface {
         let mesh = CupMesh::new(params.mesh_resolution, params.cup_radius(), params.cup_opening_angle);
-        Surface::with_sums(Accumulators::new(mesh.len()), mesh, true)
+        let mut surface = Surface::with_sums(Accumulators::new(mesh.len()), mesh, true);
+        surface.record = SampleRecord::Whole(Vec::new(), 0);
+        surface
     }
 
     /// The surface of `params` with sums read back (a serialized model); an error when they do
@@ -72,6 +110,7 @@ impl Surface {
             accumulators,
             mesh,
             enabled,
+            record: SampleRecord::Off,
         }
     }
 
@@ -114,6 +153,7 @@ impl Surface {
 
     /// Applies the samples waiting in the batch being filled.
     pub fn flush(&mut self) {
+        self.record.keep(&self.filling);
         flush(
             &mut self.filling,
             &mut self.accumulators,
@@ -144,8 +184,33 @@ impl Surface {
                 accumulators: &mut self.accumulators,
                 mesh: &self.mesh,
                 threads: &self.threads,
+                record: &mut self.record,
             },
         )
+    }
+
+    /// The samples kept of the run so far.
+    pub fn sample_record(&self) -> &SampleRecord {
+        &self.record
+    }
+
+    /// Stops keeping the samples (a model whose summary is never taken, such as the FMU's):
+    /// the largest sliding distance is then the largest element's.
+    pub fn stop_recording(&mut self) {
+        self.record = SampleRecord::Off;
+    }
+
+    /// A run of `samples` samples is expected: the record takes room for them with its first
+    /// batch, so that keeping them allocates nothing after; a run of more than
+    /// [`MAX_RECORDED_SAMPLES`] keeps none.
+    pub fn expect_samples(&mut self, samples: usize) {
+        if let SampleRecord::Whole(_, expected) = &mut self.record {
+            if samples > MAX_RECORDED_SAMPLES {
+                self.record = SampleRecord::Full;
+            } else {
+                *expected = samples;
+            }
+        }
     }
 
     /// The damage figures after one year under `settings`, every law (all samples applied).
@@ -170,6 +235,7 @@ impl Clone for Surface {
             filling: self.filling.clone(),
             applying: self.applying.clone(),
             threads: self.threads.clone(),
+            record: self.record.clone(),
         }
     }
 
@@ -182,5 +248,6 @@ impl Clone for Surface {
         self.filling.clone_from(&source.filling);
         self.applying.clone_from(&source.applying);
         self.threads.clone_from(&source.threads);
+        self.record.clone_from(&source.record);
     }
 }

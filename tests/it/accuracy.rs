@@ -114,3 +114,64 @@ fn a_target_beyond_the_finest_mesh_runs_on_it_and_says_so() {
         .take_warnings()
         .is_empty());
 }
+
+#[test]
+fn accuracy_1e_4_meets_its_target_on_a_design_of_large_clearance() {
+    // The largest sliding distance of this design lies on the edge of the always-loaded
+    // region; as the largest element's it missed 1e-4 by 1.35 times (docs/accuracy.md).
+    let (error, label) = largest_error(
+        "head22mm_clearance300um",
+        |p| {
+            p.head_diameter = 0.022;
+            p.radial_clearance = 300e-6;
+        },
+        1e-4,
+        &["linear_wear_mm_per_year[kang2009]"],
+    );
+    assert!(error <= 1e-4, "{label} is {error:.2e} from the reference");
+}
+
+/// The largest sliding distance per cycle of the 22 mm head at 300 um on a mesh of
+/// resolution `rho`, wear samples every 2e-4 s.
+fn largest_sliding_distance(rho: u32) -> f64 {
+    let params = Params {
+        head_diameter: 0.022,
+        radial_clearance: 300e-6,
+        mesh_resolution: rho,
+        wear_sample_interval: 2e-4,
+        ..Params::default()
+    };
+    let mut model = HipModel::builtin_walking(params, 1.0).expect("valid parameters");
+    let end = model.params().cycle_period;
+    model.advance_to(end).expect("the cycle runs");
+    Summary::of(&model, 0.0).max_sliding_distance_mm
+}
+
+#[test]
+fn the_largest_sliding_distance_is_the_surfaces_whatever_the_mesh() {
+    // The largest element value moves by the field's gradient times a share of an element as
+    // the mesh changes (5e-4 between these two meshes); the surface's highest point does not.
+    let (coarse, fine) = (largest_sliding_distance(150), largest_sliding_distance(241));
+    assert!(
+        (coarse / fine - 1.0).abs() < 1e-6,
+        "rho 150: {coarse} mm, rho 241: {fine} mm"
+    );
+}
+
+#[test]
+fn a_run_of_more_samples_than_the_record_holds_says_its_sliding_distance_is_an_elements() {
+    let params = Params {
+        wear_sample_interval: 1e-5,
+        ..Params::default()
+    };
+    // 12 cycles of 1.1 s at 1e-5 s: 1.32 million samples.
+    let mut model = HipModel::builtin_walking(params, 12.0).expect("valid parameters");
+    let warnings = model.take_warnings();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.starts_with("the run took more than 1048576 wear samples")),
+        "{warnings:?}"
+    );
+    assert_eq!(*model.sample_record(), hipwear::surface::SampleRecord::Full);
+}

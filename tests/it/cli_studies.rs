@@ -154,6 +154,19 @@ fn out_writes_every_result_file() {
     let maps = std::fs::read_to_string(dir.join("maps.csv")).unwrap();
     // rho = 45: 90 deg / 4 deg = 22.5, so 22 whole rows and a partial one, of 90 elements.
     assert_eq!(maps.lines().count(), 1 + 23 * 90);
+    // The largest element's sliding distance falls short of the surface's, which lies between
+    // the element centres, by less than an element's rise (some 2% at 4 deg elements).
+    assert!(maps.lines().next().unwrap().ends_with(",sliding_distance[mm/cycle]"));
+    let largest_element = maps
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
+    let surface = summary["max_sliding_distance_mm"].as_f64().unwrap();
+    assert!(
+        largest_element <= surface * (1.0 + 1e-6) && largest_element > 0.98 * surface,
+        "{largest_element} against {surface}"
+    );
     let vtk = std::fs::read_to_string(dir.join("maps.vtk")).unwrap();
     assert!(
         vtk.contains("CELLS 2070 10350")

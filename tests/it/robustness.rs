@@ -137,29 +137,6 @@ fn step_sizes_from_1e_9_to_100_s_work() {
     );
 }
 
-fn resident_kb() -> u64 {
-    crate::support::counting::resident_bytes().expect("this test reads VmRSS of /proc/self/status") / 1024
-}
-
-#[test]
-fn a_million_small_steps_do_not_grow_memory() {
-    let fmu = Fmu::ours();
-    assert_eq!(fmu.set_integer("mesh_resolution", 8), OK);
-    assert_eq!(fmu.set_real("hip_force_y", 1500.0), OK);
-    fmu.init(0.0, None);
-    let h = 1e-6;
-    for k in 0..100_000 {
-        assert_eq!(fmu.step(k as f64 * h, h), OK);
-    }
-    let before = resident_kb();
-    for k in 100_000..1_000_000 {
-        let status = fmu.step(k as f64 * h, h);
-        assert_eq!(status, OK, "step {k}");
-    }
-    let grown = resident_kb().saturating_sub(before);
-    assert!(grown < 1024, "resident memory grew by {grown} kB over 900,000 steps");
-}
-
 #[test]
 fn sixteen_instances_in_sixteen_threads_equal_a_sequential_run() {
     let run = |k: usize| {
