@@ -168,9 +168,10 @@ const CANDIDATES: usize = 8;
 /// `-ALONG..ALONG`.
 const UP: f64 = 2.5;
 const ALONG: f64 = 1.5;
-/// Points of the first scan along the edge, and golden-section steps after it (the last
-/// bracket is `2 ALONG / (SCAN - 1) 0.618^GOLDEN_STEPS`, 4e-3 of a polar step, where the edge's
-/// highest point is a smooth maximum).
+/// Points of the first scan along the edge, and golden-section steps after it about the
+/// scan's highest point: the bracket, two scan intervals (`4 ALONG / (SCAN - 1)`, one polar
+/// step), ends `0.618^GOLDEN_STEPS` of that, 8e-3 of a polar step, where the edge's highest
+/// point is a smooth maximum.
 const SCAN: usize = 7;
 const GOLDEN_STEPS: usize = 10;
 /// Bisection steps to the edge: to `UP / 2^18`, 1e-5 of a polar step.
