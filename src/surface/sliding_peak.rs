@@ -234,7 +234,8 @@ pub(crate) fn distance_max(activities: &[PeakActivity], mesh: &CupMesh, element_
     }
     let cos_opening = mesh.row_bounds.last().map_or(1.0, |b| b.1.cos_p());
     let mut best = element_max;
-    // The most the field rises over a search region (from the first start that found an edge).
+    // Twice the least rise of the field over a search region found so far: a start whose value
+    // stays below the best found by more is not searched.
     let mut rise = f64::INFINITY;
     let slips: Vec<Slips> = activities.iter().map(|a| Slips::of(a.samples)).collect();
     // The starts of the regions searched so far.
