@@ -223,33 +223,39 @@ pub struct ActivityRun<'a> {
     pub run_time_s: f64,
 }
 
-/// Whether two parameter sets describe the same implant and damage settings: equal but for
-/// what an activity sets (its cycles per year, cycle period and where its loads come from).
-/// The largest sliding distance per cycle of the year made of the runs of `models`, located
-/// between the element centres where every model kept its samples
-/// ([`crate::surface::sliding_peak`]), else the largest element's, m.
-fn sliding_distance_max(models: &[&HipModel], damage: &crate::surface::DamageFigures) -> f64 {
-    let cycles_per_year: f64 = models.iter().map(|m| m.params().cycles_per_year).sum();
-    let element_max = damage.distance_per_cycle_max * cycles_per_year;
-    let activities: Option<Vec<crate::surface::sliding_peak::PeakActivity>> = models
+/// The largest sliding distance per cycle of the year made of the runs of `models` (their
+/// `activities`, `cycles_per_year` cycles in all), located between the element centres where
+/// every model kept its samples ([`crate::surface::sliding_peak`]), else the largest element's,
+/// m.
+fn sliding_distance_max(
+    models: &[&HipModel],
+    activities: &[Activity],
+    cycles_per_year: f64,
+    damage: &crate::surface::DamageFigures,
+) -> f64 {
+    let kept: Option<Vec<crate::surface::sliding_peak::PeakActivity>> = models
         .iter()
-        .map(|m| match m.sample_record() {
+        .zip(activities)
+        .map(|(m, a)| match m.sample_record() {
             crate::surface::SampleRecord::Whole(samples, _) => Some(crate::surface::sliding_peak::PeakActivity {
                 samples,
-                distance: &m.accumulators().distance,
-                weight: m.damage_settings().year_factor,
+                distance: &a.acc.distance,
+                weight: a.settings.year_factor,
             }),
             _ => None,
         })
         .collect();
-    match activities {
-        Some(a) if cycles_per_year > 0.0 => {
-            crate::surface::sliding_peak::distance_max(&a, models[0].mesh(), element_max) / cycles_per_year
+    match kept {
+        Some(kept) if cycles_per_year > 0.0 => {
+            let element_max = damage.distance_per_cycle_max * cycles_per_year;
+            crate::surface::sliding_peak::distance_max(&kept, models[0].mesh(), element_max) / cycles_per_year
         }
         _ => damage.distance_per_cycle_max,
     }
 }
 
+/// Whether two parameter sets describe the same implant and damage settings: equal but for
+/// what an activity sets (its cycles per year, cycle period and where its loads come from).
 fn same_implant(a: &Params, b: &Params) -> bool {
     let activity_free = |p: &Params| Params {
         cycles_per_year: 1.0,
@@ -322,8 +328,8 @@ impl Summary {
             .collect();
         let mesh = models[0].mesh();
         let damage = mix_figures_threaded(&activities, mesh, threads);
-        let distance_max = sliding_distance_max(models, &damage);
         let cycles_per_year: f64 = models.iter().map(|m| m.params().cycles_per_year).sum();
+        let distance_max = sliding_distance_max(models, &activities, cycles_per_year, &damage);
         // Cycle-weighted means; with one model exactly its own values.
         let mean_period: f64 = models
             .iter()

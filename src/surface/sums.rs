@@ -87,9 +87,12 @@ impl Surface {
     /// angle), zero sums, empty batches and one kernel thread.
     pub fn new(params: &Params) -> Surface {
         let mesh = CupMesh::new(params.mesh_resolution, params.cup_radius(), params.cup_opening_angle);
-        let mut surface = Surface::with_sums(Accumulators::new(mesh.len()), mesh, true);
-        surface.record = SampleRecord::Whole(Vec::new(), 0);
-        surface
+        Surface::with_sums(
+            Accumulators::new(mesh.len()),
+            mesh,
+            true,
+            SampleRecord::Whole(Vec::new(), 0),
+        )
     }
 
     /// The surface of `params` with sums read back (a serialized model); an error when they do
@@ -99,10 +102,11 @@ impl Surface {
         if accumulators.pressure_distance.len() != mesh.len() {
             return Err("its surface does not match its mesh resolution".into());
         }
-        Ok(Surface::with_sums(accumulators, mesh, enabled))
+        // Sums read back have no samples behind them to keep.
+        Ok(Surface::with_sums(accumulators, mesh, enabled, SampleRecord::Off))
     }
 
-    fn with_sums(accumulators: Accumulators, mesh: CupMesh, enabled: bool) -> Surface {
+    fn with_sums(accumulators: Accumulators, mesh: CupMesh, enabled: bool, record: SampleRecord) -> Surface {
         Surface {
             filling: Batch::for_mesh(&mesh),
             applying: Batch::for_mesh(&mesh),
@@ -110,7 +114,7 @@ impl Surface {
             accumulators,
             mesh,
             enabled,
-            record: SampleRecord::Off,
+            record,
         }
     }
 
