@@ -11,7 +11,7 @@ use std::ffi::{c_void, CString};
 pub const CYCLE_STEPS: usize = 1100;
 
 /// An FMU instance of the builtin walking cycle at the default settings (the grid of accuracy
-/// 1e-3: rho 204, 3.89e-4 s for the default implant, docs/accuracy.md), made
+/// 1e-3: rho 138, 3.89e-4 s for the default implant, docs/accuracy.md), made
 /// through `fmi2Instantiate` and initialized at t = 0; freed when dropped.
 pub struct FmuInstance {
     component: *mut c_void,

@@ -25,9 +25,10 @@ pub const USER_MESH_RESOLUTION: u32 = 360;
 /// `wear_sample_interval` of the fixed grid, taken when only `mesh_resolution` is set, s.
 pub const USER_WEAR_SAMPLE_INTERVAL: f64 = 1e-4;
 
-/// Mesh constant `C_MESH` of the error model, 1: above the largest `e (a/h)^2` of the study's
-/// cases at `h/a` below 0.06, 0.41 (docs/accuracy.md).
-pub const C_MESH: f64 = 1.1;
+/// Mesh constant `C_MESH` of the error model, 1: the largest `e (a/h)^2` of the study's cases
+/// at `h/a` below 0.06, 0.41, with a fifth more for designs outside the study
+/// (docs/accuracy.md).
+pub const C_MESH: f64 = 0.5;
 /// Time constant `C_TIME` of the error model, 1/s^2: the largest `e / dt_w^2` of the study's
 /// cases (docs/accuracy.md).
 pub const C_TIME: f64 = 3300.0;

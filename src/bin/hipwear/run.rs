@@ -220,7 +220,7 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
 /// The note of a run on an updated surface whose grid is chosen from `accuracy`: the target
 /// covers its one-cycle figures, not the year-by-year ones (docs/accuracy.md, the check's
 /// ten-year case).
-const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target covers the figures of one cycle, not the year-by-year figures of the updated surface, whose mesh errors compound over the updates (at the default accuracy the study's tenth year has its linear wear 2.7e-3 and its largest mean pressure 1.5e-2 from the reference; docs/accuracy.md)";
+const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target covers the figures of one cycle, not the year-by-year figures of the updated surface, whose mesh errors compound over the updates (at the default accuracy the study's tenth year has its linear wear 1.2e-3 and its largest mean pressure 2.0e-2 from the reference; docs/accuracy.md)";
 
 /// Adds the span keys of a run to its summary: `window_s`, `stride_count`, the gait's
 /// `warnings`, and `strides` when the run is one stride (its own figures).
