@@ -5,7 +5,8 @@ a summary figure against the mesh step and against the sample interval, scaled b
 design's reference patch radius `a` (the elastic-foundation contact radius at one body
 weight, Eq. 15 and Eq. 26, computed here on its own from docs/model.md's formulas).
 
-    python3 scripts/accuracy_fit.py [target/accuracy/runs.json]
+    python3 scripts/accuracy_fit.py                 # the committed docs/accuracy/errors.json
+    python3 scripts/accuracy_fit.py ERRORS.json     # another `errors` output
 
 Prints, per case, `a`, the largest `e (a/h)^2` over the meshes with `h/a` below 0.06 and the
 largest `e / dt_w^2` over the intervals the grid rule can choose (up to 3.9e-4 s) and over all
@@ -76,36 +77,41 @@ def patch_radius(p, force):
     return big_r * math.sqrt(e_ * (2 - e_)), big_r
 
 
-def main():
-    path = sys.argv[1] if len(sys.argv) > 1 else study.CACHE
+def read_errors(path):
+    """Per case, the largest error inside the error model per mesh and per interval, from an
+    `errors` output (docs/accuracy/errors.json)."""
     with open(path) as f:
-        cache = json.load(f)
+        errors = json.load(f)
+    missing = [name for name, e in errors.items() if "mesh_inside" not in e or "time_inside" not in e]
+    if missing:
+        sys.exit(f"accuracy_fit: {path} has no errors inside the error model for {', '.join(missing)}; "
+                 "run `python3 scripts/accuracy_study.py errors` again")
+    return {name: ({int(r): v for r, v in e["mesh_inside"].items()}, {float(d): v for d, v in e["time_inside"].items()})
+            for name, e in errors.items()}
+
+
+def main():
+    path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "docs", "accuracy", "errors.json")
+    if not os.path.exists(path):
+        sys.exit(f"accuracy_fit: {path} not found; `python3 scripts/accuracy_study.py errors` writes it")
+    errors = read_errors(path)
     worst_m, worst_t, worst_all = (0, ""), (0, ""), (0, "")
     print(f"{'case':28s} {'a mm':>6s} {'C_mesh':>8s} {'C_time 1/s^2':>12s} {'all dt_w':>9s}")
     for name, args in study.cases().items():
-        if name == "ten_years_updated":
+        if name not in errors:
             continue
+        mesh, times = errors[name]
         a, big_r = patch_radius(design(args), BW)
-        fine_m = cache.get(f"{name}|dt=5e-05|rho=720")
-        fine_t = cache.get(f"{name}|dt=5e-05|rho=360")
-        if not fine_m or not fine_t:
-            continue
         cm = ct = ct_all = 0.0
-        for rho in study.MESH_SEQUENCE:
-            s = cache.get(f"{name}|dt=5e-05|rho={rho}")
-            if s:
-                e = study.largest_inside(study.relative_to(s, fine_m))
-                h = math.pi * big_r / rho
-                if e > NOISE and h / a < 0.06:
-                    cm = max(cm, e * (a / h) ** 2)
-        for dt in study.TIME_SEQUENCE:
-            s = cache.get(f"{name}|dt={dt}|rho=360")
-            if s:
-                e = study.largest_inside(study.relative_to(s, fine_t))
-                if e > NOISE:
-                    ct_all = max(ct_all, e / dt ** 2)
-                    if dt <= LONGEST_CHOSEN:
-                        ct = max(ct, e / dt ** 2)
+        for rho, e in mesh.items():
+            h = math.pi * big_r / rho
+            if e > NOISE and h / a < 0.06:
+                cm = max(cm, e * (a / h) ** 2)
+        for dt, e in times.items():
+            if e > NOISE:
+                ct_all = max(ct_all, e / dt ** 2)
+                if dt <= LONGEST_CHOSEN:
+                    ct = max(ct, e / dt ** 2)
         print(f"{name:28s} {a * 1e3:6.2f} {cm:8.3g} {ct:12.4g} {ct_all:9.4g}")
         worst_m, worst_t = max(worst_m, (cm, name)), max(worst_t, (ct, name))
         worst_all = max(worst_all, (ct_all, name))

@@ -225,15 +225,17 @@ def errors(cache):
             continue  # its one-year figures are the default case's; its years are checked in `check`
         fine_m = run(cache, name, args, {"rho": FINE_RHO, "dt": 5e-5})
         fine_t = run(cache, name, args, {"rho": 360, "dt": 5e-5})
-        mesh = {}
+        mesh, mesh_inside = {}, {}
         for rho in MESH_SEQUENCE:
-            s = run(cache, name, args, {"rho": rho, "dt": 5e-5})
-            mesh[rho] = max(relative_to(s, fine_m).values())
-        tim = {}
+            e = relative_to(run(cache, name, args, {"rho": rho, "dt": 5e-5}), fine_m)
+            mesh[rho], mesh_inside[rho] = max(e.values()), largest_inside(e)
+        tim, tim_inside = {}, {}
         for dt in TIME_SEQUENCE:
-            s = run(cache, name, args, {"rho": 360, "dt": dt})
-            tim[dt] = max(relative_to(s, fine_t).values())
-        out[name] = {"mesh": mesh, "time": tim}
+            e = relative_to(run(cache, name, args, {"rho": 360, "dt": dt}), fine_t)
+            tim[dt], tim_inside[dt] = max(e.values()), largest_inside(e)
+        # Every figure's largest error, and the largest of those inside the error model (which
+        # `accuracy_fit.py` fits the constants to).
+        out[name] = {"mesh": mesh, "time": tim, "mesh_inside": mesh_inside, "time_inside": tim_inside}
     write_json(os.path.join(OUT, "errors.json"), out)
 
 
