@@ -7,7 +7,7 @@ use hipwear::gait::tabulated::TabulatedGait;
 use hipwear::gait::trial::{self, Plan, StrideChoice, TimeWindow};
 use hipwear::gait::{GaitSignal, LoadSpec};
 use hipwear::model::{HipModel, ModelError, RunWindow};
-use hipwear::params::{InputSource, LoadConvention, LoadFrame, Params};
+use hipwear::params::{InputSource, LoadConvention, LoadFrame, Params, WearLaw};
 use hipwear::report::timeseries::{self, Row};
 use std::io::{IsTerminal, Write};
 
@@ -202,6 +202,9 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
     if params.geometry_update_cycles > 0 && params.grid_from_accuracy() {
         plan.notes.push(YEARS_OUTSIDE_ACCURACY.to_string());
     }
+    if params.wear_law == WearLaw::Kang2009 && params.grid_from_accuracy() {
+        plan.notes.push(KANG2009_OUTSIDE_ACCURACY.to_string());
+    }
     let (start, end) = plan.run;
     let mut model = HipModel::new(params, signal, RunWindow { start, end: Some(end) }).map_err(|e| e.to_string())?;
     model.set_kernel_threads(o.kernel_threads);
@@ -221,6 +224,11 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
 /// covers its one-cycle figures, not the year-by-year ones (docs/accuracy.md, the check's
 /// ten-year case).
 const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target covers the figures of one cycle, not the year-by-year figures of the updated surface, whose mesh errors compound over the updates (at the default accuracy the study's tenth year has its linear wear 1.2e-3 and its largest mean pressure 2.0e-2 from the reference; docs/accuracy.md)";
+
+/// The note of a run under Eq. 33 whose grid is chosen from `accuracy`: its largest linear
+/// wear sits on a jump of the element mean pressure and converges to first order, outside the
+/// error model (docs/accuracy.md, "The other wear law" and the check).
+const KANG2009_OUTSIDE_ACCURACY: &str = "the accuracy target does not cover the largest linear wear under Kang 2009 (Eq. 33): it sits on a jump of the element mean pressure and converges to first order in the mesh (at the default accuracy the study's 22 mm head at 300 um has it 4.5e-3 from the reference, the other designs within 3.3e-4); the volume, creep and total penetration are covered, and a finer target (--set accuracy=1e-4) narrows it (docs/accuracy.md, \"The other wear law\")";
 
 /// Adds the span keys of a run to its summary: `window_s`, `stride_count`, the gait's
 /// `warnings`, and `strides` when the run is one stride (its own figures).
