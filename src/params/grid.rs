@@ -11,10 +11,11 @@
 //! ```
 //!
 //! `a` is the contact radius of the elastic-foundation law (Eq. 15, Eq. 26) at one body
-//! weight, the smallest patch of the stance phase. The constants are the largest of the study's
-//! cases (`scripts/accuracy_fit.py`); each term gets half of `accuracy`. The grid depends on the
-//! design and the body mass only, not on the gait, so that every activity of a mix, every
-//! design of a sweep and a host-driven FMU know their grid before the first load arrives.
+//! weight, the smallest patch of the stance phase. The constants come from the largest of the
+//! study's cases (`scripts/accuracy_fit.py`; `C_MESH` a fifth above it); each term gets half of
+//! `accuracy`. The grid depends on the design and the body mass only, not on the gait, so that
+//! every activity of a mix, every design of a sweep and a host-driven FMU know their grid
+//! before the first load arrives.
 
 use super::{Params, BODY_WEIGHT_GRAVITY};
 use crate::contact::ContactLaw;
