@@ -48,19 +48,6 @@ impl ElementFields {
         for_each_element_damage(&activities, models[0].mesh().len(), |_, e| d.push(e));
         let field = |f: &dyn Fn(&crate::surface::ElementDamage) -> f64| d.iter().map(f).collect::<Vec<f64>>();
         let cycles_per_year: f64 = models.iter().map(|m| m.params().cycles_per_year).sum();
-        let sliding_distance = (0..models[0].mesh().len())
-            .map(|j| {
-                let year: f64 = activities
-                    .iter()
-                    .map(|a| a.acc.distance[j] * a.settings.year_factor)
-                    .sum();
-                if cycles_per_year > 0.0 {
-                    year / cycles_per_year * 1e3
-                } else {
-                    0.0
-                }
-            })
-            .collect();
         ElementFields {
             wear_kang2008: field(&|e| e.wear_kang2008 * 1e3),
             wear_kang2009: field(&|e| e.wear_kang2009 * 1e3),
@@ -71,7 +58,13 @@ impl ElementFields {
             loaded_time: field(&|e| e.loaded_time),
             cross_shear: field(&|e| e.cross_shear),
             wear_factor: field(&|e| e.wear_factor * 1e9),
-            sliding_distance,
+            sliding_distance: field(&|e| {
+                if cycles_per_year > 0.0 {
+                    e.distance / cycles_per_year * 1e3
+                } else {
+                    0.0
+                }
+            }),
         }
     }
 

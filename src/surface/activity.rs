@@ -110,6 +110,8 @@ pub struct ElementDamage {
     pub loaded_time: f64,
     /// `sum P ds` in one year of service, N/m.
     pub work: f64,
+    /// `sum ds` in one year of service, m (in contact or not, as the sums add it).
+    pub distance: f64,
 }
 
 impl ElementDamage {

@@ -286,6 +286,7 @@ impl<const N: usize> DamageBlock<N> {
             mean_pressure: self.mean_pressure[i],
             loaded_time: self.loaded_time[i],
             work: self.work[i],
+            distance: self.distance[i],
         }
     }
 }
