@@ -20,7 +20,7 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 sys.path.insert(0, os.path.join(ROOT, "examples"))
-from accuracy_study import FIGURES, HIPWEAR, OUTSIDE_MODEL, label, value  # noqa: E402
+from accuracy_study import FIGURES, HIPWEAR, label, outside_model, value  # noqa: E402
 
 REFERENCE_GRID = ["--set", "mesh_resolution=600", "--set", "wear_sample_interval=4e-5"]
 
@@ -54,7 +54,7 @@ def check(name, sets):
     for fig in FIGURES:
         ref = value(reference, fig)
         errors[label(fig)] = abs(value(chosen, fig) - ref) / abs(ref) if ref else 0.0
-    inside = max((e, k) for k, e in errors.items() if k not in OUTSIDE_MODEL)
+    inside = max((e, k) for k, e in errors.items() if not outside_model(k))
     kang2009 = errors["linear_wear_mm_per_year[kang2009]"]
     print(f"| {name} | {chosen['parameters']['mesh_resolution']} | {'yes' if chosen['edge_loading'] else 'no'} "
           f"| {inside[0]:.1e} ({inside[1]}) | {kang2009:.1e} |", flush=True)

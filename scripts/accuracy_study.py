@@ -2,7 +2,9 @@
 """The accuracy study of docs/accuracy.md: converged reference figures, the discretisation
 error against mesh resolution and wear sample interval, and the check of `accuracy`.
 
-    python3 scripts/accuracy_study.py reference   # docs/accuracy/reference.json (about 15 min)
+    python3 scripts/accuracy_study.py reference   # docs/accuracy/reference.json (about 15 min,
+                                                  # and an hour for the ten-year case;
+                                                  # --cases A,B: only those cases again)
     python3 scripts/accuracy_study.py errors      # docs/accuracy/errors.json: error against grid
     python3 scripts/accuracy_study.py check       # every case at accuracy 1e-3 and 1e-4
                                                   # (--targets 3e-3,1e-2: other targets)
@@ -12,8 +14,11 @@ Each run is `hipwear simulate --json --quiet` with `--set` options; results are 
 target/accuracy/runs.json so that a step can be repeated without running its grids again
 (`--fresh` ignores the cache). The reference of a figure is its value at rho 720 and
 dt_w 2.5e-5 s plus a Richardson correction from rho 360 and from dt_w 5e-5 s (the order of
-each axis taken as 2, the order the error model of docs/accuracy.md assumes; the size of the
-correction is kept as the reference's uncertainty).
+each axis taken as 2, the order the error model of docs/accuracy.md assumes, and 1 on the mesh
+for the Kang 2009 linear wear; the size of the correction is kept as the reference's
+uncertainty). The ten-year case takes rho 1440 and dt_w 1e-4 s with the correction in time
+only: its year-by-year figures converge irregularly with the mesh, so the mesh's part of its
+uncertainty is the largest difference from rho 1080 and 720.
 """
 import argparse
 import json
@@ -50,7 +55,26 @@ FIGURES = [
 # Figures outside the error model (docs/accuracy.md, "The study"): reported apart.
 OUTSIDE_MODEL = {"linear_wear_mm_per_year[kang2009]"}
 
+
+def outside_model(figure):
+    """Whether a figure is outside the error model: the Kang 2009 linear wear, and every
+    year-by-year figure of an updated surface."""
+    return figure in OUTSIDE_MODEL or figure.startswith("year")
+
+
+def mesh_order(figure):
+    """The order in the mesh the reference's Richardson step takes: 2, the error model's, and 1
+    for the Kang 2009 linear wear, whose largest element sits on a jump of the element mean
+    pressure (docs/accuracy.md, "The other wear law")."""
+    return 1 if figure == "linear_wear_mm_per_year[kang2009]" else 2
+
+
+# Cases whose figures converge irregularly with the mesh: their reference takes no Richardson
+# step on the mesh (`reference`).
+IRREGULAR_MESH = {"ten_years_updated"}
+
 FINE_RHO, FINE_DT = 720, 2.5e-5
+REFERENCE_UNCERTAINTY = 1e-4  # the finest target `check` runs by default
 MESH_SEQUENCE = [30, 45, 60, 90, 120, 180, 360]  # at dt_w 5e-5 s, against rho 720
 TIME_SEQUENCE = [2e-3, 1.4e-3, 1e-3, 7e-4, 5e-4, 3.5e-4, 2.5e-4, 1e-4]  # at rho 360, against 5e-5 s
 
@@ -155,37 +179,66 @@ def multiyear_values(s):
 def reference_grid(cache, name, args):
     """The finest grid of a case: rho 720 and 2.5e-5 s, rho 1440 where the grid the case gets at
     accuracy 1e-4 is finer than rho 720 (so that the check compares it with a finer one), and
-    rho 360 and 5e-5 s for the ten-year run, whose ten surface updates each simulate a cycle on
-    that grid."""
+    rho 1440 and 1e-4 s for the ten-year run, whose ten surface updates each simulate a cycle
+    on that grid (its error in time is far below its mesh's, docs/accuracy.md)."""
     if name == "ten_years_updated":
-        return 360, 5e-5
+        return 2 * FINE_RHO, 1e-4
     chosen = run(cache, name, args, {"accuracy": 1e-4})["parameters"]["mesh_resolution"]
     return (2 * FINE_RHO if chosen > FINE_RHO else FINE_RHO), FINE_DT
 
 
-def reference(cache):
-    out = {"cases": {}}
+def case_values(s):
+    """Every figure of a run that has a reference: the summary figures and, for a multi-year
+    run, its last year's."""
+    vals = {label(fig): value(s, fig) for fig in FIGURES}
+    if "yearly" in s:
+        vals.update({f"year{len(s['yearly'])}.{k}": v for k, v in multiyear_values(s).items()})
+    return vals
+
+
+def reference_figures(cache, name, args, rho, dt):
+    """Every figure of case `name` from its runs at (rho, dt), (rho, 2 dt) and coarser meshes:
+    {label: {"value", "uncertainty", "fine"}}."""
+    fine = case_values(run(cache, name, args, {"rho": rho, "dt": dt}))
+    coarse_time = case_values(run(cache, name, args, {"rho": rho, "dt": 2 * dt}))
+    if name in IRREGULAR_MESH:
+        # No Richardson step on the mesh: the year-by-year figures do not converge regularly
+        # (docs/accuracy.md, "The study"). The value is the finest mesh's; its uncertainty
+        # takes in the largest difference from rho 3/4 and 1/2 as fine.
+        coarser = [case_values(run(cache, name, args, {"rho": r, "dt": dt})) for r in (rho * 3 // 4, rho // 2)]
+        mesh_terms = {k: (0.0, max(abs(f - c[k]) for c in coarser)) for k, f in fine.items()}
+    else:
+        coarse_mesh = case_values(run(cache, name, args, {"rho": rho // 2, "dt": dt}))
+        mesh_terms = {k: ((f - coarse_mesh[k]) / (2.0 ** mesh_order(k) - 1.0),) * 2 for k, f in fine.items()}
+    figs = {}
+    for k, f in fine.items():
+        by_mesh, mesh_uncertainty = mesh_terms[k]
+        by_time = (f - coarse_time[k]) / 3.0
+        figs[k] = {"value": f + by_mesh + by_time, "uncertainty": abs(mesh_uncertainty) + abs(by_time), "fine": f}
+    return figs
+
+
+def largest_relative_uncertainty(figs):
+    return max(f["uncertainty"] / abs(f["value"]) for f in figs.values() if f["value"] != 0)
+
+
+def reference(cache, only=None):
+    """Writes reference.json: every case, or the cases named in `only` (the others keep their
+    committed entries). A single-cycle case whose figures are uncertain by more than the finest
+    target the check runs (1e-4) takes its reference again on a mesh twice as fine, up to 1440."""
+    out = read_reference() if only else {"cases": {}}
     for name, args in cases().items():
+        if only and name not in only:
+            continue
         rho, dt = reference_grid(cache, name, args)
-        fine = run(cache, name, args, {"rho": rho, "dt": dt})
-        coarse_mesh = run(cache, name, args, {"rho": rho // 2, "dt": dt})
-        coarse_time = run(cache, name, args, {"rho": rho, "dt": 2 * dt})
-        figs = {}
-        for fig in FIGURES:
-            f, m, t = value(fine, fig), value(coarse_mesh, fig), value(coarse_time, fig)
-            by_mesh, by_time = (f - m) / 3.0, (f - t) / 3.0
-            figs[label(fig)] = {"value": f + by_mesh + by_time, "uncertainty": abs(by_mesh) + abs(by_time),
-                                "fine": f}
-        if "yearly" in fine:
-            fy, my, ty = (multiyear_values(x) for x in (fine, coarse_mesh, coarse_time))
-            for k in fy:
-                by_mesh, by_time = (fy[k] - my[k]) / 3.0, (fy[k] - ty[k]) / 3.0
-                figs[f"year{len(fine['yearly'])}.{k}"] = {"value": fy[k] + by_mesh + by_time,
-                                                          "uncertainty": abs(by_mesh) + abs(by_time),
-                                                          "fine": fy[k]}
+        figs = reference_figures(cache, name, args, rho, dt)
+        while (name not in IRREGULAR_MESH and rho < 2 * FINE_RHO
+               and largest_relative_uncertainty(figs) > REFERENCE_UNCERTAINTY):
+            rho *= 2
+            figs = reference_figures(cache, name, args, rho, dt)
         out["cases"][name] = {"args": [a.replace(ROOT + "/", "") for a in args], "figures": figs,
                               "grid": {"mesh_resolution": rho, "wear_sample_interval": dt},
-                              "fine_run_time_s": fine["run_time_s"]}
+                              "fine_run_time_s": run(cache, name, args, {"rho": rho, "dt": dt})["run_time_s"]}
     os.makedirs(OUT, exist_ok=True)
     write_json(os.path.join(OUT, "reference.json"), out)
     worst = max((f["uncertainty"] / abs(f["value"]), c, k) for c, v in out["cases"].items()
@@ -201,16 +254,9 @@ def write_json(path, obj):
     os.replace(tmp, path)
 
 
-def figure_values(s):
-    vals = {label(fig): value(s, fig) for fig in FIGURES}
-    if "yearly" in s:
-        vals.update({f"year{len(s['yearly'])}.{k}": v for k, v in multiyear_values(s).items()})
-    return vals
-
-
 def relative_errors(s, ref):
     errs = {}
-    for k, v in figure_values(s).items():
+    for k, v in case_values(s).items():
         r = ref["figures"].get(k)
         if r and r["value"] != 0:
             errs[k] = abs(v - r["value"]) / abs(r["value"])
@@ -241,12 +287,12 @@ def errors(cache):
 
 def largest_inside(errors):
     """The largest relative error among the figures inside the error model."""
-    return max(v for k, v in errors.items() if k not in OUTSIDE_MODEL)
+    return max(v for k, v in errors.items() if not outside_model(k))
 
 
 def relative_to(s, base):
-    b = figure_values(base)
-    return {k: abs(v - b[k]) / abs(b[k]) for k, v in figure_values(s).items() if b.get(k)}
+    b = case_values(base)
+    return {k: abs(v - b[k]) / abs(b[k]) for k, v in case_values(s).items() if b.get(k)}
 
 
 def read_reference():
@@ -259,8 +305,6 @@ def check(cache, targets=(1e-3, 1e-4)):
     rows, worst, apart = [], {}, {}
     for name, args in cases().items():
         for target in targets:
-            if name == "ten_years_updated" and target < 1e-3:
-                continue  # its reference is good to about 1e-2 (reference.json), and a finer run takes an hour
             s = run(cache, name, args, {"accuracy": target})
             finest = ref["cases"][name]["grid"]["mesh_resolution"]
             if s["parameters"]["mesh_resolution"] >= finest:
@@ -268,13 +312,14 @@ def check(cache, targets=(1e-3, 1e-4)):
                          f"{s['parameters']['mesh_resolution']}, not below its reference's {finest}: run "
                          "`reference` again, whose grid follows the rule's")
             errs = relative_errors(s, ref["cases"][name])
-            inside = {k: v for k, v in errs.items() if k not in OUTSIDE_MODEL}
+            inside = {k: v for k, v in errs.items() if not outside_model(k)}
             k = max(inside, key=inside.get)
             ratio = errs[k] / target
             worst[target] = max(worst.get(target, (0, "", "")), (ratio, name, k))
-            for o in OUTSIDE_MODEL:
-                if o in errs:
-                    apart[target] = max(apart.get(target, (0, "", "")), (errs[o] / target, name, o))
+            for o, e in errs.items():
+                if outside_model(o):
+                    group = (target, "year by year" if o.startswith("year") else o)
+                    apart[group] = max(apart.get(group, (0, "", "")), (e / target, name, o))
             p = s["parameters"]
             rows.append((name, target, p["mesh_resolution"], p["wear_sample_interval"], s["run_time_s"],
                          errs[k], k, ratio))
@@ -284,8 +329,8 @@ def check(cache, targets=(1e-3, 1e-4)):
         print(f"| {r[0]} | {r[1]:g} | {r[2]} | {r[3]:.3g} | {r[4]:.3f} | {r[5]:.1e} | {r[6]} | {r[7]:.2f} |")
     for t, w in worst.items():
         print(f"accuracy {t:g}: worst error/target {w[0]:.2f} ({w[1]}, {w[2]})")
-    for t, w in apart.items():
-        print(f"accuracy {t:g}, outside the error model: worst error/target {w[0]:.2f} ({w[1]}, {w[2]})")
+    for (t, group), w in apart.items():
+        print(f"accuracy {t:g}, outside the error model ({group}): worst error/target {w[0]:.2f} ({w[1]}, {w[2]})")
     return all(w[0] <= 1.0 for w in worst.values())
 
 
@@ -328,6 +373,8 @@ def main():
     ap.add_argument("--fresh", action="store_true", help="ignore the cached runs")
     ap.add_argument("--targets", default="1e-3,1e-4", metavar="A,B,...",
                     help="the accuracies `check` runs (default 1e-3,1e-4)")
+    ap.add_argument("--cases", metavar="A,B,...",
+                    help="`reference` only: the cases to compute again (the others keep their committed entries)")
     a = ap.parse_args()
     try:
         targets = tuple(float(t) for t in a.targets.split(","))
@@ -336,8 +383,11 @@ def main():
     if not os.access(HIPWEAR, os.X_OK):
         sys.exit(f"accuracy_study: {HIPWEAR} not found; run `cargo build --release` first")
     cache = load_cache(a.fresh)
+    only = set(a.cases.split(",")) if a.cases else None
+    if only and (a.step != "reference" or not only <= set(cases())):
+        sys.exit(f"accuracy_study: --cases takes the step `reference` and names among {', '.join(cases())}")
     if a.step == "reference":
-        reference(cache)
+        reference(cache, only)
     elif a.step == "errors":
         errors(cache)
     elif a.step == "check":

@@ -1,6 +1,7 @@
 """The error model's constants (src/params/grid.rs) against the committed accuracy study
 (docs/accuracy/errors.json, docs/accuracy.md): the rule's constants must bound what the study
 measured, or the grid it chooses is not backed by it."""
+import json
 import os
 import re
 import subprocess
@@ -38,3 +39,17 @@ def test_the_fit_names_a_missing_errors_file(tmp_path):
     run = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "accuracy_fit.py"), str(missing)],
                          capture_output=True, text=True)
     assert run.returncode != 0 and str(missing) in run.stderr and "errors" in run.stderr, run.stderr
+
+
+def test_the_committed_reference_can_judge_the_finest_target():
+    """`check` compares runs at accuracy 1e-4 with docs/accuracy/reference.json: a reference
+    figure inside the error model must be known well inside that, here to a fifth of it."""
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    from accuracy_study import outside_model
+    with open(os.path.join(ROOT, "docs", "accuracy", "reference.json")) as f:
+        cases = json.load(f)["cases"]
+    assert len(cases) == 16
+    worst = max((fig["uncertainty"] / abs(fig["value"]), case, label)
+                for case, c in cases.items() for label, fig in c["figures"].items()
+                if fig["value"] != 0 and not outside_model(label))
+    assert worst[0] <= 2e-5, f"the reference of {worst[2]} of {worst[1]} is uncertain by {worst[0]:.1e}"
