@@ -221,14 +221,14 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
 }
 
 /// The note of a run on an updated surface whose grid is chosen from `accuracy`: the target
-/// covers its one-cycle figures, not the year-by-year ones (docs/accuracy.md, the check's
-/// ten-year case).
-const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target covers the figures of one cycle, not the year-by-year figures of the updated surface, whose mesh errors compound over the updates (at the default accuracy the study's tenth year has its linear wear 1.2e-3 and its largest mean pressure 2.0e-2 from the reference; docs/accuracy.md)";
+/// covers its one-cycle figures, not the year-by-year ones (docs/accuracy.md, "Years on an
+/// updated surface" and the check's ten-year case).
+const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target covers the figures of one cycle, not the year-by-year figures of the updated surface: in the study's ten years the volume, creep and total penetration stay within it, while the year's largest linear wear and the pressures are not held to it, as an element's pressure carries the error of its worn depth 10 to 22 times over (at the default accuracy the tenth year's peak pressure is 3.4e-3 and its largest mean pressure 5.9e-3 from the reference; docs/accuracy.md, \"Years on an updated surface\")";
 
 /// The note of a run under Eq. 33 whose grid is chosen from `accuracy`: its largest linear
 /// wear sits on a jump of the element mean pressure and converges to first order, outside the
 /// error model (docs/accuracy.md, "The other wear law" and the check).
-const KANG2009_OUTSIDE_ACCURACY: &str = "the accuracy target does not cover the largest linear wear under Kang 2009 (Eq. 33): it sits on a jump of the element mean pressure and converges to first order in the mesh (at the default accuracy the study's 22 mm head at 300 um has it 4.5e-3 from the reference, the other designs within 3.3e-4); the volume, creep and total penetration are covered, and a finer target (--set accuracy=1e-4) narrows it (docs/accuracy.md, \"The other wear law\")";
+const KANG2009_OUTSIDE_ACCURACY: &str = "the accuracy target does not cover the largest linear wear under Kang 2009 (Eq. 33): it sits on a jump of the element mean pressure and converges to first order in the mesh (at the default accuracy the study's 22 mm head at 300 um has it 4.9e-3 from the reference, the other designs within 3.4e-4); the volume, creep and total penetration are covered, and a finer target narrows it (6.9e-4 at --set accuracy=1e-4; docs/accuracy.md, \"The other wear law\")";
 
 /// Adds the span keys of a run to its summary: `window_s`, `stride_count`, the gait's
 /// `warnings`, and `strides` when the run is one stride (its own figures).
