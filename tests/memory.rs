@@ -4,8 +4,11 @@
 //! an FMU instance never holds two models, and a host rolling back through FMU states copies
 //! them in place), counted by a counting allocator (exact, whatever the machine;
 //! `cargo bench --bench memory` adds the resident memory); and that a million small steps of
-//! an FMU instance leave no more allocated than before them. The binary's tests hold
-//! [`ALONE`] while they count, so that no other test allocates beside them.
+//! an FMU instance leave no more allocated than before them.
+//!
+//! The counters are the whole process's, so the binary has no test harness: its `main` runs
+//! the checks one after another on the main thread ([`support::alone`]); a name on the
+//! command line chooses among them (`cargo test --release --test memory -- million`).
 #![allow(clippy::disallowed_methods)] // references computed with the standard library
 
 mod support;
@@ -21,8 +24,22 @@ use support::fmu::{
 #[global_allocator]
 static COUNTING: Counting = Counting;
 
-/// Held by each test of this binary while it counts: the counters are the whole process's.
-static ALONE: std::sync::Mutex<()> = std::sync::Mutex::new(());
+/// The checks, by name, in the order they run.
+const CHECKS: [support::alone::Check; 2] = [
+    (
+        "a_model_instance_at_rho_360_holds_less_than_12_mb",
+        a_model_instance_at_rho_360_holds_less_than_12_mb,
+    ),
+    (
+        "a_million_small_steps_do_not_grow_memory",
+        a_million_small_steps_do_not_grow_memory,
+    ),
+];
+
+/// Runs the checks one at a time ([`support::alone`]).
+fn main() {
+    support::alone::run_checks(&CHECKS);
+}
 
 /// The performance issue's bound per model instance at rho = 360, bytes.
 const BUDGET: usize = 12_000_000;
@@ -46,9 +63,7 @@ fn held_by<T>(make: impl FnOnce() -> T) -> Made<T> {
     }
 }
 
-#[test]
 fn a_model_instance_at_rho_360_holds_less_than_12_mb() {
-    let _alone = ALONE.lock().unwrap_or_else(|e| e.into_inner());
     // The counter counts what stays allocated, forgets what is freed, and keeps the peak.
     let block = held_by(|| vec![1u8; 1 << 20]);
     assert!(block.held >= 1 << 20, "a live megabyte counted as {} bytes", block.held);
@@ -156,9 +171,7 @@ fn a_rolling_back_host_copies_states_in_place(model_bytes: usize) {
     unsafe { assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), OK) };
 }
 
-#[test]
 fn a_million_small_steps_do_not_grow_memory() {
-    let _alone = ALONE.lock().unwrap_or_else(|e| e.into_inner());
     let fmu = Fmu::ours();
     assert_eq!(fmu.set_integer("mesh_resolution", 8), OK);
     assert_eq!(fmu.set_real("hip_force_y", 1500.0), OK);

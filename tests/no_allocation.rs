@@ -4,8 +4,8 @@
 //! before each step) and reading every output of the FMU after each step allocate nothing,
 //! on the calling thread or the kernel's helper: a model's buffers are reserved for the
 //! largest batch its mesh can give when it is made. A counting allocator counts every
-//! allocation of the process; this binary holds one test, so that no other test allocates
-//! beside it.
+//! allocation of the process, so the binary has no test harness: its `main` runs the check on
+//! the main thread ([`support::alone`]), and no harness thread allocates beside it.
 #![allow(clippy::disallowed_methods)] // references computed with the standard library
 
 mod support;
@@ -19,7 +19,14 @@ use support::fmu::{fmi2GetBoolean, fmi2GetReal, fmi2SetReal, Fmu, OK};
 #[global_allocator]
 static COUNTING: Counting = Counting;
 
-#[test]
+/// Runs the check ([`support::alone`]).
+fn main() {
+    support::alone::run_checks(&[(
+        "stepping_and_reading_allocate_nothing_after_the_first_batches",
+        stepping_and_reading_allocate_nothing_after_the_first_batches,
+    )]);
+}
+
 #[allow(unsafe_code)]
 fn stepping_and_reading_allocate_nothing_after_the_first_batches() {
     // The counter counts: a test that could not fail would pass here too.

@@ -2,7 +2,7 @@
 //! against closed forms, determinism, robustness and the readers. Each module holds one
 //! area. `tests/no_allocation.rs` and `tests/memory.rs` are binaries of their own, because
 //! each installs a counting global allocator whose process-wide counters the other tests'
-//! threads would disturb.
+//! threads would disturb (they run without libtest's harness, tests/support/alone.rs).
 #![allow(unsafe_code)]
 #![allow(clippy::disallowed_methods)] // references computed with the standard library
 

@@ -1,4 +1,5 @@
 //! Shared test support.
+pub mod alone;
 /// Only in the test targets, where cargo names the binary.
 #[cfg(test)]
 pub mod cli;
