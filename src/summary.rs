@@ -176,6 +176,7 @@ impl YearSummary {
             total_penetration_mm: y.total_penetration * 1e3,
             peak_contact_pressure_mpa: y.peak_pressure * 1e-6,
             mean_pressure_max_mpa: y.mean_pressure_max * 1e-6,
+            update_gain: (y.update_gain > 0.0).then_some(y.update_gain),
         }
     }
 }
@@ -199,6 +200,11 @@ pub struct YearSummary {
     /// Largest in-contact mean element pressure of the simulated cycle, MPa.
     #[serde(rename = "mean_pressure_max_MPa")]
     pub mean_pressure_max_mpa: f64,
+    /// Largest gain of the year's surface updates, `(K/Gamma) k_j s_j N`, 1: above 1 they
+    /// overshoot, from 2 on the run stops (docs/multiyear.md, "Stability of the updates");
+    /// absent under the constant geometry.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub update_gain: Option<f64>,
 }
 
 /// One activity of a mix in the `activities` array: its name and its own summary (its wear

@@ -18,12 +18,26 @@
 //! On the original surface this reproduces the dynamic model's wear, creep and peak pressure
 //! within 1% (tested).
 //!
+//! Each update is an explicit step: the block's wear is that of the pressures on the surface
+//! before it. On the elastic foundation an element's pressure falls by `K/Gamma` for each
+//! metre of its depth, and its wear over a block of `N` cycles rises by `k_j s_j N` for each
+//! pascal (`k_j` its wear factor, `s_j` its sliding in contact per cycle), so an error in one
+//! element's depth comes back from the next update multiplied by `1 - g`, with the update
+//! gain `g = (K/Gamma) k_j s_j N` ([`BlockAdded::gain`], its largest over the elements). Above
+//! `g = 1` each update overshoots and the figures oscillate from block to block before they
+//! settle; from [`UNSTABLE_GAIN`] on the errors grow with every update, and [`evolve`] stops
+//! with [`ModelError::UnstableUpdate`] rather than return them (docs/multiyear.md,
+//! "Stability of the updates"). Creep does not enter the gain: under [`CreepForm::Totals`] it
+//! never falls, so it cannot oscillate, and under [`CreepForm::TimeHardening`] a block adds
+//! the law's small increase over its loaded time.
+//!
 //! Creep (Eq. 34) comes from each element's loaded time accumulated in service and its
 //! time-weighted mean pressure over all of it ([`CreepForm::Totals`], as the issue asks),
 //! never decreasing (no recovery, docs/model.md section 6); [`CreepForm::TimeHardening`] is the
 //! alternative that integrates the law's rate at the current pressure.
 
 use super::{HipModel, ModelError};
+use crate::contact::ContactLaw;
 use crate::dynamics::{slip_velocity, HeadBody};
 use crate::gait::conventions::resolve;
 use crate::gait::{GaitSignal, LoadSpec};
@@ -42,6 +56,28 @@ pub const FIRST_BLOCK_CYCLES: f64 = 32.0;
 
 /// Growth of the blocks until they reach `geometry_update_cycles`.
 pub const BLOCK_GROWTH: f64 = 2.0;
+
+/// Update gain from which the explicit updates diverge, 1: an error in an element's depth
+/// comes back from the next update multiplied by `1 - g` (module docs), which grows in size
+/// from `g = 2` on.
+pub const UNSTABLE_GAIN: f64 = 2.0;
+
+/// Update gain above which a run is warned that its updates overshoot, 1: an error in an
+/// element's depth then comes back from the next update flipped and more than a tenth of its
+/// size.
+pub const OVERSHOOT_GAIN: f64 = 1.1;
+
+/// What adding one block of cycles to the surface found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlockAdded {
+    /// Largest in-contact mean element pressure of the block's cycle, Pa.
+    pub mean_pressure_max: f64,
+    /// Largest update gain of an element, `(K/Gamma) k_j s_j N` for `N` cycles, 1 (module
+    /// docs).
+    pub gain: f64,
+    /// Largest gain of an element per cycle, `(K/Gamma) k_j s_j`, 1/cycle.
+    pub gain_per_cycle: f64,
+}
 
 /// How creep grows under a pressure that changes as the surface conforms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -263,8 +299,9 @@ impl SurfaceState {
         }
     }
 
-    /// Adds `cycles` repetitions of `cycle`; returns the largest mean element pressure of it.
-    fn add(&mut self, cycle: &SurfaceCycle, cycles: f64, p: &Params, form: CreepForm) -> f64 {
+    /// Adds `cycles` repetitions of `cycle`; returns its largest mean element pressure and the
+    /// block's update gain.
+    fn add(&mut self, cycle: &SurfaceCycle, cycles: f64, p: &Params, form: CreepForm) -> BlockAdded {
         // Per-cycle damage: the year factor of one cycle.
         let settings = DamageSettings::new(
             &Params {
@@ -276,11 +313,14 @@ impl SurfaceState {
         let acc = &cycle.accumulators;
         let activity = [Activity::new(acc, settings)];
         let per_cycle = settings.year_factor;
-        let mut mean_max = 0.0f64;
+        let stiffness = ContactLaw::from_params(p).stiffness;
+        let (mut mean_max, mut rate_max) = (0.0f64, 0.0f64);
         for j in 0..self.depth.len() {
             if acc.contact_time[j] > 0.0 {
                 let d = element_damage(&activity, j);
                 mean_max = mean_max.max(d.mean_pressure);
+                // The wear per cycle of a pascal more on the element, m/Pa, times K/Gamma.
+                rate_max = rate_max.max(stiffness * d.wear_factor * d.distance);
                 self.wear[j] += d.wear * cycles;
                 let dt = acc.contact_time[j] * per_cycle * cycles;
                 if form == CreepForm::TimeHardening {
@@ -300,7 +340,11 @@ impl SurfaceState {
             }
             self.depth[j] = self.wear[j] + self.creep[j];
         }
-        mean_max
+        BlockAdded {
+            mean_pressure_max: mean_max,
+            gain: rate_max * cycles,
+            gain_per_cycle: rate_max,
+        }
     }
 }
 
@@ -317,6 +361,8 @@ pub struct UpdateDone {
 
 /// Year by year with the surface updated on `schedule`, creep in `form`; `service_years`,
 /// `cycles_per_year` and the gait from `s`. `report` hears of every update as it is done.
+/// Stops with [`ModelError::UnstableUpdate`] at a block whose update gain reaches
+/// [`UNSTABLE_GAIN`] (module docs).
 pub fn evolve(
     s: &Setting,
     schedule: &Schedule,
@@ -337,16 +383,30 @@ pub fn evolve(
     }
     let total = plan.iter().map(Vec::len).sum();
     let mut updates = 0;
+    // The largest gain per cycle of the blocks so far, 1/cycle.
+    let mut rate_max = 0.0f64;
     for (year, blocks) in (1..=p.service_years).zip(plan) {
         let wear_at_start = state.wear.clone();
-        let (mut peak, mut mean_max) = (0.0f64, 0.0f64);
+        let (mut peak, mut mean_max, mut gain, mut year_rate) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
         for cycles in blocks {
             let cycle = cycle_on_surface(s, &state.depth).map_err(|f| ModelError::NoEquilibrium {
                 year,
                 time: f.time,
                 residual: f.residual,
             })?;
-            mean_max = mean_max.max(state.add(&cycle, cycles, p, form));
+            let added = state.add(&cycle, cycles, p, form);
+            rate_max = rate_max.max(added.gain_per_cycle);
+            year_rate = year_rate.max(added.gain_per_cycle);
+            if added.gain >= UNSTABLE_GAIN {
+                return Err(ModelError::UnstableUpdate {
+                    year,
+                    cycles,
+                    gain: added.gain,
+                    steady_cycles: largest_steady_block(rate_max),
+                });
+            }
+            mean_max = mean_max.max(added.mean_pressure_max);
+            gain = gain.max(added.gain);
             peak = peak.max(cycle.peak_pressure);
             updates += 1;
             report(UpdateDone {
@@ -364,15 +424,43 @@ pub fn evolve(
             total_penetration: state.depth.iter().copied().fold(0.0, f64::max),
             peak_pressure: peak,
             mean_pressure_max: mean_max,
+            update_gain: gain,
+            gain_per_cycle: year_rate,
         });
     }
     Ok(years)
 }
 
+/// The most cycles a block may hold without its update overshooting (gain at most 1), at a
+/// gain of `gain_per_cycle` per cycle, 1 (rounded down to a thousand, the fewest
+/// `geometry_update_cycles` takes).
+pub fn largest_steady_block(gain_per_cycle: f64) -> f64 {
+    ((1.0 / gain_per_cycle) / 1000.0).floor().max(1.0) * 1000.0
+}
+
+/// The warning of a run whose updates overshot (gain above [`OVERSHOOT_GAIN`] in some year of
+/// `years`, made with `geometry_update_cycles`), naming the largest gain and the interval that
+/// keeps every year's gain at most 1; `None` when none did.
+pub fn overshoot_warning(years: &[YearFigures], geometry_update_cycles: u32) -> Option<String> {
+    let worst = years.iter().max_by(|a, b| a.update_gain.total_cmp(&b.update_gain))?;
+    let rate = years.iter().map(|y| y.gain_per_cycle).fold(0.0, f64::max);
+    (worst.update_gain > OVERSHOOT_GAIN).then(|| {
+        format!(
+            "the surface updates of geometry_update_cycles = {geometry_update_cycles} overshoot: an error in an element's depth comes back from the next update {:.2} times over with its sign flipped (update gain {:.2} in year {}, above {OVERSHOOT_GAIN}), so the year-by-year figures oscillate before they settle; at most {:.0} cycles keep the gain at or below 1 (docs/multiyear.md, \"Stability of the updates\")",
+            worst.update_gain - 1.0,
+            worst.update_gain,
+            worst.year,
+            largest_steady_block(rate)
+        )
+    })
+}
+
 impl HipModel {
     /// Year by year over `service_years` with the cup surface updated by its wear and creep
     /// every `geometry_update_cycles` cycles (log-spaced blocks first), repeating the gait
-    /// cycle this model was built with from its start over `cycle_period`.
+    /// cycle this model was built with from its start over `cycle_period`; an interval too long
+    /// for the design stops it with [`ModelError::UnstableUpdate`] (module docs), and
+    /// [`overshoot_warning`] tells of one that overshot.
     pub fn evolve_service(&self, form: CreepForm) -> Result<Vec<YearFigures>, ModelError> {
         self.evolve_service_reporting(form, &mut |_| {})
     }
@@ -441,6 +529,67 @@ mod tests {
         assert!(rel(quasi.linear_wear[0], exact.linear_wear[0]) < 0.01);
         assert!(rel(quasi.creep_max, exact.creep_max) < 0.01);
         assert!(rel(cycle.peak_pressure, dynamic.stats().peak_pressure) < 0.01);
+    }
+
+    /// The update gain's linearisation, against the model itself: deepening one element by a
+    /// tenth of a micrometre lowers its wear per cycle by `(K/Gamma) k_j s_j` times that,
+    /// the element's gain per cycle that [`SurfaceState::add`] reports.
+    #[test]
+    fn a_deeper_element_wears_less_by_its_gain_per_cycle() {
+        let p = Params {
+            mesh_resolution: 90,
+            wear_sample_interval: 7e-4,
+            ..Params::default()
+        };
+        let mut model = HipModel::builtin_walking(p.clone(), 1.0).unwrap();
+        model.advance_to(1.1).unwrap();
+        let signal = builtin_signal(&p).unwrap();
+        let setting = Setting {
+            params: &p,
+            signal: signal.as_ref(),
+            spec: signal.load_spec(),
+            start: 0.0,
+            mesh: model.mesh(),
+            threads: &KernelThreads::single(),
+        };
+        let n = model.mesh().len();
+        let wear_of = |depth: &[f64]| {
+            let cycle = cycle_on_surface(&setting, depth).unwrap();
+            let mut state = SurfaceState::new(n);
+            let added = state.add(&cycle, 1.0, &p, CreepForm::Totals);
+            (state.wear, added)
+        };
+        let (before, added) = wear_of(&vec![0.0; n]);
+        // The element of the largest gain: its wear per cycle of a pascal, times K/Gamma.
+        let stiffness = ContactLaw::from_params(&p).stiffness;
+        let cycle = cycle_on_surface(&setting, &vec![0.0; n]).unwrap();
+        let settings = DamageSettings::new(
+            &Params {
+                cycles_per_year: 1.0,
+                ..p.clone()
+            },
+            cycle.sampled_time,
+        );
+        let activity = [Activity::new(&cycle.accumulators, settings)];
+        let gain_of = |j: usize| {
+            let d = element_damage(&activity, j);
+            stiffness * d.wear_factor * d.distance
+        };
+        let j = (0..n)
+            .filter(|&j| cycle.accumulators.contact_time[j] > 0.0)
+            .max_by(|&a, &b| gain_of(a).total_cmp(&gain_of(b)))
+            .unwrap();
+        assert_eq!(gain_of(j), added.gain_per_cycle);
+        let step = 1e-7;
+        let mut deeper = vec![0.0; n];
+        deeper[j] = step;
+        let (after, _) = wear_of(&deeper);
+        let slope = (before[j] - after[j]) / step;
+        assert!(
+            (slope - added.gain_per_cycle).abs() < 0.05 * added.gain_per_cycle,
+            "wear falls by {slope:e} per metre of depth, the gain per cycle is {:e}",
+            added.gain_per_cycle
+        );
     }
 
     #[test]

@@ -55,6 +55,18 @@ pub enum ModelError {
         /// Force left unbalanced, N.
         residual: f64,
     },
+    /// A surface update would diverge: its gain reached [`evolution::UNSTABLE_GAIN`]
+    /// (docs/multiyear.md, "Stability of the updates").
+    UnstableUpdate {
+        /// Year of service, from 1.
+        year: u32,
+        /// Cycles of the block, 1.
+        cycles: f64,
+        /// The block's update gain, 1.
+        gain: f64,
+        /// The most cycles a block may hold with a gain of at most 1, 1.
+        steady_cycles: f64,
+    },
 }
 
 impl std::fmt::Display for ModelError {
@@ -69,6 +81,17 @@ impl std::fmt::Display for ModelError {
             ModelError::NoEquilibrium { year, time, residual } => write!(
                 f,
                 "in year {year} of service the head found no equilibrium on the worn cup surface at t = {time:.4} s of the cycle ({residual:.3e} N unbalanced)"
+            ),
+            ModelError::UnstableUpdate {
+                year,
+                cycles,
+                gain,
+                steady_cycles,
+            } => write!(
+                f,
+                "in year {year} of service a surface update of {cycles:.0} cycles would diverge: an error in an element's depth would come back from each update {:.2} times over (update gain {gain:.2}, unstable from {}); set geometry_update_cycles to at most {steady_cycles:.0}, which keeps the gain at or below 1 (docs/multiyear.md, \"Stability of the updates\")",
+                gain - 1.0,
+                evolution::UNSTABLE_GAIN
             ),
             ModelError::BadSnapshot(why) => write!(f, "the saved model state cannot be read: {why}"),
             ModelError::NotHostDriven => {

@@ -400,6 +400,12 @@ pub struct YearFigures {
     pub peak_pressure: f64,
     /// Largest in-contact mean element pressure over the year's simulated cycles, Pa.
     pub mean_pressure_max: f64,
+    /// Largest update gain of the year's surface updates, `(K/Gamma) k_j s_j N` over the
+    /// elements and blocks (`crate::model::evolution`), 1; 0 under the constant geometry.
+    pub update_gain: f64,
+    /// Largest update gain per cycle of the year's blocks, `(K/Gamma) k_j s_j`, 1/cycle; 0
+    /// under the constant geometry.
+    pub gain_per_cycle: f64,
 }
 
 /// Year by year under the paper's method (no geometry update) for a mix of activities whose
@@ -438,6 +444,8 @@ pub fn yearly_constant_geometry(
                 total_penetration: total,
                 peak_pressure,
                 mean_pressure_max: first.mean_pressure_max,
+                update_gain: 0.0,
+                gain_per_cycle: 0.0,
             }
         })
         .collect()

@@ -169,3 +169,83 @@ fn a_gait_file_and_a_left_hip_give_the_builtin_right_hips_years() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The update gain per cycle in closed form, `(K/Gamma) k s`, 1/cycle: the foundation
+/// stiffness of Eq. 8 over the liner's thickness, times the run's wear factor and its largest
+/// sliding per cycle, from a one-cycle summary.
+fn closed_form_gain_per_cycle(summary: &serde_json::Value) -> f64 {
+    let p = &summary["parameters"];
+    let (e, nu, h) = (
+        f(p, "liner_youngs_modulus"),
+        f(p, "liner_poisson_ratio"),
+        f(p, "liner_thickness"),
+    );
+    let stiffness = (1.0 - nu) * e / ((1.0 + nu) * (1.0 - 2.0 * nu)) / h;
+    stiffness * f(summary, "wear_factor_mm3_per_Nm") * 1e-9 * f(summary, "max_sliding_distance_mm") * 1e-3
+}
+
+/// Two years at `interval` cycles between updates, on the coarse settings.
+fn two_years_at(interval: f64) -> std::process::Output {
+    let interval = format!("geometry_update_cycles={}", (interval / 1000.0).round() * 1000.0);
+    let mut args = vec![
+        "simulate",
+        "--json",
+        "--quiet",
+        "--set",
+        "service_years=2",
+        "--set",
+        &interval,
+    ];
+    args.extend_from_slice(&SETTINGS);
+    hipwear(&args)
+}
+
+#[test]
+fn updates_that_would_diverge_stop_the_run_and_name_an_interval_that_does_not() {
+    let mut one_cycle = vec!["simulate", "--json", "--quiet"];
+    one_cycle.extend_from_slice(&SETTINGS);
+    let rate = closed_form_gain_per_cycle(&json(&hipwear(&one_cycle)));
+    // Each update returns an element's depth error times 1 - gain: at 2.6 it grows.
+    let out = two_years_at(2.6 / rate);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{stderr}");
+    assert!(stderr.contains("would diverge"), "{stderr}");
+    let steady: f64 = stderr
+        .split("set geometry_update_cycles to at most ")
+        .nth(1)
+        .and_then(|rest| rest.split(',').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no interval named: {stderr}"));
+    // The interval named keeps the gain at 1: the closed form's 1/rate, within the spread
+    // between the elements' wear factors and the run's.
+    assert!(rel(steady * rate, 1.0) < 0.15, "{steady} cycles against 1/{rate}");
+    let named = two_years_at(steady);
+    assert!(named.status.success(), "{}", String::from_utf8_lossy(&named.stderr));
+    assert!(!String::from_utf8_lossy(&named.stderr).contains("overshoot"));
+}
+
+#[test]
+fn updates_that_overshoot_are_warned_of_and_their_gain_is_the_closed_form() {
+    let mut one_cycle = vec!["simulate", "--json", "--quiet"];
+    one_cycle.extend_from_slice(&SETTINGS);
+    let rate = closed_form_gain_per_cycle(&json(&hipwear(&one_cycle)));
+    for (gain, warned) in [(0.5, false), (1.5, true)] {
+        let out = two_years_at(gain / rate);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{stderr}");
+        let summary = json(&out);
+        let in_summary = summary["warnings"]
+            .as_array()
+            .expect("warnings")
+            .iter()
+            .any(|w| w.as_str().is_some_and(|w| w.contains("overshoot")));
+        assert_eq!(stderr.contains("overshoot"), warned, "gain {gain}: {stderr}");
+        assert_eq!(in_summary, warned, "gain {gain}: the summary's warnings");
+        let years = summary["yearly"].as_array().expect("yearly");
+        let largest = years.iter().map(|y| f(y, "update_gain")).fold(0.0, f64::max);
+        assert!(
+            rel(largest, gain) < 0.15,
+            "gain {largest} against the closed form's {gain}"
+        );
+    }
+}

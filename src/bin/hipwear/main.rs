@@ -196,6 +196,10 @@ fn simulate(o: &RunOptions) -> ExitCode {
     };
     let summary = match run::summarize(&finished.prepared.model, started, &mut run::Progress::new(!o.quiet)) {
         Ok(s) => s,
+        Err(e @ ModelError::UnstableUpdate { .. }) => {
+            eprintln!("hipwear: {e}");
+            return ExitCode::from(EXIT_LIMIT);
+        }
         Err(e) => {
             eprintln!("hipwear: {e}");
             return ExitCode::from(EXIT_RUN);
@@ -204,6 +208,7 @@ fn simulate(o: &RunOptions) -> ExitCode {
     let p = &finished.prepared;
     let mut summary = run::with_span(summary, p);
     let mut warnings = finished.warnings.clone();
+    warnings.append(&mut summary.warnings);
     if p.strides.len() > 1 {
         let figures = each_stride(p, o.quiet);
         let mut strides = Vec::with_capacity(figures.len());

@@ -390,7 +390,8 @@ pub fn run(p: &mut Prepared, record: bool, progress: &mut Progress) -> Result<Ve
 }
 
 /// The summary of a finished run; with `geometry_update_cycles` > 0 the years of service on
-/// the updated cup surface are simulated first (their time is part of `run_time_s`).
+/// the updated cup surface are simulated first (their time is part of `run_time_s`), and
+/// updates that overshot are warned of (printed, and in the summary's `warnings`).
 /// `progress` shows the surface updates (year and update) on a terminal.
 pub fn summarize(
     model: &HipModel,
@@ -415,7 +416,15 @@ pub fn summarize(
     };
     let summary = hipwear::summary::Summary::of(model, started.elapsed().as_secs_f64());
     Ok(match years {
-        Some(years) => summary.with_evolution(&years),
+        Some(years) => {
+            let mut summary = summary.with_evolution(&years);
+            let overshoot = hipwear::model::evolution::overshoot_warning(&years, model.params().geometry_update_cycles);
+            if let Some(w) = overshoot {
+                eprintln!("hipwear: warning: {w}");
+                summary.warnings.push(w);
+            }
+            summary
+        }
         None => summary,
     })
 }

@@ -73,9 +73,17 @@ pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summa
                 };
                 (status, format!("design {}: {e}", describe(&design.values)))
             })?;
-            let mut summary = crate::run::summarize(&p.model, started, &mut Progress::new(false))
-                .map_err(|e| (1, format!("design {}: {e}", describe(&design.values))))?;
+            let mut summary = crate::run::summarize(&p.model, started, &mut Progress::new(false)).map_err(|e| {
+                let status = if matches!(e, hipwear::model::ModelError::UnstableUpdate { .. }) {
+                    3
+                } else {
+                    1
+                };
+                (status, format!("design {}: {e}", describe(&design.values)))
+            })?;
+            let updates = std::mem::take(&mut summary.warnings);
             summary.warnings = p.model.take_warnings();
+            summary.warnings.extend(updates);
             summary
                 .warnings
                 .extend(p.model.stats().swing_warning(p.model.params(), None));
