@@ -496,25 +496,43 @@ mod tests {
     use super::*;
     use crate::model::builtin_signal;
 
-    /// On the original surface the quasi-static cycle gives the dynamic model's damage.
-    #[test]
-    fn the_quasi_static_cycle_reproduces_the_dynamic_model_on_the_original_surface() {
+    /// The coarse grid of these tests, the dynamic model walked through a cycle on it, and
+    /// its gait.
+    fn walked_coarse() -> (Params, HipModel, Box<dyn GaitSignal>) {
         let p = Params {
             mesh_resolution: 90,
             wear_sample_interval: 7e-4,
             ..Params::default()
         };
-        let mut dynamic = HipModel::builtin_walking(p.clone(), 1.0).unwrap();
-        dynamic.advance_to(1.1).unwrap();
+        let mut model = HipModel::builtin_walking(p.clone(), 1.0).unwrap();
+        model.advance_to(1.1).unwrap();
         let signal = builtin_signal(&p).unwrap();
-        let setting = Setting {
-            params: &p,
-            signal: signal.as_ref(),
+        (p, model, signal)
+    }
+
+    /// A cycle on `model`'s mesh from its start, on `threads`.
+    fn setting_of<'a>(
+        p: &'a Params,
+        model: &'a HipModel,
+        signal: &'a dyn GaitSignal,
+        threads: &'a KernelThreads,
+    ) -> Setting<'a> {
+        Setting {
+            params: p,
+            signal,
             spec: signal.load_spec(),
             start: 0.0,
-            mesh: dynamic.mesh(),
-            threads: &KernelThreads::single(),
-        };
+            mesh: model.mesh(),
+            threads,
+        }
+    }
+
+    /// On the original surface the quasi-static cycle gives the dynamic model's damage.
+    #[test]
+    fn the_quasi_static_cycle_reproduces_the_dynamic_model_on_the_original_surface() {
+        let (p, dynamic, signal) = walked_coarse();
+        let one = KernelThreads::single();
+        let setting = setting_of(&p, &dynamic, signal.as_ref(), &one);
         let cycle = cycle_on_surface(&setting, &vec![0.0; dynamic.mesh().len()]).unwrap();
         let settings = DamageSettings::new(&p, cycle.sampled_time);
         let quasi = crate::surface::damage::damage_figures(&cycle.accumulators, dynamic.mesh(), &settings);
@@ -536,22 +554,9 @@ mod tests {
     /// the element's gain per cycle that [`SurfaceState::add`] reports.
     #[test]
     fn a_deeper_element_wears_less_by_its_gain_per_cycle() {
-        let p = Params {
-            mesh_resolution: 90,
-            wear_sample_interval: 7e-4,
-            ..Params::default()
-        };
-        let mut model = HipModel::builtin_walking(p.clone(), 1.0).unwrap();
-        model.advance_to(1.1).unwrap();
-        let signal = builtin_signal(&p).unwrap();
-        let setting = Setting {
-            params: &p,
-            signal: signal.as_ref(),
-            spec: signal.load_spec(),
-            start: 0.0,
-            mesh: model.mesh(),
-            threads: &KernelThreads::single(),
-        };
+        let (p, model, signal) = walked_coarse();
+        let one = KernelThreads::single();
+        let setting = setting_of(&p, &model, signal.as_ref(), &one);
         let n = model.mesh().len();
         let wear_of = |depth: &[f64]| {
             let cycle = cycle_on_surface(&setting, depth).unwrap();
