@@ -3,7 +3,7 @@
 error against mesh resolution and wear sample interval, and the check of `accuracy`.
 
     python3 scripts/accuracy_study.py reference   # docs/accuracy/reference.json (about 15 min,
-                                                  # and an hour for the ten-year case;
+                                                  # and 20 minutes for the ten-year case;
                                                   # --cases A,B: only those cases again)
     python3 scripts/accuracy_study.py errors      # docs/accuracy/errors.json: error against grid
     python3 scripts/accuracy_study.py check       # every case at accuracy 1e-3 and 1e-4
@@ -16,9 +16,8 @@ target/accuracy/runs.json so that a step can be repeated without running its gri
 dt_w 2.5e-5 s plus a Richardson correction from rho 360 and from dt_w 5e-5 s (the order of
 each axis taken as 2, the order the error model of docs/accuracy.md assumes, and 1 on the mesh
 for the Kang 2009 linear wear; the size of the correction is kept as the reference's
-uncertainty). The ten-year case takes rho 1440 and dt_w 1e-4 s with the correction in time
-only: its year-by-year figures converge irregularly with the mesh, so the mesh's part of its
-uncertainty is the largest difference from rho 1080 and 720.
+uncertainty). The ten-year case takes rho 720 and dt_w 1e-4 s, corrected from rho 360 and from
+dt_w 2e-4 s: each of its surface updates simulates a cycle on that grid.
 """
 import argparse
 import json
@@ -57,9 +56,9 @@ OUTSIDE_MODEL = {"linear_wear_mm_per_year[kang2009]"}
 
 
 def outside_model(figure):
-    """Whether a figure is outside the error model: the Kang 2009 linear wear, and every
-    year-by-year figure of an updated surface."""
-    return figure in OUTSIDE_MODEL or figure.startswith("year")
+    """Whether a figure is outside the error model: the Kang 2009 linear wear, and the largest
+    mean pressure of a year on an updated surface."""
+    return figure in OUTSIDE_MODEL or (figure.startswith("year") and figure.endswith(".mean_pressure_max_MPa"))
 
 
 def mesh_order(figure):
@@ -68,10 +67,6 @@ def mesh_order(figure):
     pressure (docs/accuracy.md, "The other wear law")."""
     return 1 if figure == "linear_wear_mm_per_year[kang2009]" else 2
 
-
-# Cases whose figures converge irregularly with the mesh: their reference takes no Richardson
-# step on the mesh (`reference`).
-IRREGULAR_MESH = {"ten_years_updated"}
 
 FINE_RHO, FINE_DT = 720, 2.5e-5
 REFERENCE_UNCERTAINTY = 1e-4  # the finest target `check` runs by default
@@ -115,7 +110,7 @@ def cases():
     c["edge_loading_65_25deg"] = ["--set", "cup_inclination=65deg", "--set", "cup_anteversion=25deg"]
     c["edge_loading_70_40deg"] = ["--set", "cup_inclination=70deg", "--set", "cup_anteversion=40deg"]
     c["fast_heel_strike"] = ["--gait", fast_heel_strike_gait()]
-    c["ten_years_updated"] = ["--set", "service_years=10", "--set", "geometry_update_cycles=1000000"]
+    c["ten_years_updated"] = ["--set", "service_years=10", "--set", "geometry_update_cycles=250000"]
     return c
 
 
@@ -136,7 +131,8 @@ def save_cache(cache):
 
 def run(cache, name, args, grid):
     """The summary of case `name` on `grid`: {"rho": R, "dt": DT} or {"accuracy": A}."""
-    key = f"{name}|" + "|".join(f"{k}={v}" for k, v in sorted(grid.items()))
+    # The case's arguments are part of the key, so that a case defined anew runs anew.
+    key = f"{name}|" + "|".join(f"{k}={v}" for k, v in sorted(grid.items())) + "|args=" + " ".join(args)
     if key in cache:
         return cache[key]
     sets = []
@@ -173,16 +169,17 @@ def label(figure):
 def multiyear_values(s):
     """The last year's figures of a multi-year run, by figure label."""
     last = s["yearly"][-1]
-    return {k: v for k, v in last.items() if k != "year" and isinstance(v, (int, float)) and not isinstance(v, bool)}
+    return {k: v for k, v in last.items()
+            if k not in ("year", "update_gain") and isinstance(v, (int, float)) and not isinstance(v, bool)}
 
 
 def reference_grid(cache, name, args):
     """The finest grid of a case: rho 720 and 2.5e-5 s, rho 1440 where the grid the case gets at
     accuracy 1e-4 is finer than rho 720 (so that the check compares it with a finer one), and
-    rho 1440 and 1e-4 s for the ten-year run, whose ten surface updates each simulate a cycle
-    on that grid (its error in time is far below its mesh's, docs/accuracy.md)."""
+    rho 720 and 1e-4 s for the ten-year run, whose 53 surface updates each simulate a cycle on
+    that grid."""
     if name == "ten_years_updated":
-        return 2 * FINE_RHO, 1e-4
+        return FINE_RHO, 1e-4
     chosen = run(cache, name, args, {"accuracy": 1e-4})["parameters"]["mesh_resolution"]
     return (2 * FINE_RHO if chosen > FINE_RHO else FINE_RHO), FINE_DT
 
@@ -197,24 +194,16 @@ def case_values(s):
 
 
 def reference_figures(cache, name, args, rho, dt):
-    """Every figure of case `name` from its runs at (rho, dt), (rho, 2 dt) and coarser meshes:
+    """Every figure of case `name` from its runs at (rho, dt), (rho, 2 dt) and (rho / 2, dt):
     {label: {"value", "uncertainty", "fine"}}."""
     fine = case_values(run(cache, name, args, {"rho": rho, "dt": dt}))
     coarse_time = case_values(run(cache, name, args, {"rho": rho, "dt": 2 * dt}))
-    if name in IRREGULAR_MESH:
-        # No Richardson step on the mesh: the year-by-year figures do not converge regularly
-        # (docs/accuracy.md, "The study"). The value is the finest mesh's; its uncertainty
-        # takes in the largest difference from rho 3/4 and 1/2 as fine.
-        coarser = [case_values(run(cache, name, args, {"rho": r, "dt": dt})) for r in (rho * 3 // 4, rho // 2)]
-        mesh_terms = {k: (0.0, max(abs(f - c[k]) for c in coarser)) for k, f in fine.items()}
-    else:
-        coarse_mesh = case_values(run(cache, name, args, {"rho": rho // 2, "dt": dt}))
-        mesh_terms = {k: ((f - coarse_mesh[k]) / (2.0 ** mesh_order(k) - 1.0),) * 2 for k, f in fine.items()}
+    coarse_mesh = case_values(run(cache, name, args, {"rho": rho // 2, "dt": dt}))
     figs = {}
     for k, f in fine.items():
-        by_mesh, mesh_uncertainty = mesh_terms[k]
+        by_mesh = (f - coarse_mesh[k]) / (2.0 ** mesh_order(k) - 1.0)
         by_time = (f - coarse_time[k]) / 3.0
-        figs[k] = {"value": f + by_mesh + by_time, "uncertainty": abs(mesh_uncertainty) + abs(by_time), "fine": f}
+        figs[k] = {"value": f + by_mesh + by_time, "uncertainty": abs(by_mesh) + abs(by_time), "fine": f}
     return figs
 
 
@@ -232,7 +221,7 @@ def reference(cache, only=None):
             continue
         rho, dt = reference_grid(cache, name, args)
         figs = reference_figures(cache, name, args, rho, dt)
-        while (name not in IRREGULAR_MESH and rho < 2 * FINE_RHO
+        while (name != "ten_years_updated" and rho < 2 * FINE_RHO
                and largest_relative_uncertainty(figs) > REFERENCE_UNCERTAINTY):
             rho *= 2
             figs = reference_figures(cache, name, args, rho, dt)
@@ -318,7 +307,7 @@ def check(cache, targets=(1e-3, 1e-4)):
             worst[target] = max(worst.get(target, (0, "", "")), (ratio, name, k))
             for o, e in errs.items():
                 if outside_model(o):
-                    group = (target, "year by year" if o.startswith("year") else o)
+                    group = (target, "a year's largest mean pressure" if o.startswith("year") else o)
                     apart[group] = max(apart.get(group, (0, "", "")), (e / target, name, o))
             p = s["parameters"]
             rows.append((name, target, p["mesh_resolution"], p["wear_sample_interval"], s["run_time_s"],
@@ -349,7 +338,7 @@ def plot(cache):
             if e > 0:
                 pts.append((s["run_time_s"], e))
         for key, s in cache.items():
-            if key in (f"{name}|accuracy=0.001", f"{name}|accuracy=0.0001"):
+            if key.startswith((f"{name}|accuracy=0.001|", f"{name}|accuracy=0.0001|")):
                 e = largest_inside(relative_errors(s, ref["cases"][name]))
                 ax.scatter([s["run_time_s"]], [max(e, 1e-8)], marker="*", s=60, color="black", zorder=3)
         if pts:

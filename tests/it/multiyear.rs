@@ -91,9 +91,9 @@ fn the_yearly_rates_are_drawn_and_tabled() {
 }
 
 #[test]
-fn a_grid_chosen_from_accuracy_notes_that_the_years_are_outside_it() {
-    let note = "the accuracy target covers the figures of one cycle, not the year-by-year figures";
-    let years = ["--set", "service_years=1", "--set", "geometry_update_cycles=1000000"];
+fn a_grid_chosen_from_accuracy_notes_that_a_years_largest_mean_pressure_is_outside_it() {
+    let note = "the accuracy target does not cover each year's largest mean pressure";
+    let years = ["--set", "service_years=1", "--set", "geometry_update_cycles=250000"];
     let mut chosen = vec!["simulate", "--json", "--quiet", "--set", "accuracy=1e-2"];
     chosen.extend_from_slice(&years);
     let out = hipwear(&chosen);

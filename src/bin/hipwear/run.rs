@@ -221,9 +221,9 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
 }
 
 /// The note of a run on an updated surface whose grid is chosen from `accuracy`: the target
-/// covers its one-cycle figures, not the year-by-year ones (docs/accuracy.md, "Years on an
-/// updated surface" and the check's ten-year case).
-const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target covers the figures of one cycle, not the year-by-year figures of the updated surface: in the study's ten years the volume, creep and total penetration stay within it, while the year's largest linear wear and the pressures are not held to it, as an element's pressure carries the error of its worn depth 10 to 22 times over (at the default accuracy the tenth year's peak pressure is 3.4e-3 and its largest mean pressure 5.9e-3 from the reference; docs/accuracy.md, \"Years on an updated surface\")";
+/// covers its year-by-year figures but each year's largest mean pressure (docs/accuracy.md,
+/// "Years on an updated surface" and the check's ten-year case).
+const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target does not cover each year's largest mean pressure on the updated surface: it is the largest value of one element on a worn surface, whose pressure carries the error of its depth some 30 times over (in the study's ten years at the default accuracy it is 1.1e-3 from the reference, and 3.2e-4 at --set accuracy=1e-4); the other year-by-year figures are covered, within 0.13 of the target there (docs/accuracy.md, \"Years on an updated surface\")";
 
 /// The note of a run under Eq. 33 whose grid is chosen from `accuracy`: its largest linear
 /// wear sits on a jump of the element mean pressure and converges to first order, outside the
