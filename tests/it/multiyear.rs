@@ -234,11 +234,15 @@ fn updates_that_overshoot_are_warned_of_and_their_gain_is_the_closed_form() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(out.status.success(), "{stderr}");
         let summary = json(&out);
-        let in_summary = summary["warnings"]
+        let warnings: Vec<&str> = summary["warnings"]
             .as_array()
             .expect("warnings")
             .iter()
-            .any(|w| w.as_str().is_some_and(|w| w.contains("overshoot")));
+            .filter_map(|w| w.as_str())
+            .collect();
+        let in_summary = warnings.iter().any(|w| w.contains("overshoot"));
+        let once: std::collections::HashSet<&&str> = warnings.iter().collect();
+        assert_eq!(once.len(), warnings.len(), "a warning given twice: {warnings:?}");
         assert_eq!(stderr.contains("overshoot"), warned, "gain {gain}: {stderr}");
         assert_eq!(in_summary, warned, "gain {gain}: the summary's warnings");
         let years = summary["yearly"].as_array().expect("yearly");

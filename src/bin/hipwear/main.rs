@@ -194,7 +194,7 @@ fn simulate(o: &RunOptions) -> ExitCode {
         Ok(f) => f,
         Err(status) => return status,
     };
-    let summary = match run::summarize(&finished.prepared.model, started, &mut run::Progress::new(!o.quiet)) {
+    let mut summary = match run::summarize(&finished.prepared.model, started, &mut run::Progress::new(!o.quiet)) {
         Ok(s) => s,
         Err(e @ ModelError::UnstableUpdate { .. }) => {
             eprintln!("hipwear: {e}");
@@ -205,10 +205,13 @@ fn simulate(o: &RunOptions) -> ExitCode {
             return ExitCode::from(EXIT_RUN);
         }
     };
+    // The surface updates' warnings; the run's own are `finished.warnings`, which the summary
+    // is given whole below.
+    let updates = std::mem::take(&mut summary.warnings);
     let p = &finished.prepared;
     let mut summary = run::with_span(summary, p);
     let mut warnings = finished.warnings.clone();
-    warnings.append(&mut summary.warnings);
+    warnings.extend(updates);
     if p.strides.len() > 1 {
         let figures = each_stride(p, o.quiet);
         let mut strides = Vec::with_capacity(figures.len());
