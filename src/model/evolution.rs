@@ -23,9 +23,9 @@
 //! metre of its depth, and its wear over a block of `N` cycles rises by `k_j s_j N` for each
 //! pascal (`k_j` its wear factor, `s_j` its sliding in contact per cycle), so an error in one
 //! element's depth comes back from the next update multiplied by `1 - g`, with the update
-//! gain `g = (K/Gamma) k_j s_j N` ([`BlockAdded::gain`], its largest over the elements). Above
-//! `g = 1` each update overshoots and the figures oscillate from block to block before they
-//! settle; from [`UNSTABLE_GAIN`] on the errors grow with every update, and [`evolve`] stops
+//! gain `g = (K/Gamma) k_j s_j N` (its largest over the elements is `N` times
+//! [`BlockAdded::gain_per_cycle`]). Above `g = 1` each update overshoots and the figures
+//! oscillate from block to block before they settle; from [`UNSTABLE_GAIN`] on the errors grow with every update, and [`evolve`] stops
 //! with [`ModelError::UnstableUpdate`] rather than return them (docs/multiyear.md,
 //! "Stability of the updates"). Creep does not enter the gain: under [`CreepForm::Totals`] it
 //! never falls, so it cannot oscillate, and under [`CreepForm::TimeHardening`] a block adds
@@ -72,10 +72,8 @@ pub const OVERSHOOT_GAIN: f64 = 1.1;
 pub struct BlockAdded {
     /// Largest in-contact mean element pressure of the block's cycle, Pa.
     pub mean_pressure_max: f64,
-    /// Largest update gain of an element, `(K/Gamma) k_j s_j N` for `N` cycles, 1 (module
-    /// docs).
-    pub gain: f64,
-    /// Largest gain of an element per cycle, `(K/Gamma) k_j s_j`, 1/cycle.
+    /// Largest gain of an element per cycle, `(K/Gamma) k_j s_j`, 1/cycle: the block's update
+    /// gain over its `N` cycles is `N` times it (module docs).
     pub gain_per_cycle: f64,
 }
 
@@ -299,8 +297,8 @@ impl SurfaceState {
         }
     }
 
-    /// Adds `cycles` repetitions of `cycle`; returns its largest mean element pressure and the
-    /// block's update gain.
+    /// Adds `cycles` repetitions of `cycle`; returns its largest mean element pressure and its
+    /// largest update gain per cycle.
     fn add(&mut self, cycle: &SurfaceCycle, cycles: f64, p: &Params, form: CreepForm) -> BlockAdded {
         // Per-cycle damage: the year factor of one cycle.
         let settings = DamageSettings::new(
@@ -342,7 +340,6 @@ impl SurfaceState {
         }
         BlockAdded {
             mean_pressure_max: mean_max,
-            gain: rate_max * cycles,
             gain_per_cycle: rate_max,
         }
     }
@@ -383,8 +380,6 @@ pub fn evolve(
     }
     let total = plan.iter().map(Vec::len).sum();
     let mut updates = 0;
-    // The largest gain per cycle of the blocks so far, 1/cycle.
-    let mut rate_max = 0.0f64;
     for (year, blocks) in (1..=p.service_years).zip(plan) {
         let wear_at_start = state.wear.clone();
         let (mut peak, mut mean_max, mut gain, mut year_rate) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
@@ -395,18 +390,23 @@ pub fn evolve(
                 residual: f.residual,
             })?;
             let added = state.add(&cycle, cycles, p, form);
-            rate_max = rate_max.max(added.gain_per_cycle);
+            let block_gain = added.gain_per_cycle * cycles;
             year_rate = year_rate.max(added.gain_per_cycle);
-            if added.gain >= UNSTABLE_GAIN {
+            if block_gain >= UNSTABLE_GAIN {
+                // The interval named keeps every block so far at a gain of at most 1.
+                let rate = years
+                    .iter()
+                    .map(|y: &YearFigures| y.gain_per_cycle)
+                    .fold(year_rate, f64::max);
                 return Err(ModelError::UnstableUpdate {
                     year,
                     cycles,
-                    gain: added.gain,
-                    steady_cycles: largest_steady_block(rate_max),
+                    gain: block_gain,
+                    steady_cycles: largest_steady_block(rate),
                 });
             }
             mean_max = mean_max.max(added.mean_pressure_max);
-            gain = gain.max(added.gain);
+            gain = gain.max(block_gain);
             peak = peak.max(cycle.peak_pressure);
             updates += 1;
             report(UpdateDone {
@@ -562,12 +562,11 @@ mod tests {
             let cycle = cycle_on_surface(&setting, depth).unwrap();
             let mut state = SurfaceState::new(n);
             let added = state.add(&cycle, 1.0, &p, CreepForm::Totals);
-            (state.wear, added)
+            (state.wear, added, cycle)
         };
-        let (before, added) = wear_of(&vec![0.0; n]);
+        let (before, added, cycle) = wear_of(&vec![0.0; n]);
         // The element of the largest gain: its wear per cycle of a pascal, times K/Gamma.
         let stiffness = ContactLaw::from_params(&p).stiffness;
-        let cycle = cycle_on_surface(&setting, &vec![0.0; n]).unwrap();
         let settings = DamageSettings::new(
             &Params {
                 cycles_per_year: 1.0,
@@ -588,7 +587,7 @@ mod tests {
         let step = 1e-7;
         let mut deeper = vec![0.0; n];
         deeper[j] = step;
-        let (after, _) = wear_of(&deeper);
+        let (after, _, _) = wear_of(&deeper);
         let slope = (before[j] - after[j]) / step;
         assert!(
             (slope - added.gain_per_cycle).abs() < 0.05 * added.gain_per_cycle,

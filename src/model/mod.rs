@@ -104,6 +104,14 @@ impl std::fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
+impl ModelError {
+    /// Whether a validity limit stopped the run (the CLI's exit status 3): a limit passed, or
+    /// surface updates that would diverge.
+    pub fn is_validity_limit(&self) -> bool {
+        matches!(self, ModelError::Limit(_) | ModelError::UnstableUpdate { .. })
+    }
+}
+
 impl From<StepError> for ModelError {
     fn from(e: StepError) -> Self {
         ModelError::Integration(e)

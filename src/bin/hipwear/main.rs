@@ -196,7 +196,7 @@ fn simulate(o: &RunOptions) -> ExitCode {
     };
     let mut summary = match run::summarize(&finished.prepared.model, started, &mut run::Progress::new(!o.quiet)) {
         Ok(s) => s,
-        Err(e @ ModelError::UnstableUpdate { .. }) => {
+        Err(e) if e.is_validity_limit() => {
             eprintln!("hipwear: {e}");
             return ExitCode::from(EXIT_LIMIT);
         }

@@ -65,22 +65,12 @@ pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summa
     in_parallel(designs, jobs, quiet, label, |design| {
         let started = std::time::Instant::now();
         prepare(&design.options).map_err(|e| (2, e)).and_then(|mut p| {
-            run(&mut p, false, &mut Progress::new(false)).map_err(|e| {
-                let status = if matches!(e, hipwear::model::ModelError::Limit(_)) {
-                    3
-                } else {
-                    1
-                };
+            let failed = |e: hipwear::model::ModelError| {
+                let status = if e.is_validity_limit() { 3 } else { 1 };
                 (status, format!("design {}: {e}", describe(&design.values)))
-            })?;
-            let mut summary = crate::run::summarize(&p.model, started, &mut Progress::new(false)).map_err(|e| {
-                let status = if matches!(e, hipwear::model::ModelError::UnstableUpdate { .. }) {
-                    3
-                } else {
-                    1
-                };
-                (status, format!("design {}: {e}", describe(&design.values)))
-            })?;
+            };
+            run(&mut p, false, &mut Progress::new(false)).map_err(failed)?;
+            let mut summary = crate::run::summarize(&p.model, started, &mut Progress::new(false)).map_err(failed)?;
             let updates = std::mem::take(&mut summary.warnings);
             summary.warnings = p.model.take_warnings();
             summary.warnings.extend(updates);
