@@ -83,6 +83,29 @@ fn damage(c: &mut Criterion) {
     });
 }
 
+/// The summary of one cycle at the default accuracy, every figure with the largest sliding
+/// distance and Eq. 33's largest wear found between the element centres: the default design,
+/// whose Eq. 33 maximum lies inside the always-loaded region, and the 22 mm head at 300 um,
+/// whose two maxima lie on its edge (docs/accuracy.md, "Maxima between the element centres").
+fn summary(c: &mut Criterion) {
+    let large_clearance = Params {
+        head_diameter: 0.022,
+        radial_clearance: 300e-6,
+        ..Params::default()
+    };
+    for (name, params) in [
+        ("default_design", Params::default()),
+        ("head22mm_clearance300um", large_clearance),
+    ] {
+        let mut model = HipModel::builtin_walking(params, 1.0).unwrap();
+        let end = model.params().cycle_period;
+        model.advance_to(end).unwrap();
+        c.bench_function(&format!("summary/{name}"), |b| {
+            b.iter(|| hipwear::Summary::of(&model, 0.0))
+        });
+    }
+}
+
 /// One cycle of `fmi2DoStep` at 1 ms through the C interface, builtin cycle, default settings.
 fn fmu_steps(c: &mut Criterion) {
     let mut group = c.benchmark_group("fmu");
@@ -279,6 +302,7 @@ criterion_group!(
     dynamics,
     maps,
     damage,
+    summary,
     fmu_steps,
     fmu_instances,
     fmu_states,

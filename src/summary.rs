@@ -4,6 +4,8 @@
 use crate::model::HipModel;
 use crate::params::{Choice, GridChosenBy, Params, WearLaw};
 use crate::surface::damage::{law_index, mix_figures_threaded, yearly_constant_geometry, Activity, MAX_ACTIVITIES};
+use crate::surface::peak_search::PeakSample;
+use crate::surface::sliding_peak::PeakActivity;
 use crate::surface::KernelThreads;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -229,6 +231,22 @@ pub struct ActivityRun<'a> {
     pub run_time_s: f64,
 }
 
+/// Every model's kept samples ([`crate::surface::SampleRecord::Whole`]) with its activity, or
+/// `None` where a model kept none.
+fn kept_samples<'a>(
+    models: &[&'a HipModel],
+    activities: &'a [Activity<'a>],
+) -> Option<Vec<(&'a [PeakSample], &'a Activity<'a>)>> {
+    models
+        .iter()
+        .zip(activities)
+        .map(|(m, a)| match m.sample_record() {
+            crate::surface::SampleRecord::Whole(samples, _) => Some((samples.as_slice(), a)),
+            _ => None,
+        })
+        .collect()
+}
+
 /// The largest sliding distance per cycle of the year made of the runs of `models` (their
 /// `activities`, `cycles_per_year` cycles in all), located between the element centres where
 /// every model kept its samples ([`crate::surface::sliding_peak`]), else the largest element's,
@@ -239,24 +257,35 @@ fn sliding_distance_max(
     cycles_per_year: f64,
     damage: &crate::surface::DamageFigures,
 ) -> f64 {
-    let kept: Option<Vec<crate::surface::sliding_peak::PeakActivity>> = models
-        .iter()
-        .zip(activities)
-        .map(|(m, a)| match m.sample_record() {
-            crate::surface::SampleRecord::Whole(samples, _) => Some(crate::surface::sliding_peak::PeakActivity {
+    let kept: Option<Vec<PeakActivity>> = kept_samples(models, activities).map(|kept| {
+        kept.into_iter()
+            .map(|(samples, a)| PeakActivity {
                 samples,
                 distance: &a.acc.distance,
                 weight: a.settings.year_factor,
-            }),
-            _ => None,
-        })
-        .collect();
+            })
+            .collect()
+    });
     match kept {
         Some(kept) if cycles_per_year > 0.0 => {
             let element_max = damage.distance_per_cycle_max * cycles_per_year;
             crate::surface::sliding_peak::distance_max(&kept, models[0].mesh(), element_max) / cycles_per_year
         }
         _ => damage.distance_per_cycle_max,
+    }
+}
+
+/// The largest linear wear per year under Eq. 33 of the year made of the runs of `models`
+/// (their `activities`), located between the element centres where every model kept its
+/// samples ([`crate::surface::wear_peak`]), else the largest element's, m/yr.
+fn kang2009_wear_max(models: &[&HipModel], activities: &[Activity], damage: &crate::surface::DamageFigures) -> f64 {
+    let element_max = damage.linear_wear[law_index(WearLaw::Kang2009)];
+    match kept_samples(models, activities) {
+        Some(kept) => {
+            let law = crate::contact::ContactLaw::from_params(models[0].params());
+            crate::surface::wear_peak::kang2009_wear_max(&kept, &law, models[0].mesh(), element_max)
+        }
+        None => element_max,
     }
 }
 
@@ -333,9 +362,11 @@ impl Summary {
             .map(|m| Activity::new(m.accumulators(), m.damage_settings()))
             .collect();
         let mesh = models[0].mesh();
-        let damage = mix_figures_threaded(&activities, mesh, threads);
+        let mut damage = mix_figures_threaded(&activities, mesh, threads);
         let cycles_per_year: f64 = models.iter().map(|m| m.params().cycles_per_year).sum();
         let distance_max = sliding_distance_max(models, &activities, cycles_per_year, &damage);
+        // Eq. 33's largest wear is the surface's, as every figure of the summary takes it.
+        damage.linear_wear[law_index(WearLaw::Kang2009)] = kang2009_wear_max(models, &activities, &damage);
         // Cycle-weighted means; with one model exactly its own values.
         let mean_period: f64 = models
             .iter()

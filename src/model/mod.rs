@@ -174,7 +174,7 @@ impl HipModel {
         if let Some(end) = window.end {
             surface.expect_samples(((end - window.start) / params.wear_sample_interval).ceil().max(0.0) as usize + 2);
             if *surface.sample_record() == crate::surface::SampleRecord::Full {
-                warnings.push(crate::surface::sliding_peak::RECORD_FULL.to_string());
+                warnings.push(crate::surface::peak_search::RECORD_FULL.to_string());
             }
         }
         Ok(HipModel {

@@ -181,6 +181,7 @@ pub fn accumulate(batch: &mut Batch, cup: &CupFrame, law: &ContactLaw, sliding: 
         omega,
         offset,
         cup: law.cup_radius,
+        eccentricity: law.clearance + delta,
         contact_path: path.is_some(),
         element: ElementTerms::new(law, delta, patch.chord2_limit, path, s.weight),
         patch,

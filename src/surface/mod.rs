@@ -10,9 +10,11 @@ pub mod evolved;
 pub mod frame;
 pub mod mesh;
 pub mod patch;
+pub mod peak_search;
 pub mod sliding_peak;
 pub mod sums;
 pub mod wear;
+pub(crate) mod wear_peak;
 
 pub use accumulate::Accumulators;
 pub use damage::{DamageFigures, DamageSettings, ElementDamage};

@@ -7,7 +7,7 @@ use super::accumulate::{flush, flush_while, Accumulators, Batch};
 use super::damage::{damage_figures_threaded, selected_law_figures_threaded, DamageFigures, DamageSettings};
 use super::engine::threads::KernelThreads;
 use super::mesh::CupMesh;
-use super::sliding_peak::{PeakSample, MAX_RECORDED_SAMPLES};
+use super::peak_search::{PeakSample, MAX_RECORDED_SAMPLES};
 use crate::params::Params;
 
 /// The surface of a model: mesh, sums, pending samples and kernel threads.
@@ -24,7 +24,7 @@ pub struct Surface {
     /// The threads of the kernel and the damage evaluation (a copy gets its own).
     threads: KernelThreads,
     /// The samples applied to the sums, for the largest sliding distance between the element
-    /// centres ([`super::sliding_peak`]).
+    /// centres ([`super::peak_search`]).
     record: SampleRecord,
 }
 

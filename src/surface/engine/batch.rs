@@ -18,6 +18,8 @@ pub(crate) struct SampleTerms {
     pub(crate) offset: Vector3<f64>,
     /// `R_c`, m.
     pub(crate) cup: f64,
+    /// The head's eccentricity `e = c + delta` (Eq. 11), m.
+    pub(crate) eccentricity: f64,
     /// Whether the sliding model is the contact path's.
     pub(crate) contact_path: bool,
     /// The contact patch, whose spans are found when the batch is applied.
