@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """The default accuracy on designs outside the study of docs/accuracy.md: each design at
 accuracy 1e-3 against the same design at rho 600 and dt_w 4e-5 s (whose own error the error
-model puts below 6e-5), every figure of the study, the largest error inside the error model and
-the Kang 2009 linear wear apart.
+model puts below 6e-5), every figure of the study: the largest error inside the error model, and
+the Kang 2009 linear wear's on its own (its largest value lies on a jump of the element mean
+pressure, docs/accuracy.md, "Maxima between the element centres").
 
     python3 scripts/accuracy_spot_check.py               # the designs below and 8 drawn patients
     python3 scripts/accuracy_spot_check.py --patients 0  # the designs only

@@ -14,9 +14,8 @@ Each run is `hipwear simulate --json --quiet` with `--set` options; results are 
 target/accuracy/runs.json so that a step can be repeated without running its grids again
 (`--fresh` ignores the cache). The reference of a figure is its value at rho 720 and
 dt_w 2.5e-5 s plus a Richardson correction from rho 360 and from dt_w 5e-5 s (the order of
-each axis taken as 2, the order the error model of docs/accuracy.md assumes, and 1 on the mesh
-for the Kang 2009 linear wear; the size of the correction is kept as the reference's
-uncertainty). The ten-year case takes rho 720 and dt_w 1e-4 s, corrected from rho 360 and from
+each axis taken as 2, the order the error model of docs/accuracy.md assumes; the size of the
+correction is kept as the reference's uncertainty). The ten-year case takes rho 720 and dt_w 1e-4 s, corrected from rho 360 and from
 dt_w 2e-4 s: each of its surface updates simulates a cycle on that grid.
 """
 import argparse
@@ -51,21 +50,10 @@ FIGURES = [
     ("contact_radius_max_mm", None),
 ]
 
-# Figures outside the error model (docs/accuracy.md, "The study"): reported apart.
-OUTSIDE_MODEL = {"linear_wear_mm_per_year[kang2009]"}
-
-
 def outside_model(figure):
-    """Whether a figure is outside the error model: the Kang 2009 linear wear, and the largest
-    mean pressure of a year on an updated surface."""
-    return figure in OUTSIDE_MODEL or (figure.startswith("year") and figure.endswith(".mean_pressure_max_MPa"))
-
-
-def mesh_order(figure):
-    """The order in the mesh the reference's Richardson step takes: 2, the error model's, and 1
-    for the Kang 2009 linear wear, whose largest element sits on a jump of the element mean
-    pressure (docs/accuracy.md, "The other wear law")."""
-    return 1 if figure == "linear_wear_mm_per_year[kang2009]" else 2
+    """Whether a figure is outside the error model (docs/accuracy.md, "The study"), reported
+    apart: the largest mean pressure of a year on an updated surface."""
+    return figure.startswith("year") and figure.endswith(".mean_pressure_max_MPa")
 
 
 FINE_RHO, FINE_DT = 720, 2.5e-5
@@ -201,7 +189,7 @@ def reference_figures(cache, name, args, rho, dt):
     coarse_mesh = case_values(run(cache, name, args, {"rho": rho // 2, "dt": dt}))
     figs = {}
     for k, f in fine.items():
-        by_mesh = (f - coarse_mesh[k]) / (2.0 ** mesh_order(k) - 1.0)
+        by_mesh = (f - coarse_mesh[k]) / 3.0
         by_time = (f - coarse_time[k]) / 3.0
         figs[k] = {"value": f + by_mesh + by_time, "uncertainty": abs(by_mesh) + abs(by_time), "fine": f}
     return figs

@@ -34,8 +34,8 @@ fn figure(summary: &Value, label: &str) -> f64 {
 }
 
 /// The largest relative error of a run at `accuracy` against the reference of `case`, with
-/// its figure; `skip` names figures outside the error model (docs/accuracy.md).
-fn largest_error(case: &str, edit: impl FnOnce(&mut Params), accuracy: f64, skip: &[&str]) -> (f64, String) {
+/// its figure.
+fn largest_error(case: &str, edit: impl FnOnce(&mut Params), accuracy: f64) -> (f64, String) {
     let mut params = Params {
         accuracy,
         ..Params::default()
@@ -48,38 +48,28 @@ fn largest_error(case: &str, edit: impl FnOnce(&mut Params), accuracy: f64, skip
     let summary = serde_json::to_value(Summary::of(&model, 0.0)).expect("a summary serialises");
     reference(case)
         .into_iter()
-        .filter(|(label, _)| !skip.contains(&label.as_str()))
         .map(|(label, r)| ((figure(&summary, &label) - r).abs() / r.abs(), label))
         .fold((0.0, String::new()), |a, b| if b.0 > a.0 { b } else { a })
 }
 
-/// A case of the study: its name, how it edits the default parameters, and the figures the
-/// error model leaves out.
-type Case = (&'static str, fn(&mut Params), &'static [&'static str]);
+/// A case of the study: its name and how it edits the default parameters.
+type Case = (&'static str, fn(&mut Params));
 
 #[test]
 fn the_default_accuracy_meets_its_target_on_three_designs_of_the_study() {
     let cases: [Case; 3] = [
-        ("table4_head28mm", |_| {}, &[]),
-        (
-            "head22mm_clearance300um",
-            |p| {
-                p.head_diameter = 0.022;
-                p.radial_clearance = 300e-6;
-            },
-            &["linear_wear_mm_per_year[kang2009]"],
-        ),
-        (
-            "edge_loading_65_25deg",
-            |p| {
-                p.cup_inclination = 65f64.to_radians();
-                p.cup_anteversion = 25f64.to_radians();
-            },
-            &[],
-        ),
+        ("table4_head28mm", |_| {}),
+        ("head22mm_clearance300um", |p| {
+            p.head_diameter = 0.022;
+            p.radial_clearance = 300e-6;
+        }),
+        ("edge_loading_65_25deg", |p| {
+            p.cup_inclination = 65f64.to_radians();
+            p.cup_anteversion = 25f64.to_radians();
+        }),
     ];
-    for (case, edit, skip) in cases {
-        let (error, label) = largest_error(case, edit, 1e-3, skip);
+    for (case, edit) in cases {
+        let (error, label) = largest_error(case, edit, 1e-3);
         assert!(error <= 1e-3, "{case}: {label} is {error:.2e} from the reference");
         assert!(error > 0.0, "{case}: no figure compared");
     }
@@ -87,7 +77,7 @@ fn the_default_accuracy_meets_its_target_on_three_designs_of_the_study() {
 
 #[test]
 fn accuracy_1e_4_meets_its_target_on_the_paper_design() {
-    let (error, label) = largest_error("table4_head28mm", |_| {}, 1e-4, &[]);
+    let (error, label) = largest_error("table4_head28mm", |_| {}, 1e-4);
     assert!(error <= 1e-4, "{label} is {error:.2e} from the reference");
 }
 
@@ -117,8 +107,9 @@ fn a_target_beyond_the_finest_mesh_runs_on_it_and_says_so() {
 
 #[test]
 fn accuracy_1e_4_meets_its_target_on_a_design_of_large_clearance() {
-    // The largest sliding distance of this design lies on the edge of the always-loaded
-    // region; as the largest element's it missed 1e-4 by 1.35 times (docs/accuracy.md).
+    // The largest sliding distance and Eq. 33's largest wear of this design lie on the edge of
+    // the always-loaded region; as the largest elements' they missed 1e-4 by 1.35 and 6.9
+    // times (docs/accuracy.md).
     let (error, label) = largest_error(
         "head22mm_clearance300um",
         |p| {
@@ -126,14 +117,13 @@ fn accuracy_1e_4_meets_its_target_on_a_design_of_large_clearance() {
             p.radial_clearance = 300e-6;
         },
         1e-4,
-        &["linear_wear_mm_per_year[kang2009]"],
     );
     assert!(error <= 1e-4, "{label} is {error:.2e} from the reference");
 }
 
-/// The largest sliding distance per cycle of the 22 mm head at 300 um on a mesh of
-/// resolution `rho`, wear samples every 2e-4 s.
-fn largest_sliding_distance(rho: u32) -> f64 {
+/// The summary of the 22 mm head at 300 um on a mesh of resolution `rho`, wear samples every
+/// 2e-4 s.
+fn large_clearance_on(rho: u32) -> Summary {
     let params = Params {
         head_diameter: 0.022,
         radial_clearance: 300e-6,
@@ -144,18 +134,25 @@ fn largest_sliding_distance(rho: u32) -> f64 {
     let mut model = HipModel::builtin_walking(params, 1.0).expect("valid parameters");
     let end = model.params().cycle_period;
     model.advance_to(end).expect("the cycle runs");
-    Summary::of(&model, 0.0).max_sliding_distance_mm
+    Summary::of(&model, 0.0)
 }
 
 #[test]
-fn the_largest_sliding_distance_is_the_surfaces_whatever_the_mesh() {
-    // The largest element value moves by the field's gradient times a share of an element as
-    // the mesh changes (5e-4 between these two meshes); the surface's highest point does not.
-    let (coarse, fine) = (largest_sliding_distance(150), largest_sliding_distance(241));
-    assert!(
-        (coarse / fine - 1.0).abs() < 1e-6,
-        "rho 150: {coarse} mm, rho 241: {fine} mm"
-    );
+fn the_largest_sliding_distance_and_eq33_wear_are_the_surfaces_whatever_the_mesh() {
+    // The largest element values move by the field's gradient times a share of an element as
+    // the mesh changes (5e-4 and 3.5e-3 between these two meshes); the surface's highest
+    // points do not.
+    let (coarse, fine) = (large_clearance_on(150), large_clearance_on(241));
+    let pairs = [
+        (coarse.max_sliding_distance_mm, fine.max_sliding_distance_mm),
+        (
+            coarse.linear_wear_mm_per_year["kang2009"],
+            fine.linear_wear_mm_per_year["kang2009"],
+        ),
+    ];
+    for (coarse, fine) in pairs {
+        assert!((coarse / fine - 1.0).abs() < 1e-6, "rho 150: {coarse}, rho 241: {fine}");
+    }
 }
 
 #[test]

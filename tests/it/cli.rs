@@ -293,30 +293,3 @@ fn describe_lists_every_parameter() {
         assert!(text.contains(spec.name), "{}", spec.name);
     }
 }
-
-#[test]
-fn a_kang2009_run_on_a_grid_chosen_from_accuracy_notes_its_linear_wear_is_outside_it() {
-    let note = "the accuracy target does not cover the largest linear wear under Kang 2009";
-    let chosen = hipwear(&[
-        "simulate",
-        "--json",
-        "--quiet",
-        "--set",
-        "accuracy=1e-2",
-        "--set",
-        "wear_law=kang2009",
-    ]);
-    let stderr = String::from_utf8_lossy(&chosen.stderr);
-    assert!(chosen.status.success() && stderr.contains(note), "{stderr}");
-    // Not under Eq. 32, whose figures the target covers, nor on a grid set by hand.
-    for args in [
-        &["--set", "accuracy=1e-2"][..],
-        &["--set", "wear_law=kang2009", "--set", "mesh_resolution=45"][..],
-    ] {
-        let mut all = vec!["simulate", "--json", "--quiet"];
-        all.extend_from_slice(args);
-        let out = hipwear(&all);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(out.status.success() && !stderr.contains(note), "{args:?}: {stderr}");
-    }
-}

@@ -7,7 +7,7 @@ use hipwear::gait::tabulated::TabulatedGait;
 use hipwear::gait::trial::{self, Plan, StrideChoice, TimeWindow};
 use hipwear::gait::{GaitSignal, LoadSpec};
 use hipwear::model::{HipModel, ModelError, RunWindow};
-use hipwear::params::{InputSource, LoadConvention, LoadFrame, Params, WearLaw};
+use hipwear::params::{InputSource, LoadConvention, LoadFrame, Params};
 use hipwear::report::timeseries::{self, Row};
 use std::io::{IsTerminal, Write};
 
@@ -202,9 +202,6 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
     if params.geometry_update_cycles > 0 && params.grid_from_accuracy() {
         plan.notes.push(YEARS_OUTSIDE_ACCURACY.to_string());
     }
-    if params.wear_law == WearLaw::Kang2009 && params.grid_from_accuracy() {
-        plan.notes.push(KANG2009_OUTSIDE_ACCURACY.to_string());
-    }
     let (start, end) = plan.run;
     let mut model = HipModel::new(params, signal, RunWindow { start, end: Some(end) }).map_err(|e| e.to_string())?;
     model.set_kernel_threads(o.kernel_threads);
@@ -224,11 +221,6 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
 /// covers its year-by-year figures but each year's largest mean pressure (docs/accuracy.md,
 /// "Years on an updated surface" and the check's ten-year case).
 const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target does not cover each year's largest mean pressure on the updated surface: it is the largest value of one element on a worn surface, whose pressure carries the error of its depth some 30 times over (in the study's ten years at the default accuracy it is 1.1e-3 from the reference, and 3.2e-4 at --set accuracy=1e-4); the other year-by-year figures are covered, within 0.13 of the target there (docs/accuracy.md, \"Years on an updated surface\")";
-
-/// The note of a run under Eq. 33 whose grid is chosen from `accuracy`: its largest linear
-/// wear sits on a jump of the element mean pressure and converges to first order, outside the
-/// error model (docs/accuracy.md, "The other wear law" and the check).
-const KANG2009_OUTSIDE_ACCURACY: &str = "the accuracy target does not cover the largest linear wear under Kang 2009 (Eq. 33): it sits on a jump of the element mean pressure and converges to first order in the mesh (at the default accuracy the study's 22 mm head at 300 um has it 4.9e-3 from the reference, the other designs within 3.4e-4); the volume, creep and total penetration are covered, and a finer target narrows it (6.9e-4 at --set accuracy=1e-4; docs/accuracy.md, \"The other wear law\")";
 
 /// Adds the span keys of a run to its summary: `window_s`, `stride_count`, the gait's
 /// `warnings`, and `strides` when the run is one stride (its own figures).
