@@ -200,6 +200,14 @@ fn two_years_at(interval: f64) -> std::process::Output {
     hipwear(&args)
 }
 
+/// [`two_years_at`] as a sweep of one design: the sweep's list of summaries.
+fn two_years_swept_at(interval: f64) -> std::process::Output {
+    let interval = format!("geometry_update_cycles={}", (interval / 1000.0).round() * 1000.0);
+    let mut args = vec!["sweep", "service_years=2", "--json", "--quiet", "--set", &interval];
+    args.extend_from_slice(&SETTINGS);
+    hipwear(&args)
+}
+
 #[test]
 fn updates_that_would_diverge_stop_the_run_and_name_an_interval_that_does_not() {
     let mut one_cycle = vec!["simulate", "--json", "--quiet"];
@@ -250,6 +258,14 @@ fn updates_that_overshoot_are_warned_of_and_their_gain_is_the_closed_form() {
         assert!(
             rel(largest, gain) < 0.15,
             "gain {largest} against the closed form's {gain}"
+        );
+        // The sweep gives the design the same warnings, once each.
+        let swept = two_years_swept_at(gain / rate);
+        assert!(swept.status.success(), "{}", String::from_utf8_lossy(&swept.stderr));
+        assert_eq!(
+            json(&swept)[0]["warnings"],
+            summary["warnings"],
+            "gain {gain}: the sweep's warnings"
         );
     }
 }

@@ -205,13 +205,10 @@ fn simulate(o: &RunOptions) -> ExitCode {
             return ExitCode::from(EXIT_RUN);
         }
     };
-    // The surface updates' warnings; the run's own are `finished.warnings`, which the summary
-    // is given whole below.
-    let updates = std::mem::take(&mut summary.warnings);
+    // The run's warnings (the gait's, the model's, the swing's) before the surface updates'.
+    summary.warnings.splice(0..0, finished.warnings.iter().cloned());
     let p = &finished.prepared;
     let mut summary = run::with_span(summary, p);
-    let mut warnings = finished.warnings.clone();
-    warnings.extend(updates);
     if p.strides.len() > 1 {
         let figures = each_stride(p, o.quiet);
         let mut strides = Vec::with_capacity(figures.len());
@@ -226,14 +223,13 @@ fn simulate(o: &RunOptions) -> ExitCode {
                         p.strides[k].1
                     );
                     eprintln!("hipwear: warning: {w}");
-                    warnings.push(w);
+                    summary.warnings.push(w);
                 }
             }
         }
         summary.stride_spread = hipwear::summary::StrideSpread::of(&strides);
         summary.strides = Some(strides);
     }
-    summary.warnings = warnings;
     summary.run_time_s = started.elapsed().as_secs_f64();
     let study = [hipwear::report::StudyRun {
         model: &finished.prepared.model,

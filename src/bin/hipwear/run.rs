@@ -222,15 +222,14 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
 /// "Years on an updated surface" and the check's ten-year case).
 const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target does not cover each year's largest mean pressure on the updated surface: it is the largest value of one element on a worn surface, whose pressure carries the error of its depth some 30 times over (in the study's ten years at the default accuracy it is 1.1e-3 from the reference, and 3.2e-4 at --set accuracy=1e-4); the other year-by-year figures are covered, within 0.13 of the target there (docs/accuracy.md, \"Years on an updated surface\")";
 
-/// Adds the span keys of a run to its summary: `window_s`, `stride_count`, the gait's
-/// `warnings`, and `strides` when the run is one stride (its own figures).
+/// Adds the span keys of a run to its summary: `window_s`, `stride_count`, and `strides`
+/// when the run is one stride (its own figures).
 pub fn with_span(mut summary: hipwear::summary::Summary, p: &Prepared) -> hipwear::summary::Summary {
     summary.window_s = Some([p.window.0, p.window.1]);
     summary.stride_count = Some(p.stride_count);
     if let [one] = p.strides.as_slice() {
         summary.strides = Some(vec![hipwear::summary::StrideFigures::of(&summary, one.0)]);
     }
-    summary.warnings.extend(p.warnings.iter().cloned());
     summary
 }
 

@@ -71,12 +71,13 @@ pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summa
             };
             run(&mut p, false, &mut Progress::new(false)).map_err(failed)?;
             let mut summary = crate::run::summarize(&p.model, started, &mut Progress::new(false)).map_err(failed)?;
-            let updates = std::mem::take(&mut summary.warnings);
-            summary.warnings = p.model.take_warnings();
-            summary.warnings.extend(updates);
-            summary
-                .warnings
-                .extend(p.model.stats().swing_warning(p.model.params(), None));
+            // The run's warnings (the gait's, the model's, the swing's) before the surface
+            // updates', as `simulate` gives them.
+            let swing = p.model.stats().swing_warning(p.model.params(), None);
+            let mut run_warnings = std::mem::take(&mut p.warnings);
+            run_warnings.extend(p.model.take_warnings());
+            run_warnings.extend(swing);
+            summary.warnings.splice(0..0, run_warnings);
             Ok(crate::run::with_span(summary, &p))
         })
     })
