@@ -22,9 +22,20 @@ have_libclang() {
   done
   return 1
 }
-if ! have_libclang; then
+# True when clang's own headers (stddef.h among them, which the FMI headers include) are where
+# libclang looks for them: libclang1-N alone (a runtime library some images carry) has none,
+# and bindgen then fails with "'stddef.h' file not found"; libclang-common-N-dev holds them.
+have_clang_headers() {
+  local file
+  for file in /usr/lib/llvm-*/lib/clang/*/include/stddef.h /usr/lib/clang/*/include/stddef.h; do
+    [ -e "$file" ] && return 0
+  done
+  return 1
+}
+if ! have_libclang || ! have_clang_headers; then
   bash scripts/apt-install.sh "libclang-dev (Debian) for fmi-sys's bindgen" libclang-dev
   have_libclang || { echo "libclang-dev is installed but no libclang.so was found" >&2; exit 1; }
+  have_clang_headers || { echo "libclang-dev is installed but clang's stddef.h was not found" >&2; exit 1; }
 fi
 
 # Wine runs the FMU's win64 binaries in tests/acceptance/test_windows.py (fmu/build.sh installs
