@@ -70,7 +70,13 @@ fn maps(c: &mut Criterion) {
 /// The damage figures over the whole mesh after one cycle (every law, as the summary needs),
 /// and the selected law's alone (what each read of a wear or creep output of the FMU costs).
 fn damage(c: &mut Criterion) {
-    let mut model = HipModel::builtin_walking(Params::default(), 1.0).unwrap();
+    // The fixed grid of docs/accuracy.md (rho 360, 1e-4 s), which the names give.
+    let fixed_grid = Params {
+        mesh_resolution: 360,
+        wear_sample_interval: 1e-4,
+        ..Params::default()
+    };
+    let mut model = HipModel::builtin_walking(fixed_grid, 1.0).unwrap();
     model.advance_to(1.1).unwrap();
     c.bench_function("damage/figures_rho360_1_thread", |b| b.iter(|| model.damage()));
     c.bench_function("damage/selected_law_rho360_1_thread", |b| {
