@@ -56,6 +56,8 @@ struct Pressures {
 }
 
 impl Pressures {
+    /// The blocks of a run's kept samples, with its activity's year factor and cross-shear
+    /// model.
     fn of(samples: &[PeakSample], activity: &Activity) -> Pressures {
         let blocks = samples
             .chunks(LANES)
@@ -206,7 +208,8 @@ struct Kang2009Field<'a> {
 }
 
 impl SurfaceField for Kang2009Field<'_> {
-    /// The year's linear wear under Eq. 33 at `u` as if every sample were in contact there, m.
+    /// The year's linear wear under Eq. 33 at `u` as if every sample were in contact there,
+    /// m/yr.
     fn at(&self, u: &Vector3<f64>) -> f64 {
         // Any tangent frame gives the same cross-shear ratio; at the pole, e_phi = e2.
         let e_phi = Vector3::new(-u.y, u.x, 0.0)
@@ -220,8 +223,8 @@ impl SurfaceField for Kang2009Field<'_> {
     }
 }
 
-/// The largest linear wear of the year under Eq. 33 on the cup surface (m), at least
-/// `element_max` (the largest element value, m): [`largest_between_centres`] of the year's
+/// The largest linear wear of the year under Eq. 33 on the cup surface (m/yr), at least
+/// `element_max` (the largest element value, m/yr): [`largest_between_centres`] of the year's
 /// Eq. 33 wear on the unworn cup of `law`, from each run's samples and its activity.
 pub(crate) fn kang2009_wear_max(
     runs: &[(&[PeakSample], &Activity)],
