@@ -231,17 +231,13 @@ pub struct ActivityRun<'a> {
     pub run_time_s: f64,
 }
 
-/// Every model's kept samples ([`crate::surface::SampleRecord::Whole`]) with its activity, or
-/// `None` where a model kept none.
-fn kept_samples<'a>(
-    models: &[&'a HipModel],
-    activities: &'a [Activity<'a>],
-) -> Option<Vec<(&'a [PeakSample], &'a Activity<'a>)>> {
+/// Every model's kept samples ([`crate::surface::SampleRecord::Whole`]), in the models'
+/// order, or `None` where a model kept none.
+fn kept_samples<'a>(models: &[&'a HipModel]) -> Option<Vec<&'a [PeakSample]>> {
     models
         .iter()
-        .zip(activities)
-        .map(|(m, a)| match m.sample_record() {
-            crate::surface::SampleRecord::Whole(samples, _) => Some((samples.as_slice(), a)),
+        .map(|m| match m.sample_record() {
+            crate::surface::SampleRecord::Whole(samples, _) => Some(samples.as_slice()),
             _ => None,
         })
         .collect()
@@ -257,8 +253,9 @@ fn sliding_distance_max(
     cycles_per_year: f64,
     damage: &crate::surface::DamageFigures,
 ) -> f64 {
-    let kept: Option<Vec<PeakActivity>> = kept_samples(models, activities).map(|kept| {
+    let kept: Option<Vec<PeakActivity>> = kept_samples(models).map(|kept| {
         kept.into_iter()
+            .zip(activities)
             .map(|(samples, a)| PeakActivity {
                 samples,
                 distance: &a.acc.distance,
@@ -280,10 +277,10 @@ fn sliding_distance_max(
 /// samples ([`crate::surface::wear_peak`]), else the largest element's, m/yr.
 fn kang2009_wear_max(models: &[&HipModel], activities: &[Activity], damage: &crate::surface::DamageFigures) -> f64 {
     let element_max = damage.linear_wear[law_index(WearLaw::Kang2009)];
-    match kept_samples(models, activities) {
-        Some(kept) => {
+    match kept_samples(models) {
+        Some(samples) => {
             let law = crate::contact::ContactLaw::from_params(models[0].params());
-            crate::surface::wear_peak::kang2009_wear_max(&kept, &law, models[0].mesh(), element_max)
+            crate::surface::wear_peak::kang2009_wear_max(&samples, activities, &law, models[0].mesh(), element_max)
         }
         None => element_max,
     }

@@ -225,22 +225,26 @@ impl SurfaceField for Kang2009Field<'_> {
 
 /// The largest linear wear of the year under Eq. 33 on the cup surface (m/yr), at least
 /// `element_max` (the largest element value, m/yr): [`largest_between_centres`] of the year's
-/// Eq. 33 wear on the unworn cup of `law`, from each run's samples and its activity.
+/// Eq. 33 wear on the unworn cup of `law`, from each run's samples and its activity (the
+/// runs of `samples` and `activities` in the same order).
 pub(crate) fn kang2009_wear_max(
-    runs: &[(&[PeakSample], &Activity)],
+    samples: &[&[PeakSample]],
+    activities: &[Activity],
     law: &ContactLaw,
     mesh: &CupMesh,
     element_max: f64,
 ) -> f64 {
-    let activities: Vec<Activity> = runs.iter().map(|(_, a)| **a).collect();
     let mut element_wear = vec![0.0; mesh.len()];
-    for_each_element_damage(&activities, mesh.len(), |j, d| element_wear[j] = d.wear_kang2009);
+    for_each_element_damage(activities, mesh.len(), |j, d| element_wear[j] = d.wear_kang2009);
     let field = Kang2009Field {
         law,
-        runs: runs.iter().map(|(s, a)| Pressures::of(s, a)).collect(),
+        runs: samples
+            .iter()
+            .zip(activities)
+            .map(|(s, a)| Pressures::of(s, a))
+            .collect(),
     };
-    let samples: Vec<&[PeakSample]> = runs.iter().map(|(s, _)| *s).collect();
-    largest_between_centres(&samples, mesh, &|j| element_wear[j], &field, element_max)
+    largest_between_centres(samples, mesh, &|j| element_wear[j], &field, element_max)
 }
 
 #[cfg(test)]
@@ -429,7 +433,7 @@ mod tests {
             for_each_element_damage(&[activity], mesh.len(), |_, d| {
                 element_max = element_max.max(d.wear_kang2009)
             });
-            let found = kang2009_wear_max(&[(&kept, &activity)], &law, &mesh, element_max);
+            let found = kang2009_wear_max(&[&kept], &[activity], &law, &mesh, element_max);
             assert!(
                 (found / scanned - 1.0).abs() < 1e-7,
                 "rho {rho}: {found} against {scanned}"
