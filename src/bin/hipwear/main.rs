@@ -88,17 +88,8 @@ fn run_one(
     }
     let mut progress = run::Progress::new(!o.quiet && prepared.stride_count > 2.0);
     let result = run::run(&mut prepared, o.out.is_some(), &mut progress);
-    let swing = prepared
-        .model
-        .stats()
-        .swing_warning(prepared.model.params(), None)
-        .map(|w| format!("{prefix}{w}"));
-    let model_warnings = prepared
-        .model
-        .take_warnings()
-        .into_iter()
-        .map(|w| format!("{prefix}{w}"));
-    for w in model_warnings.chain(swing) {
+    for w in run::model_warnings(&mut prepared.model) {
+        let w = format!("{prefix}{w}");
         eprintln!("hipwear: warning: {w}");
         warnings.push(w);
     }

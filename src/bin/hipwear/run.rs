@@ -420,6 +420,15 @@ pub fn summarize(
     })
 }
 
+/// The warnings a finished run leaves in its model: the model's own (taken from it), then the
+/// swing of the head centre's path when it is large.
+pub fn model_warnings(model: &mut HipModel) -> Vec<String> {
+    let swing = model.stats().swing_warning(model.params(), None);
+    let mut warnings = model.take_warnings();
+    warnings.extend(swing);
+    warnings
+}
+
 /// A warning when surface updates run on a grid the user set finer than `accuracy` would
 /// choose (each update simulates a cycle, so the cost of the grid is paid once per update).
 pub fn slow_update_warning(model: &hipwear::HipModel) -> Option<String> {

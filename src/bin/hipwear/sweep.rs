@@ -2,7 +2,7 @@
 //! design in the layout of the paper's Tables 4 and 5.
 
 use crate::args::RunOptions;
-use crate::run::{in_parallel, prepare, run, Progress};
+use crate::run::{in_parallel, model_warnings, prepare, run, Progress};
 use hipwear::params::ParamSpec;
 use hipwear::summary::Summary;
 use std::fmt::Write;
@@ -73,10 +73,8 @@ pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summa
             let mut summary = crate::run::summarize(&p.model, started, &mut Progress::new(false)).map_err(failed)?;
             // The run's warnings (the gait's, the model's, the swing's) before the surface
             // updates', as `simulate` gives them.
-            let swing = p.model.stats().swing_warning(p.model.params(), None);
             let mut run_warnings = std::mem::take(&mut p.warnings);
-            run_warnings.extend(p.model.take_warnings());
-            run_warnings.extend(swing);
+            run_warnings.extend(model_warnings(&mut p.model));
             summary.warnings.splice(0..0, run_warnings);
             Ok(crate::run::with_span(summary, &p))
         })
