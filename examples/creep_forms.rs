@@ -19,8 +19,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut model = HipModel::builtin_walking(params, 1.0)?;
     model.set_kernel_threads(std::thread::available_parallelism().map_or(1, |n| n.get()));
     model.advance_to(1.1)?;
-    let totals = model.evolve_service(CreepForm::Totals)?;
-    let hardening = model.evolve_service(CreepForm::TimeHardening)?;
+    let totals = model.evolve_service(CreepForm::Totals)?.years;
+    let hardening = model.evolve_service(CreepForm::TimeHardening)?.years;
     println!("year  linear wear [mm]   creep, totals [mm]   creep, time hardening [mm]   (and its linear wear)");
     for (t, h) in totals.iter().zip(&hardening) {
         println!(

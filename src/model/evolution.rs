@@ -277,13 +277,15 @@ impl<'a> Placer<'a> {
     }
 }
 
-/// The state of the surface in service: per element, m, s and Pa s.
+/// The state of the surface in service: per element, m, s and Pa s; and the in-contact mean
+/// pressure of the cycle added last, Pa (0 where it never loads the element).
 struct SurfaceState {
     wear: Vec<f64>,
     creep: Vec<f64>,
     loaded_time: Vec<f64>,
     pressure_time: Vec<f64>,
     depth: Vec<f64>,
+    cycle_mean_pressure: Vec<f64>,
 }
 
 impl SurfaceState {
@@ -294,6 +296,7 @@ impl SurfaceState {
             loaded_time: vec![0.0; n],
             pressure_time: vec![0.0; n],
             depth: vec![0.0; n],
+            cycle_mean_pressure: vec![0.0; n],
         }
     }
 
@@ -314,8 +317,10 @@ impl SurfaceState {
         let stiffness = ContactLaw::from_params(p).stiffness;
         let (mut mean_max, mut rate_max) = (0.0f64, 0.0f64);
         for j in 0..self.depth.len() {
+            self.cycle_mean_pressure[j] = 0.0;
             if acc.contact_time[j] > 0.0 {
                 let d = element_damage(&activity, j);
+                self.cycle_mean_pressure[j] = d.mean_pressure;
                 mean_max = mean_max.max(d.mean_pressure);
                 // The wear per cycle of a pascal more on the element, m/Pa, times K/Gamma.
                 rate_max = rate_max.max(stiffness * d.wear_factor * d.distance);
@@ -345,6 +350,37 @@ impl SurfaceState {
     }
 }
 
+/// The cup surface at the end of a multi-year run, per element in the mesh's order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WornSurface {
+    /// Wear accumulated over the whole service, m (Eq. 32 or 33 of each block's cycle times
+    /// its cycles).
+    pub wear: Vec<f64>,
+    /// Wear of the last year of service, m.
+    pub last_year_wear: Vec<f64>,
+    /// Creep at the end of service, m (Eq. 34 of the loaded time and mean pressure over all of
+    /// it, never decreasing).
+    pub creep: Vec<f64>,
+    /// Depth at the end of service, wear plus creep, m: how far the surface lies outside the
+    /// original sphere.
+    pub depth: Vec<f64>,
+    /// Loaded time accumulated over the whole service, s.
+    pub loaded_time: Vec<f64>,
+    /// In-contact mean element pressure `sum(P dt)/sum(dt)`, Pa, of the last year's cycle
+    /// with the largest such pressure (the one that gives that year's `mean_pressure_max`);
+    /// 0 where that cycle never loads the element.
+    pub mean_pressure: Vec<f64>,
+}
+
+/// A multi-year run: each year's figures and the surface it leaves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Service {
+    /// The years of service, from the first.
+    pub years: Vec<YearFigures>,
+    /// The cup surface at the end of the last year.
+    pub surface: WornSurface,
+}
+
 /// Where a multi-year run stands: the update just done, of all the run's updates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct UpdateDone {
@@ -358,6 +394,7 @@ pub struct UpdateDone {
 
 /// Year by year with the surface updated on `schedule`, creep in `form`; `service_years`,
 /// `cycles_per_year` and the gait from `s`. `report` hears of every update as it is done.
+/// Returns the years and the surface they leave.
 /// Stops with [`ModelError::UnstableUpdate`] at a block whose update gain reaches
 /// [`UNSTABLE_GAIN`] (module docs).
 pub fn evolve(
@@ -365,9 +402,11 @@ pub fn evolve(
     schedule: &Schedule,
     form: CreepForm,
     report: &mut dyn FnMut(UpdateDone),
-) -> Result<Vec<YearFigures>, ModelError> {
+) -> Result<Service, ModelError> {
     let p = s.params;
     let mut state = SurfaceState::new(s.mesh.len());
+    let mut last_year_wear = vec![0.0; s.mesh.len()];
+    let mut year_mean_pressure = vec![0.0; s.mesh.len()];
     let mut years = Vec::new();
     let mut plan = Vec::new();
     let mut planned = 0.0;
@@ -405,7 +444,10 @@ pub fn evolve(
                     steady_cycles: largest_steady_block(rate),
                 });
             }
-            mean_max = mean_max.max(added.mean_pressure_max);
+            if added.mean_pressure_max > mean_max {
+                year_mean_pressure.copy_from_slice(&state.cycle_mean_pressure);
+                mean_max = added.mean_pressure_max;
+            }
             gain = gain.max(block_gain);
             peak = peak.max(cycle.peak_pressure);
             updates += 1;
@@ -415,7 +457,10 @@ pub fn evolve(
                 total,
             });
         }
-        let increments = state.wear.iter().zip(&wear_at_start).map(|(a, b)| a - b);
+        for (last, (a, b)) in last_year_wear.iter_mut().zip(state.wear.iter().zip(&wear_at_start)) {
+            *last = a - b;
+        }
+        let increments = last_year_wear.iter().copied();
         years.push(YearFigures {
             year,
             linear_wear: increments.clone().fold(0.0, f64::max),
@@ -428,7 +473,17 @@ pub fn evolve(
             gain_per_cycle: year_rate,
         });
     }
-    Ok(years)
+    Ok(Service {
+        years,
+        surface: WornSurface {
+            wear: state.wear,
+            last_year_wear,
+            creep: state.creep,
+            depth: state.depth,
+            loaded_time: state.loaded_time,
+            mean_pressure: year_mean_pressure,
+        },
+    })
 }
 
 /// The most cycles a block may hold without its update overshooting (gain at most 1), at a
@@ -460,8 +515,9 @@ impl HipModel {
     /// every `geometry_update_cycles` cycles (log-spaced blocks first), repeating the gait
     /// cycle this model was built with from its start over `cycle_period`; an interval too long
     /// for the design stops it with [`ModelError::UnstableUpdate`] (module docs), and
-    /// [`overshoot_warning`] tells of one that overshot.
-    pub fn evolve_service(&self, form: CreepForm) -> Result<Vec<YearFigures>, ModelError> {
+    /// [`overshoot_warning`] tells of one that overshot. Returns the years and the surface
+    /// they leave.
+    pub fn evolve_service(&self, form: CreepForm) -> Result<Service, ModelError> {
         self.evolve_service_reporting(form, &mut |_| {})
     }
 
@@ -471,7 +527,7 @@ impl HipModel {
         &self,
         form: CreepForm,
         report: &mut dyn FnMut(UpdateDone),
-    ) -> Result<Vec<YearFigures>, ModelError> {
+    ) -> Result<Service, ModelError> {
         let p = self.params();
         let (signal, spec) = self.signal();
         let setting = Setting {
@@ -608,9 +664,10 @@ mod tests {
         let mut model = HipModel::builtin_walking(p, 1.0).unwrap();
         model.advance_to(1.1).unwrap();
         let mut heard = Vec::new();
-        let years = model
+        let service = model
             .evolve_service_reporting(CreepForm::Totals, &mut |u| heard.push(u))
             .unwrap();
+        let years = &service.years;
         assert_eq!(years.len(), 2);
         let total = heard[0].total;
         assert_eq!(heard.len(), total, "{heard:?}");
@@ -620,7 +677,7 @@ mod tests {
             .all(|(k, u)| u.done == k + 1 && u.total == total));
         assert_eq!((heard[0].year, heard[total - 1].year), (1, 2));
         // The reporting run is the silent one.
-        assert_eq!(model.evolve_service(CreepForm::Totals).unwrap(), years);
+        assert_eq!(model.evolve_service(CreepForm::Totals).unwrap(), service);
     }
 
     #[test]

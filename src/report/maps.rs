@@ -1,7 +1,9 @@
-//! Per-element maps after one year of service: CSV (one row per element) and legacy VTK
-//! (the cup surface as quads with the fields as cell data, for ParaView or meshio).
+//! Per-element maps: CSV (one row per element) and legacy VTK (the cup surface as quads with
+//! the fields as cell data, for ParaView or meshio), of one year of service
+//! ([`ElementFields`]) and of the surface a multi-year run leaves ([`WornFields`]).
 
 use crate::math::PortableMath;
+use crate::model::evolution::WornSurface;
 use crate::model::HipModel;
 use crate::surface::damage::{for_each_element_damage, Activity};
 use crate::surface::mesh::CupMesh;
@@ -68,27 +70,103 @@ impl ElementFields {
         }
     }
 
-    fn named(&self) -> [(&'static str, &[f64]); 10] {
-        [
-            ("wear_kang2008_mm_per_yr", &self.wear_kang2008),
-            ("wear_kang2009_mm_per_yr", &self.wear_kang2009),
-            ("wear_constant_mm_per_yr", &self.wear_constant),
-            ("creep_mm", &self.creep),
-            ("total_penetration_mm", &self.total),
-            ("mean_pressure_MPa", &self.mean_pressure),
-            ("loaded_time_s_per_yr", &self.loaded_time),
-            ("cross_shear", &self.cross_shear),
-            ("wear_factor_mm3_per_Nm", &self.wear_factor),
-            ("sliding_distance_mm_per_cycle", &self.sliding_distance),
+    /// The fields as the maps' columns.
+    pub fn columns(&self) -> Vec<Column<'_>> {
+        vec![
+            Column::new("wear_kang2008[mm/yr]", "wear_kang2008_mm_per_yr", &self.wear_kang2008),
+            Column::new("wear_kang2009[mm/yr]", "wear_kang2009_mm_per_yr", &self.wear_kang2009),
+            Column::new("wear_constant[mm/yr]", "wear_constant_mm_per_yr", &self.wear_constant),
+            Column::new("creep[mm]", "creep_mm", &self.creep),
+            Column::new("total[mm]", "total_penetration_mm", &self.total),
+            Column::new("mean_pressure[MPa]", "mean_pressure_MPa", &self.mean_pressure),
+            Column::new("loaded_time[s/yr]", "loaded_time_s_per_yr", &self.loaded_time),
+            Column::new("cross_shear[1]", "cross_shear", &self.cross_shear),
+            Column::new("wear_factor[mm3/Nm]", "wear_factor_mm3_per_Nm", &self.wear_factor),
+            Column::new(
+                "sliding_distance[mm/cycle]",
+                "sliding_distance_mm_per_cycle",
+                &self.sliding_distance,
+            ),
         ]
     }
 }
 
-/// The per-element map as CSV: one row per element of the cup mesh, after one year of
-/// service (docs/model.md sections 5-7); positions in the cup frame (e1, e2, p), mm.
-pub fn maps_csv(mesh: &CupMesh, fields: &ElementFields) -> String {
-    let mut out = String::with_capacity(mesh.len() * 160);
-    out.push_str("theta[deg],phi[deg],x[mm],y[mm],z[mm],area[mm2],wear_kang2008[mm/yr],wear_kang2009[mm/yr],wear_constant[mm/yr],creep[mm],total[mm],mean_pressure[MPa],loaded_time[s/yr],cross_shear[1],wear_factor[mm3/Nm],sliding_distance[mm/cycle]\n");
+/// Per-element fields of the surface a multi-year run leaves
+/// ([`crate::model::evolution::WornSurface`]), in display units (mm, MPa, s).
+pub struct WornFields {
+    /// Wear over the whole service, mm.
+    pub wear: Vec<f64>,
+    /// Wear of the last year, mm.
+    pub last_year_wear: Vec<f64>,
+    /// Creep at the end of service, mm.
+    pub creep: Vec<f64>,
+    /// Total penetration (wear plus creep) at the end of service, mm.
+    pub total: Vec<f64>,
+    /// In-contact mean pressure of the last year's cycle with the largest, MPa.
+    pub mean_pressure: Vec<f64>,
+    /// Loaded time over the whole service, s.
+    pub loaded_time: Vec<f64>,
+}
+
+impl WornFields {
+    /// The fields of `surface`.
+    pub fn of(surface: &WornSurface) -> WornFields {
+        let scaled = |v: &[f64], factor: f64| v.iter().map(|x| x * factor).collect::<Vec<f64>>();
+        WornFields {
+            wear: scaled(&surface.wear, 1e3),
+            last_year_wear: scaled(&surface.last_year_wear, 1e3),
+            creep: scaled(&surface.creep, 1e3),
+            total: scaled(&surface.depth, 1e3),
+            mean_pressure: scaled(&surface.mean_pressure, 1e-6),
+            loaded_time: surface.loaded_time.clone(),
+        }
+    }
+
+    /// The fields as the maps' columns.
+    pub fn columns(&self) -> Vec<Column<'_>> {
+        vec![
+            Column::new("wear[mm]", "wear_mm", &self.wear),
+            Column::new("last_year_wear[mm]", "last_year_wear_mm", &self.last_year_wear),
+            Column::new("creep[mm]", "creep_mm", &self.creep),
+            Column::new("total[mm]", "total_penetration_mm", &self.total),
+            Column::new("mean_pressure[MPa]", "mean_pressure_MPa", &self.mean_pressure),
+            Column::new("loaded_time[s]", "loaded_time_s", &self.loaded_time),
+        ]
+    }
+}
+
+/// One per-element field of a map: its CSV header (name and unit), its VTK name and its
+/// values in the mesh's order.
+pub struct Column<'a> {
+    /// The CSV header, `name[unit]`.
+    pub header: &'static str,
+    /// The VTK scalar's name, `name_unit`.
+    pub vtk_name: &'static str,
+    /// One value per element.
+    pub values: &'a [f64],
+}
+
+impl<'a> Column<'a> {
+    /// A column of `values`.
+    pub fn new(header: &'static str, vtk_name: &'static str, values: &'a [f64]) -> Column<'a> {
+        Column {
+            header,
+            vtk_name,
+            values,
+        }
+    }
+}
+
+/// The per-element map as CSV: one row per element of the cup mesh (docs/model.md sections
+/// 5-7), positions in the cup frame (e1, e2, p), mm, then `columns`.
+pub fn maps_csv(mesh: &CupMesh, columns: &[Column]) -> String {
+    let mut out = String::with_capacity(mesh.len() * (60 + 14 * columns.len()));
+    out.push_str("theta[deg],phi[deg],x[mm],y[mm],z[mm],area[mm2]");
+    for c in columns {
+        out.push(',');
+        out.push_str(c.header);
+    }
+    out.push('\n');
     for row in 0..mesh.rows() {
         for col in 0..mesh.cols() {
             let j = row * mesh.cols() + col;
@@ -103,8 +181,8 @@ pub fn maps_csv(mesh: &CupMesh, fields: &ElementFields) -> String {
                 u.z,
                 mesh.area(j) * 1e6
             );
-            for (_, values) in fields.named() {
-                let _ = write!(out, ",{:.6e}", values[j]);
+            for c in columns {
+                let _ = write!(out, ",{:.6e}", c.values[j]);
             }
             out.push('\n');
         }
@@ -112,13 +190,16 @@ pub fn maps_csv(mesh: &CupMesh, fields: &ElementFields) -> String {
     out
 }
 
-/// The cup surface as a legacy VTK unstructured grid (read by ParaView, VTK and meshio):
-/// corner points in the cup frame (mm), one quad per element (the pole row's quads have two
-/// coincident corners), the fields as cell data.
-pub fn vtk(mesh: &CupMesh, fields: &ElementFields) -> String {
+/// The cup surface as a legacy VTK unstructured grid (read by ParaView, VTK and meshio),
+/// titled `what` (one line): corner points in the cup frame (mm), one quad per element (the
+/// pole row's quads have two coincident corners), the area and `columns` as cell data.
+pub fn vtk(mesh: &CupMesh, what: &str, columns: &[Column]) -> String {
     let (rows, cols) = (mesh.rows(), mesh.cols());
-    let mut out = String::with_capacity(mesh.len() * 200);
-    out.push_str("# vtk DataFile Version 3.0\nhipwear cup surface after one year of service (cup frame e1, e2, pole; mm)\nASCII\nDATASET UNSTRUCTURED_GRID\n");
+    let mut out = String::with_capacity(mesh.len() * (100 + 14 * columns.len()));
+    let _ = writeln!(
+        out,
+        "# vtk DataFile Version 3.0\nhipwear cup surface {what} (cup frame e1, e2, pole; mm)\nASCII\nDATASET UNSTRUCTURED_GRID"
+    );
     let _ = writeln!(out, "POINTS {} double", (rows + 1) * cols);
     let r = mesh.radius * 1e3;
     for i in 0..=rows {
@@ -157,9 +238,10 @@ pub fn vtk(mesh: &CupMesh, fields: &ElementFields) -> String {
     out.push_str(&"9\n".repeat(mesh.len()));
     let _ = writeln!(out, "CELL_DATA {}", mesh.len());
     let area: Vec<f64> = (0..mesh.len()).map(|j| mesh.area(j) * 1e6).collect();
-    for (name, values) in [("area_mm2", area.as_slice())].into_iter().chain(fields.named()) {
-        let _ = writeln!(out, "SCALARS {name} double 1\nLOOKUP_TABLE default");
-        for v in values {
+    let area = Column::new("area[mm2]", "area_mm2", &area);
+    for c in std::iter::once(&area).chain(columns) {
+        let _ = writeln!(out, "SCALARS {} double 1\nLOOKUP_TABLE default", c.vtk_name);
+        for v in c.values {
             let _ = writeln!(out, "{v:.6e}");
         }
     }

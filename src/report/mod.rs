@@ -8,6 +8,7 @@ pub mod maps;
 pub mod png;
 pub mod timeseries;
 
+use crate::model::evolution::WornSurface;
 use crate::model::HipModel;
 use crate::summary::Summary;
 use maps::maps_csv;
@@ -40,7 +41,10 @@ pub fn write_results(dir: &Path, model: &HipModel, run_time_s: f64) -> std::io::
     let summary = serde_json::to_string_pretty(&Summary::of(model, run_time_s)).map_err(std::io::Error::other)?;
     write_atomic(&dir.join("summary.json"), summary.as_bytes())?;
     let fields = maps::ElementFields::of(model);
-    write_atomic(&dir.join("maps.csv"), maps_csv(model.mesh(), &fields).as_bytes())
+    write_atomic(
+        &dir.join("maps.csv"),
+        maps_csv(model.mesh(), &fields.columns()).as_bytes(),
+    )
 }
 
 /// One run of a study: the model after its run and its recorded time series.
@@ -56,8 +60,15 @@ pub struct StudyRun<'a> {
 /// with every run's contact path drawn, and `yearly.png` when the summary has a `yearly`
 /// array. One run writes `timeseries.csv`; an activity mix
 /// writes `activity_K_timeseries.csv` for its K-th activity (from 1) and maps of the whole
-/// year. Returns the files written.
-pub fn write_study(dir: &Path, runs: &[StudyRun], summary: &Summary) -> std::io::Result<Vec<String>> {
+/// year. With `worn`, the surface a multi-year run leaves, it also writes `worn_surface.csv`,
+/// `worn_surface.vtk`, `worn_total_penetration.png` and `worn_mean_pressure.png`. Returns the
+/// files written.
+pub fn write_study(
+    dir: &Path,
+    runs: &[StudyRun],
+    summary: &Summary,
+    worn: Option<&WornSurface>,
+) -> std::io::Result<Vec<String>> {
     std::fs::create_dir_all(dir)?;
     let json = serde_json::to_string_pretty(summary).map_err(std::io::Error::other)? + "\n";
     let models: Vec<&HipModel> = runs.iter().map(|r| r.model).collect();
@@ -117,10 +128,37 @@ pub fn write_study(dir: &Path, runs: &[StudyRun], summary: &Summary) -> std::io:
             chart::yearly_png(years, &format!("years of service, {method}")),
         ));
     }
-    files.push(("maps.csv".into(), maps_csv(mesh, &fields).into_bytes()));
-    files.push(("maps.vtk".into(), maps::vtk(mesh, &fields).into_bytes()));
+    let columns = fields.columns();
+    files.push(("maps.csv".into(), maps_csv(mesh, &columns).into_bytes()));
+    files.push((
+        "maps.vtk".into(),
+        maps::vtk(mesh, "after one year of service", &columns).into_bytes(),
+    ));
     for (name, values, title, unit) in maps {
         files.push((name.into(), png::render_map(mesh, values, &paths, title, unit)));
+    }
+    if let Some(surface) = worn {
+        let years = models[0].params().service_years;
+        let span = if years == 1 {
+            "1 year".to_string()
+        } else {
+            format!("{years} years")
+        };
+        let worn = maps::WornFields::of(surface);
+        let columns = worn.columns();
+        files.push(("worn_surface.csv".into(), maps_csv(mesh, &columns).into_bytes()));
+        let what = format!("after {span} of service, updated by its wear and creep");
+        files.push(("worn_surface.vtk".into(), maps::vtk(mesh, &what, &columns).into_bytes()));
+        let total_title = format!("penetration after {span} (updated)");
+        let pressure_title = format!("mean pressure in year {years} (updated)");
+        files.push((
+            "worn_total_penetration.png".into(),
+            png::render_map(mesh, &worn.total, &[], &total_title, "mm"),
+        ));
+        files.push((
+            "worn_mean_pressure.png".into(),
+            png::render_map(mesh, &worn.mean_pressure, &[], &pressure_title, "MPa"),
+        ));
     }
     let mut written = Vec::new();
     for (name, bytes) in files {

@@ -70,8 +70,9 @@ fn line(image: &mut [u8], a: (f64, f64), b: (f64, f64), c: [u8; 3]) {
     }
 }
 
-/// Renders `values` (one per element, in `unit`) as a PNG with `title` and the contact paths
-/// `paths` (one per activity), each given as (polar angle, azimuth) pairs in rad.
+/// Renders `values` (one per element, in `unit`) as a PNG with `title` (up to 45 characters
+/// fit) and the contact paths `paths` (one per activity, none for none), each given as
+/// (polar angle, azimuth) pairs in rad.
 pub fn render_map(mesh: &CupMesh, values: &[f64], paths: &[Vec<(f64, f64)>], title: &str, unit: &str) -> Vec<u8> {
     let mut image = vec![255u8; WIDTH * HEIGHT * 3];
     let opening = mesh.row_bounds.last().map_or(1.0, |b| b.1);
@@ -152,7 +153,11 @@ pub fn render_map(mesh: &CupMesh, values: &[f64], paths: &[Vec<(f64, f64)>], tit
         WIDTH,
         12,
         HEIGHT - 14,
-        "seen from the cup pole: e1 right, e2 up, white: contact path",
+        if paths.is_empty() {
+            "seen from the cup pole: e1 right, e2 up"
+        } else {
+            "seen from the cup pole: e1 right, e2 up, white: contact path"
+        },
         [80, 80, 80],
         1,
     );

@@ -75,8 +75,22 @@ fn halving_the_recommended_interval_changes_the_result_by_less_than_2_percent() 
     }
 }
 
+/// The columns of a CSV file by their headers.
+fn columns(text: &str) -> std::collections::HashMap<String, Vec<f64>> {
+    let mut lines = text.lines();
+    let headers: Vec<String> = lines.next().unwrap().split(',').map(str::to_string).collect();
+    let mut out: std::collections::HashMap<String, Vec<f64>> =
+        headers.iter().map(|h| (h.clone(), Vec::new())).collect();
+    for line in lines {
+        for (h, v) in headers.iter().zip(line.split(',')) {
+            out.get_mut(h).unwrap().push(v.parse().unwrap());
+        }
+    }
+    out
+}
+
 #[test]
-fn the_yearly_rates_are_drawn_and_tabled() {
+fn the_years_are_drawn_and_tabled_and_the_worn_surface_is_mapped() {
     let dir = scratch("multiyear");
     let mut args = vec!["simulate", "--quiet", "--out", dir.to_str().unwrap()];
     args.extend_from_slice(&SETTINGS);
@@ -85,8 +99,71 @@ fn the_yearly_rates_are_drawn_and_tabled() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let table = String::from_utf8_lossy(&out.stdout);
     assert!(table.contains("cup surface updated by its wear and creep"), "{table}");
-    let png = std::fs::read(dir.join("yearly.png")).unwrap();
-    assert_eq!(&png[1..4], b"PNG");
+    for name in ["yearly.png", "worn_total_penetration.png", "worn_mean_pressure.png"] {
+        let png = std::fs::read(dir.join(name)).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "{name}");
+    }
+    // The worn surface's maps hold the last year's figures: its maxima and its volume.
+    let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    let last = summary["yearly"].as_array().unwrap().last().unwrap();
+    let maps = columns(&std::fs::read_to_string(dir.join("worn_surface.csv")).unwrap());
+    let largest = |h: &str| maps[h].iter().copied().fold(0.0, f64::max);
+    for (header, key) in [
+        ("last_year_wear[mm]", "linear_wear_mm"),
+        ("creep[mm]", "creep_mm"),
+        ("total[mm]", "total_penetration_mm"),
+        ("mean_pressure[MPa]", "mean_pressure_max_MPa"),
+    ] {
+        // The CSV's seven digits.
+        assert!(
+            rel(largest(header), f(last, key)) < 1e-6,
+            "{header}: {} vs {}",
+            largest(header),
+            f(last, key)
+        );
+    }
+    let volume: f64 = maps["last_year_wear[mm]"]
+        .iter()
+        .zip(&maps["area[mm2]"])
+        .map(|(h, a)| h * a)
+        .sum();
+    assert!(rel(volume, f(last, "volumetric_wear_mm3")) < 1e-5);
+    // Per element: the total is the wear plus the creep, and the last year's wear is part of
+    // the service's; the loaded time of two years is at most two years.
+    let n = maps["total[mm]"].len();
+    let at = |h: &str, j: usize| maps[h][j];
+    for j in 0..n {
+        let (wear, creep, total) = (at("wear[mm]", j), at("creep[mm]", j), at("total[mm]", j));
+        assert!((wear + creep - total).abs() <= 1e-6 * total.max(1e-9), "element {j}");
+        assert!(at("last_year_wear[mm]", j) <= wear * (1.0 + 1e-6), "element {j}");
+        assert!(at("loaded_time[s]", j) <= 2.0 * 1e6 * 1.1 * (1.0 + 1e-6), "element {j}");
+    }
+    // ParaView's file holds the same elements and fields.
+    let vtk = std::fs::read_to_string(dir.join("worn_surface.vtk")).unwrap();
+    assert!(vtk.contains(&format!("CELL_DATA {n}")));
+    for name in [
+        "wear_mm",
+        "last_year_wear_mm",
+        "creep_mm",
+        "total_penetration_mm",
+        "mean_pressure_MPa",
+        "loaded_time_s",
+    ] {
+        assert!(vtk.contains(&format!("SCALARS {name} double 1")), "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// One year without surface updates leaves no worn-surface maps: the surface is the original.
+#[test]
+fn a_run_without_updates_writes_no_worn_surface() {
+    let dir = scratch("no_updates");
+    let mut args = vec!["simulate", "--quiet", "--out", dir.to_str().unwrap()];
+    args.extend_from_slice(&SETTINGS);
+    let out = hipwear(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(dir.join("maps.csv").exists());
+    assert!(!dir.join("worn_surface.csv").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -169,7 +169,13 @@ fn simulate_mix(o: &RunOptions) -> ExitCode {
             series: &f.series,
         })
         .collect();
-    report_summary(o, &summary, &study, &format!("activity mix of {}", o.activities.len()))
+    report_summary(
+        o,
+        &summary,
+        &study,
+        None,
+        &format!("activity mix of {}", o.activities.len()),
+    )
 }
 
 fn simulate(o: &RunOptions) -> ExitCode {
@@ -185,7 +191,8 @@ fn simulate(o: &RunOptions) -> ExitCode {
         Ok(f) => f,
         Err(status) => return status,
     };
-    let mut summary = match run::summarize(&finished.prepared.model, started, &mut run::Progress::new(!o.quiet)) {
+    let (mut summary, worn) = match run::summarize(&finished.prepared.model, started, &mut run::Progress::new(!o.quiet))
+    {
         Ok(s) => s,
         Err(e) if e.is_validity_limit() => {
             eprintln!("hipwear: {e}");
@@ -226,7 +233,7 @@ fn simulate(o: &RunOptions) -> ExitCode {
         model: &finished.prepared.model,
         series: &finished.series,
     }];
-    report_summary(o, &summary, &study, &finished.prepared.label)
+    report_summary(o, &summary, &study, worn.as_ref(), &finished.prepared.label)
 }
 
 /// Each stride of a prepared trial simulated on its own, on all cores (one stride a core).
@@ -241,11 +248,18 @@ fn each_stride(p: &run::Prepared, quiet: bool) -> Vec<Result<hipwear::summary::S
     )
 }
 
-/// Writes the output folder (if asked) and prints the summary as JSON or as the table; the
-/// summary is printed even where the folder could not be written (exit status 1).
-fn report_summary(o: &RunOptions, summary: &Summary, study: &[hipwear::report::StudyRun], label: &str) -> ExitCode {
+/// Writes the output folder (if asked; with the maps of `worn`, the surface a multi-year run
+/// leaves, when there is one) and prints the summary as JSON or as the table; the summary is
+/// printed even where the folder could not be written (exit status 1).
+fn report_summary(
+    o: &RunOptions,
+    summary: &Summary,
+    study: &[hipwear::report::StudyRun],
+    worn: Option<&hipwear::model::evolution::WornSurface>,
+    label: &str,
+) -> ExitCode {
     let written = o.out.as_ref().map_or(Ok(()), |dir| {
-        hipwear::report::write_study(dir, study, summary)
+        hipwear::report::write_study(dir, study, summary, worn)
             .map(drop)
             .map_err(|e| format!("could not write the results to {}: {e}", dir.display()))
     });

@@ -6,6 +6,7 @@ use hipwear::gait::readers::{csv, opensim};
 use hipwear::gait::tabulated::TabulatedGait;
 use hipwear::gait::trial::{self, Plan, StrideChoice, TimeWindow};
 use hipwear::gait::{GaitSignal, LoadSpec};
+use hipwear::model::evolution::WornSurface;
 use hipwear::model::{HipModel, ModelError, RunWindow};
 use hipwear::params::{InputSource, LoadConvention, LoadFrame, Params};
 use hipwear::report::timeseries::{self, Row};
@@ -382,15 +383,16 @@ pub fn run(p: &mut Prepared, record: bool, progress: &mut Progress) -> Result<Ve
 
 /// The summary of a finished run; with `geometry_update_cycles` > 0 the years of service on
 /// the updated cup surface are simulated first (their time is part of `run_time_s`), and
-/// updates that overshot are warned of (printed, and in the summary's `warnings`).
-/// `progress` shows the surface updates (year and update) on a terminal.
+/// updates that overshot are warned of (printed, and in the summary's `warnings`); the surface
+/// they leave comes beside the summary. `progress` shows the surface updates (year and update)
+/// on a terminal.
 pub fn summarize(
     model: &HipModel,
     started: std::time::Instant,
     progress: &mut Progress,
-) -> Result<hipwear::summary::Summary, ModelError> {
-    let years = if model.params().geometry_update_cycles > 0 {
-        let years = model.evolve_service_reporting(hipwear::model::evolution::CreepForm::Totals, &mut |u| {
+) -> Result<(hipwear::summary::Summary, Option<WornSurface>), ModelError> {
+    let service = if model.params().geometry_update_cycles > 0 {
+        let service = model.evolve_service_reporting(hipwear::model::evolution::CreepForm::Totals, &mut |u| {
             let what = format!(
                 "year {} of {}, surface update {} of {}",
                 u.year,
@@ -401,22 +403,23 @@ pub fn summarize(
             progress.show(u.done as f64, u.total as f64, &what);
         });
         progress.finish();
-        Some(years?)
+        Some(service?)
     } else {
         None
     };
     let summary = hipwear::summary::Summary::of(model, started.elapsed().as_secs_f64());
-    Ok(match years {
-        Some(years) => {
-            let mut summary = summary.with_evolution(&years);
-            let overshoot = hipwear::model::evolution::overshoot_warning(&years, model.params().geometry_update_cycles);
+    Ok(match service {
+        Some(service) => {
+            let years = &service.years;
+            let mut summary = summary.with_evolution(years);
+            let overshoot = hipwear::model::evolution::overshoot_warning(years, model.params().geometry_update_cycles);
             if let Some(w) = overshoot {
                 eprintln!("hipwear: warning: {w}");
                 summary.warnings.push(w);
             }
-            summary
+            (summary, Some(service.surface))
         }
-        None => summary,
+        None => (summary, None),
     })
 }
 

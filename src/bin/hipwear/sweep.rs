@@ -70,7 +70,8 @@ pub fn run_all(designs: &[Design], jobs: usize, quiet: bool) -> Result<Vec<Summa
                 (status, format!("design {}: {e}", describe(&design.values)))
             };
             run(&mut p, false, &mut Progress::new(false)).map_err(failed)?;
-            let mut summary = crate::run::summarize(&p.model, started, &mut Progress::new(false)).map_err(failed)?;
+            let (mut summary, _) =
+                crate::run::summarize(&p.model, started, &mut Progress::new(false)).map_err(failed)?;
             // The run's warnings (the gait's, the model's, the swing's) before the surface
             // updates', as `simulate` gives them.
             let mut run_warnings = std::mem::take(&mut p.warnings);
