@@ -221,7 +221,7 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
 /// The note of a run on an updated surface whose grid is chosen from `accuracy`: the target
 /// covers its year-by-year figures but each year's largest mean pressure (docs/accuracy.md,
 /// "Years on an updated surface" and the check's ten-year case).
-const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target does not cover each year's largest mean pressure on the updated surface: it is the largest value of one element on a worn surface, whose pressure carries the error of its depth some 30 times over (in the study's ten years at the default accuracy it is 1.1e-3 from the reference, and 3.2e-4 at --set accuracy=1e-4); the other year-by-year figures are covered, within 0.13 of the target there (docs/accuracy.md, \"Years on an updated surface\")";
+const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target does not cover each year's largest mean pressure on the updated surface: it is the largest value of one element, on a bend of the worn surface's depth narrower than the grid's rows that the pressure magnifies some 30 times (in the study's ten years at the default accuracy it is 1.1e-3 from the reference, and 3.2e-4 at --set accuracy=1e-4); the other year-by-year figures are covered, within 0.13 of the target there (docs/accuracy.md, \"Years on an updated surface\")";
 
 /// Adds the span keys of a run to its summary: `window_s`, `stride_count`, and `strides`
 /// when the run is one stride (its own figures).
