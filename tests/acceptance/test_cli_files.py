@@ -57,3 +57,23 @@ def test_maps_vtk_is_read_by_meshio(tmp_path):
     assert np.concatenate(mesh.cell_data["creep_mm"]).max() > 0.05
     radius = np.linalg.norm(mesh.points, axis=1)
     assert np.allclose(radius, 14.08, atol=1e-5)
+
+
+def test_the_worn_surface_vtk_is_read_by_meshio(tmp_path):
+    out = subprocess.run([CLI, "simulate", "--quiet", "--set", "mesh_resolution=45", "--set", "wear_sample_interval=1e-3",
+                          "--set", "service_years=2", "--set", "geometry_update_cycles=500000", "--out", str(tmp_path)],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    import json
+    with open(os.path.join(tmp_path, "summary.json")) as f:
+        last = json.load(f)["yearly"][-1]
+    mesh = meshio.read(os.path.join(tmp_path, "worn_surface.vtk"))
+    cells = sum(len(block.data) for block in mesh.cells)
+    assert cells == 23 * 90
+    field = {name: np.concatenate(mesh.cell_data[name]) for name in
+             ["wear_mm", "last_year_wear_mm", "creep_mm", "total_penetration_mm", "mean_pressure_MPa", "area_mm2"]}
+    assert rel(field["total_penetration_mm"].max(), last["total_penetration_mm"]) < 1e-6
+    assert rel(field["mean_pressure_MPa"].max(), last["mean_pressure_max_MPa"]) < 1e-6
+    volume = (field["last_year_wear_mm"] * field["area_mm2"]).sum()
+    assert rel(volume, last["volumetric_wear_mm3"]) < 1e-5
+    assert np.allclose(field["wear_mm"] + field["creep_mm"], field["total_penetration_mm"], rtol=1e-6, atol=1e-12)
