@@ -238,10 +238,17 @@ impl Instance {
                 Box::new(host)
             }
         };
+        // The samples are kept only for a summary, and only where the run's end reserves
+        // their room at once (no allocation while stepping).
+        let keeps_samples = !params.results_dir.is_empty() && window.end.is_some();
         let mut model = HipModel::new(params, signal, window).map_err(|e| e.to_string())?;
         model.set_kernel_threads(kernel_threads());
-        // The FMU gives no summary, so the samples are not kept (a host's run has no end).
-        model.stop_recording_samples();
+        // Without `results_dir` the FMU gives no summary, so the samples are not kept; with it
+        // and a stop time, they are, so that the summary it writes at fmi2Terminate finds its
+        // maxima between the element centres as the CLI's does (else it says it could not).
+        if !keeps_samples {
+            model.stop_recording_samples();
+        }
         self.current.last_successful_time = model.time();
         self.current.model = Some(model);
         Ok(())

@@ -35,10 +35,16 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     result
 }
 
-/// Writes `summary.json` and `maps.csv` into `dir` (created if missing), each atomically.
+/// Writes `summary.json` and `maps.csv` into `dir` (created if missing), each atomically. The
+/// summary's `warnings` say so where the model kept too few samples for the maxima between
+/// the element centres ([`crate::surface::SampleRecord::shortfall_note`]).
 pub fn write_results(dir: &Path, model: &HipModel, run_time_s: f64) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
-    let summary = serde_json::to_string_pretty(&Summary::of(model, run_time_s)).map_err(std::io::Error::other)?;
+    let mut summary = Summary::of(model, run_time_s);
+    summary
+        .warnings
+        .extend(model.sample_record().shortfall_note().map(str::to_string));
+    let summary = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
     write_atomic(&dir.join("summary.json"), summary.as_bytes())?;
     let fields = maps::ElementFields::of(model);
     write_atomic(

@@ -35,6 +35,10 @@ pub const MAX_RECORDED_SAMPLES: usize = 1 << 20;
 /// The warning of a run whose samples were too many to keep.
 pub const RECORD_FULL: &str = "the run took more than 1048576 wear samples, too many to keep, so its max_sliding_distance_mm and linear_wear_mm_per_year[kang2009] are the largest elements', which fall short of the surface's by up to the field's gradient times an element (docs/accuracy.md, \"Maxima between the element centres\"); run fewer cycles for the surface's";
 
+/// The note of a summary whose model kept no samples: an FMU run without a stop time, or a
+/// model restored from an FMU's serialized state.
+pub const RECORD_OFF: &str = "the run kept no wear samples (an FMU run without a stop time, or one restored from a serialized FMU state), so its max_sliding_distance_mm and linear_wear_mm_per_year[kang2009] are the largest elements', which fall short of the surface's by up to the field's gradient times an element (docs/accuracy.md, \"Maxima between the element centres\")";
+
 /// The contact path's slip of a sample in contact-path mode, which every element in contact
 /// shares.
 #[derive(Debug, Clone, Copy, PartialEq)]

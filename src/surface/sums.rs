@@ -53,6 +53,17 @@ pub enum SampleRecord {
 }
 
 impl SampleRecord {
+    /// Why a summary of this record's run takes the largest elements' sliding distance and
+    /// Kang 2009 wear instead of the surface's ([`super::peak_search::RECORD_FULL`],
+    /// [`super::peak_search::RECORD_OFF`]); `None` when every sample is kept.
+    pub fn shortfall_note(&self) -> Option<&'static str> {
+        match self {
+            SampleRecord::Whole(..) => None,
+            SampleRecord::Full => Some(super::peak_search::RECORD_FULL),
+            SampleRecord::Off => Some(super::peak_search::RECORD_OFF),
+        }
+    }
+
     /// Keeps the samples of `batch` (the next ones applied).
     fn keep(&mut self, batch: &Batch) {
         if let SampleRecord::Whole(kept, expected) = self {

@@ -446,6 +446,83 @@ fn the_builtin_cycle_gives_the_clis_annual_wear() {
     );
 }
 
+/// The summary the FMU writes at fmi2Terminate of the 22 mm head at 300 um (`results_dir`,
+/// a stop time): `stop` the experiment's stop time, or none.
+fn summary_written_by_the_fmu(stop: Option<f64>) -> (serde_json::Value, Vec<f64>) {
+    let dir = std::env::temp_dir().join(format!("hipwear-fmu-summary-{}-{stop:?}", std::process::id()));
+    let fmu = Fmu::ours();
+    let text = CString::new(dir.to_str().unwrap()).unwrap();
+    let p = text.as_ptr();
+    unsafe { assert_eq!(fmi2SetString(fmu.c, &vr("results_dir"), 1, &p), OK) };
+    assert_eq!(fmu.set_integer("input_source", 2), OK);
+    assert_eq!(fmu.set_real("head_diameter", 0.022), OK);
+    assert_eq!(fmu.set_real("radial_clearance", 300e-6), OK);
+    fmu.init(0.0, stop);
+    for k in 0..1100 {
+        assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
+    }
+    unsafe { assert_eq!(fmi2Terminate(fmu.c), OK) };
+    let summary = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    // The largest element's Kang 2009 wear, from the map's column.
+    let maps = std::fs::read_to_string(dir.join("maps.csv")).unwrap();
+    let column = maps
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|h| h == "wear_kang2009[mm/yr]")
+        .unwrap();
+    let wear: Vec<f64> = maps
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(column).unwrap().parse().unwrap())
+        .collect();
+    std::fs::remove_dir_all(&dir).ok();
+    (summary, wear)
+}
+
+#[test]
+fn the_summary_written_at_terminate_finds_the_maxima_between_the_centres_as_the_clis() {
+    // The design whose largest Eq. 33 wear lies on the edge of the always-loaded region.
+    let mut model = HipModel::builtin_walking(
+        Params {
+            head_diameter: 0.022,
+            radial_clearance: 300e-6,
+            ..Params::default()
+        },
+        1.0,
+    )
+    .unwrap();
+    model.advance_to(1.1).unwrap();
+    let cli = Summary::of(&model, 0.0);
+    let (fmu, elements) = summary_written_by_the_fmu(Some(1.1));
+    let element_max = elements.iter().copied().fold(0.0, f64::max);
+    let kang2009 = fmu["linear_wear_mm_per_year"]["kang2009"].as_f64().unwrap();
+    assert_eq!(kang2009, cli.linear_wear_mm_per_year["kang2009"]);
+    assert_eq!(
+        fmu["max_sliding_distance_mm"].as_f64().unwrap(),
+        cli.max_sliding_distance_mm
+    );
+    assert!(
+        kang2009 > element_max * 1.001,
+        "{kang2009} against the element's {element_max}"
+    );
+    assert_eq!(fmu["warnings"].as_array().unwrap().len(), 0, "{}", fmu["warnings"]);
+    // Without a stop time the samples are not kept, and the summary says what that costs.
+    let (open_ended, elements) = summary_written_by_the_fmu(None);
+    let element_max = elements.iter().copied().fold(0.0, f64::max);
+    let kang2009 = open_ended["linear_wear_mm_per_year"]["kang2009"].as_f64().unwrap();
+    assert!(
+        (kang2009 / element_max - 1.0).abs() < 1e-6,
+        "{kang2009} against {element_max}"
+    );
+    let warnings = open_ended["warnings"].as_array().unwrap();
+    assert!(
+        warnings.len() == 1 && warnings[0].as_str().unwrap().contains("kept no wear samples"),
+        "{warnings:?}"
+    );
+}
+
 #[test]
 fn two_instances_in_two_threads_equal_one_after_the_other() {
     let run = || {
