@@ -10,7 +10,7 @@ use super::variables::fmu_defaults;
 use crate::gait::host::{InputDerivatives, HOST_INPUTS, MAX_INPUT_ORDER};
 use crate::gait::{BuiltinWalking, GaitSignal, HostInput, LoadSpec};
 use crate::model::{HipModel, ModelError, RunWindow, Violation};
-use crate::params::{InputSource, Params};
+use crate::params::{InputSource, Params, WearLaw};
 use crate::surface::DamageFigures;
 
 /// One FMU instance.
@@ -45,6 +45,10 @@ const NO_DERIVATIVES: InputDerivativesSet = [[None; MAX_INPUT_ORDER]; HOST_INPUT
 /// Tolerance on the communication point: `fmi2DoStep`'s `currentCommunicationPoint` must be
 /// the instance's time within this fraction of max(|t|, h), s/s.
 const TIME_MATCH: f64 = 1e-9;
+
+/// Logged (category `logEvents`) when a run selects Eq. 33: the outputs take its largest
+/// element, where the CLI's summary searches between the element centres.
+pub const KANG2009_OUTPUTS_ARE_ELEMENTS: &str = "wear_law = kang2009: wear_depth_max and annual_wear_depth are the largest element's Eq. 33 wear; where that law's largest wear lies on the edge of the always-loaded region they fall short of the surface's maximum, which the CLI's summary and the summary.json of results_dir give (on the 22 mm head at 300 um at the default accuracy by 4.4e-3: docs/accuracy.md, \"Maxima between the element centres\")";
 
 impl Instance {
     /// A new instance, after the GUID has been checked by the caller.
@@ -210,6 +214,9 @@ impl Instance {
         }
         if let Some(text) = replaced {
             self.event(&text);
+        }
+        if params.wear_law == WearLaw::Kang2009 {
+            self.event(KANG2009_OUTPUTS_ARE_ELEMENTS);
         }
         let c = &self.current;
         if params.geometry_update_cycles != 0 {

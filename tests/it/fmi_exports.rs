@@ -674,6 +674,24 @@ fn a_host_tolerance_that_replaces_relative_tolerance_is_logged() {
 }
 
 #[test]
+fn a_run_under_kang2009_logs_that_its_outputs_are_the_largest_elements() {
+    let logged_with = |law: i32| {
+        let fmu = Fmu::ours();
+        assert_eq!(fmu.set_integer("wear_law", law), OK);
+        unsafe { assert_eq!(fmi2SetDebugLogging(fmu.c, 1, 0, null()), OK) };
+        fmu.init(0.0, None);
+        let logged: Vec<String> = fmu.messages.lock().unwrap().iter().map(|m| m.2.clone()).collect();
+        logged
+            .iter()
+            .any(|m| m == hipwear::fmi2::instance::KANG2009_OUTPUTS_ARE_ELEMENTS)
+    };
+    // The enumeration's items from 1: kang2008, kang2009, constant.
+    assert!(logged_with(2));
+    assert!(!logged_with(1));
+    assert!(!logged_with(3));
+}
+
+#[test]
 fn reset_returns_to_the_instantiated_state() {
     let fmu = builtin_cycle(45);
     unsafe { assert_eq!(fmi2Reset(fmu.c), OK) };
