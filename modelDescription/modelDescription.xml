@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="hipwear" guid="{c2ec0e3d-5d13-7498-f240-eb815699bacf}" description="Wear and creep of a metal-on-polyethylene hip implant (Askari and Andersen 2019)" generationTool="hipwear 0.1.0" version="0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="hipwear" guid="{a81f0720-f476-5757-5505-aacd1b4b6b18}" description="Wear and creep of a metal-on-polyethylene hip implant (Askari and Andersen 2019)" generationTool="hipwear 0.1.0" version="0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="hipwear" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/yr"/>
@@ -276,7 +276,7 @@
     <ScalarVariable name="dislocation_force_threshold" valueReference="1036" description="contact force below which leaving the cup is no dislocation" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="results_dir" valueReference="1037" description="folder for result files at the end of an FMU run (&quot;&quot;: none)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="results_dir" valueReference="1037" description="folder for summary.json and maps.csv, written at the end of an FMU run (&quot;&quot;: none)" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
   </ModelVariables>

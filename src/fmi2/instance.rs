@@ -4,6 +4,7 @@
 //! [`super::access`]; the C boundary is in [`super::exports`].
 
 use super::logging::{status_category, HostLogger, Log};
+use super::run_warnings::RunWarnings;
 use super::snapshot::{kernel_threads, Experiment, InputDerivativesSet, Snapshot};
 use super::state::{allowed, FmiState, Status};
 use super::variables::fmu_defaults;
@@ -23,6 +24,8 @@ pub struct Instance {
     /// Whether a host-driven model left initialization with no load set: a dislocation then
     /// gets the hint of docs/coupling.md, "Start the FMU under its first load".
     pub(super) started_unloaded: bool,
+    /// The warnings the run logged, for the summary of `results_dir`.
+    pub(super) run_warnings: RunWarnings,
     pub(super) strings: Vec<std::ffi::CString>,
     #[cfg(feature = "test-hooks")]
     pub(super) panic_armed: bool,
@@ -72,6 +75,7 @@ impl Instance {
             },
             damage_cache: None,
             started_unloaded: false,
+            run_warnings: RunWarnings::default(),
             strings: Vec::new(),
             #[cfg(feature = "test-hooks")]
             panic_armed: false,
@@ -200,6 +204,7 @@ impl Instance {
     pub(super) fn build_model(&mut self) -> Result<(), String> {
         self.current.model = None;
         self.damage_cache = None;
+        self.run_warnings.clear();
         let c = &self.current;
         let mut params = c.params.clone();
         let mut replaced = None;
@@ -326,6 +331,7 @@ impl Instance {
         }
         for w in &warnings {
             self.log.message(Status::Warning, "logStatusWarning", w);
+            self.run_warnings.push(w);
         }
         match result {
             Ok(()) if warnings.is_empty() => Status::Ok,
@@ -362,6 +368,7 @@ impl Instance {
             Some(w) => {
                 self.log
                     .message(Status::Warning, "logStatusWarning", &format!("fmi2Terminate: {w}"));
+                self.run_warnings.push(w);
                 Status::Warning
             }
             None => Status::Ok,
@@ -375,7 +382,8 @@ impl Instance {
         };
         model.apply_pending_samples();
         let model = &*model;
-        match crate::report::write_results(std::path::Path::new(&dir), model, self.current.run_time) {
+        let warnings = self.run_warnings.sentences();
+        match crate::report::write_results(std::path::Path::new(&dir), model, self.current.run_time, &warnings) {
             Ok(()) => {
                 self.event(&format!("results written to {dir}"));
                 done
@@ -397,6 +405,7 @@ impl Instance {
         let fresh = Instance::new(String::new(), None, false);
         self.current = fresh.current;
         self.damage_cache = None;
+        self.run_warnings.clear();
         Status::Ok
     }
 

@@ -6,6 +6,7 @@ pub mod access;
 pub mod docs;
 pub mod instance;
 pub mod logging;
+pub mod run_warnings;
 pub mod snapshot;
 pub mod state;
 pub mod variables;

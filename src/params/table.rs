@@ -307,7 +307,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         display_unit: None,
         kind: ParamKind::Text,
         tunable: false,
-        description: "folder for result files at the end of an FMU run (\"\": none)",
+        description: "folder for summary.json and maps.csv, written at the end of an FMU run (\"\": none)",
         get: |p| ParamValue::Text(p.results_dir.clone()),
         set: |p, v| match v {
             ParamValue::Text(s) => {

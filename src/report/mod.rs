@@ -36,11 +36,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 }
 
 /// Writes `summary.json` and `maps.csv` into `dir` (created if missing), each atomically. The
-/// summary's `warnings` say so where the model kept too few samples for the maxima between
-/// the element centres ([`crate::surface::SampleRecord::shortfall_note`]).
-pub fn write_results(dir: &Path, model: &HipModel, run_time_s: f64) -> std::io::Result<()> {
+/// summary's `warnings` are `warnings` (those the run logged), then a note where the model
+/// kept too few samples for the maxima between the element centres
+/// ([`crate::surface::SampleRecord::shortfall_note`]).
+pub fn write_results(dir: &Path, model: &HipModel, run_time_s: f64, warnings: &[String]) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     let mut summary = Summary::of(model, run_time_s);
+    summary.warnings = warnings.to_vec();
     summary
         .warnings
         .extend(model.sample_record().shortfall_note().map(str::to_string));

@@ -778,6 +778,50 @@ fn results_are_written_at_terminate() {
 }
 
 #[test]
+fn the_summary_written_at_terminate_holds_the_warnings_the_run_logged() {
+    let dir = std::env::temp_dir().join(format!("hipwear-fmu-warnings-{}", std::process::id()));
+    let fmu = Fmu::ours();
+    let text = CString::new(dir.to_str().unwrap()).unwrap();
+    let p = text.as_ptr();
+    unsafe { assert_eq!(fmi2SetString(fmu.c, &vr("results_dir"), 1, &p), OK) };
+    assert_eq!(fmu.set_integer("mesh_resolution", 16), OK);
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 1, 0.01), OK);
+        assert_eq!(fmi2EnterInitializationMode(fmu.c), OK);
+    }
+    assert_eq!(fmu.set_real("hip_force_y", 2000.0), OK);
+    unsafe { assert_eq!(fmi2ExitInitializationMode(fmu.c), OK) };
+    // Two episodes of flexion in degrees sent as radians, each logged.
+    for (k, flexion) in [30.0, 0.3, 30.0, 0.3].into_iter().enumerate() {
+        assert_eq!(fmu.set_real("hip_flexion", flexion), OK);
+        fmu.step(k as f64 * 1e-3, 1e-3);
+    }
+    unsafe { assert_eq!(fmi2Terminate(fmu.c), OK) };
+    let logged: Vec<String> = fmu
+        .messages
+        .lock()
+        .unwrap()
+        .iter()
+        .filter(|m| m.0 == 1)
+        .map(|m| m.2.clone())
+        .collect();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    let warnings: Vec<&str> = summary["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    // Each episode's sentence once, as logged (fmi2Terminate's own under its prefix).
+    let flexion = warnings.iter().filter(|w| w.contains("hip_flexion = 30 rad")).count();
+    assert_eq!(flexion, 2, "{warnings:?}");
+    let unprefixed: Vec<&str> = logged.iter().map(|m| m.trim_start_matches("fmi2Terminate: ")).collect();
+    assert_eq!(warnings, unprefixed);
+}
+
+#[test]
 fn the_fmu_refuses_surface_updates_with_a_sentence() {
     let fmu = Fmu::ours();
     assert_eq!(fmu.set_integer("geometry_update_cycles", 250_000), OK);
