@@ -11,6 +11,7 @@ pub mod timeseries;
 use crate::model::evolution::WornSurface;
 use crate::model::HipModel;
 use crate::summary::Summary;
+use crate::surface::CupMesh;
 use maps::maps_csv;
 use std::io::Write as _;
 use std::path::Path;
@@ -146,27 +147,7 @@ pub fn write_study(
         files.push((name.into(), png::render_map(mesh, values, &paths, title, unit)));
     }
     if let Some(surface) = worn {
-        let years = models[0].params().service_years;
-        let span = if years == 1 {
-            "1 year".to_string()
-        } else {
-            format!("{years} years")
-        };
-        let worn = maps::WornFields::of(surface);
-        let columns = worn.columns();
-        files.push(("worn_surface.csv".into(), maps_csv(mesh, &columns).into_bytes()));
-        let what = format!("after {span} of service, updated by its wear and creep");
-        files.push(("worn_surface.vtk".into(), maps::vtk(mesh, &what, &columns).into_bytes()));
-        let total_title = format!("penetration after {span} (updated)");
-        let pressure_title = format!("mean pressure in year {years} (updated)");
-        files.push((
-            "worn_total_penetration.png".into(),
-            png::render_map(mesh, &worn.total, &[], &total_title, "mm"),
-        ));
-        files.push((
-            "worn_mean_pressure.png".into(),
-            png::render_map(mesh, &worn.mean_pressure, &[], &pressure_title, "MPa"),
-        ));
+        files.extend(worn_files(mesh, surface, models[0].params().service_years));
     }
     let mut written = Vec::new();
     for (name, bytes) in files {
@@ -174,4 +155,32 @@ pub fn write_study(
         written.push(name);
     }
     Ok(written)
+}
+
+/// The files of the surface `service_years` of service leave: `worn_surface.csv`,
+/// `worn_surface.vtk`, and the PNG maps of its total penetration and its last year's mean
+/// pressure (without a contact path, which is the first cycle's on the original surface).
+fn worn_files(mesh: &CupMesh, surface: &WornSurface, service_years: u32) -> Vec<(String, Vec<u8>)> {
+    let span = if service_years == 1 {
+        "1 year".to_string()
+    } else {
+        format!("{service_years} years")
+    };
+    let worn = maps::WornFields::of(surface);
+    let columns = worn.columns();
+    let what = format!("after {span} of service, updated by its wear and creep");
+    let total_title = format!("penetration after {span} (updated)");
+    let pressure_title = format!("mean pressure in year {service_years} (updated)");
+    vec![
+        ("worn_surface.csv".into(), maps_csv(mesh, &columns).into_bytes()),
+        ("worn_surface.vtk".into(), maps::vtk(mesh, &what, &columns).into_bytes()),
+        (
+            "worn_total_penetration.png".into(),
+            png::render_map(mesh, &worn.total, &[], &total_title, "mm"),
+        ),
+        (
+            "worn_mean_pressure.png".into(),
+            png::render_map(mesh, &worn.mean_pressure, &[], &pressure_title, "MPa"),
+        ),
+    ]
 }
