@@ -58,8 +58,8 @@ simulate   runs a gait (default: the builtin walking cycle, docs/model.md sectio
   --period T       repeat the file's span with this period, s (at most the span)
   --json           print the summary as one JSON object on stdout, nothing else
   --out DIR        write summary.json, timeseries.csv, maps.csv, maps.vtk and PNG maps
-                   (wear, creep, total penetration, mean pressure) into DIR; with surface
-                   updates also yearly.png and the worn surface's maps (worn_surface.csv)
+                   (wear, creep, total penetration, mean pressure) into DIR; with years of
+                   service also yearly.png, with surface updates the worn surface's maps
   --params FILE    parameters from a TOML (.toml) or JSON (.json) file
   --set NAME=VALUE set one parameter: SI number, or with a unit suffix (45deg, 28mm, 80um,
                    0.5GPa), or an item name for enumerations (wear_law=kang2009); applied
