@@ -451,9 +451,7 @@ fn the_builtin_cycle_gives_the_clis_annual_wear() {
 fn summary_written_by_the_fmu(stop: Option<f64>) -> (serde_json::Value, Vec<f64>) {
     let dir = std::env::temp_dir().join(format!("hipwear-fmu-summary-{}-{stop:?}", std::process::id()));
     let fmu = Fmu::ours();
-    let text = CString::new(dir.to_str().unwrap()).unwrap();
-    let p = text.as_ptr();
-    unsafe { assert_eq!(fmi2SetString(fmu.c, &vr("results_dir"), 1, &p), OK) };
+    assert_eq!(fmu.set_string("results_dir", dir.to_str().unwrap()), OK);
     assert_eq!(fmu.set_integer("input_source", 2), OK);
     assert_eq!(fmu.set_real("head_diameter", 0.022), OK);
     assert_eq!(fmu.set_real("radial_clearance", 300e-6), OK);
@@ -751,9 +749,7 @@ fn log_categories_are_honoured() {
 fn results_are_written_at_terminate() {
     let dir = std::env::temp_dir().join(format!("hipwear-fmu-results-{}", std::process::id()));
     let fmu = Fmu::ours();
-    let text = CString::new(dir.to_str().unwrap()).unwrap();
-    let p = text.as_ptr();
-    unsafe { assert_eq!(fmi2SetString(fmu.c, &vr("results_dir"), 1, &p), OK) };
+    assert_eq!(fmu.set_string("results_dir", dir.to_str().unwrap()), OK);
     assert_eq!(fmu.set_integer("mesh_resolution", 16), OK);
     fmu.init(0.0, None);
     assert_eq!(fmu.step(0.0, 0.01), OK);
@@ -766,9 +762,7 @@ fn results_are_written_at_terminate() {
     std::fs::remove_dir_all(&dir).ok();
     // An unwritable folder is a logged error; the outputs stay readable.
     let fmu = Fmu::ours();
-    let text = CString::new("/proc/hipwear-cannot-write-here").unwrap();
-    let p = text.as_ptr();
-    unsafe { assert_eq!(fmi2SetString(fmu.c, &vr("results_dir"), 1, &p), OK) };
+    assert_eq!(fmu.set_string("results_dir", "/proc/hipwear-cannot-write-here"), OK);
     assert_eq!(fmu.set_integer("mesh_resolution", 16), OK);
     fmu.init(0.0, None);
     assert_eq!(fmu.step(0.0, 0.01), OK);
@@ -781,9 +775,7 @@ fn results_are_written_at_terminate() {
 fn the_summary_written_at_terminate_holds_the_warnings_the_run_logged() {
     let dir = std::env::temp_dir().join(format!("hipwear-fmu-warnings-{}", std::process::id()));
     let fmu = Fmu::ours();
-    let text = CString::new(dir.to_str().unwrap()).unwrap();
-    let p = text.as_ptr();
-    unsafe { assert_eq!(fmi2SetString(fmu.c, &vr("results_dir"), 1, &p), OK) };
+    assert_eq!(fmu.set_string("results_dir", dir.to_str().unwrap()), OK);
     assert_eq!(fmu.set_integer("mesh_resolution", 16), OK);
     unsafe {
         assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 1, 0.01), OK);

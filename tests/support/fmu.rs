@@ -94,6 +94,12 @@ impl Fmu {
         unsafe { fmi2SetInteger(self.c, &vr(name), 1, &value) }
     }
 
+    pub fn set_string(&self, name: &str, value: &str) -> u32 {
+        let text = CString::new(value).unwrap();
+        let p = text.as_ptr();
+        unsafe { fmi2SetString(self.c, &vr(name), 1, &p) }
+    }
+
     pub fn real(&self, name: &str) -> f64 {
         let mut v = f64::NAN;
         assert_eq!(unsafe { fmi2GetReal(self.c, &vr(name), 1, &mut v) }, OK, "get {name}");
