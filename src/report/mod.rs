@@ -37,16 +37,19 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 }
 
 /// Writes `summary.json` and `maps.csv` into `dir` (created if missing), each atomically. The
-/// summary's `warnings` are `warnings` (those the run logged), then a note where the model
-/// kept too few samples for the maxima between the element centres
+/// summary's `warnings` are `warnings` (those the run logged), then, unless among them, the
+/// note of a model that kept too few samples for the maxima between the element centres
 /// ([`crate::surface::SampleRecord::shortfall_note`]).
 pub fn write_results(dir: &Path, model: &HipModel, run_time_s: f64, warnings: &[String]) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     let mut summary = Summary::of(model, run_time_s);
     summary.warnings = warnings.to_vec();
-    summary
-        .warnings
-        .extend(model.sample_record().shortfall_note().map(str::to_string));
+    // A run too long to keep its samples warned of it when it started: the note stands once.
+    if let Some(note) = model.sample_record().shortfall_note() {
+        if !summary.warnings.iter().any(|w| w == note) {
+            summary.warnings.push(note.to_string());
+        }
+    }
     let summary = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
     write_atomic(&dir.join("summary.json"), summary.as_bytes())?;
     let fields = maps::ElementFields::of(model);

@@ -813,6 +813,30 @@ fn the_summary_written_at_terminate_holds_the_warnings_the_run_logged() {
     assert_eq!(warnings, unprefixed);
 }
 
+/// A run too long to keep its samples warns at its first step, and its summary says so once.
+#[test]
+fn the_summary_of_a_run_too_long_to_keep_its_samples_says_so_once() {
+    let dir = std::env::temp_dir().join(format!("hipwear-fmu-record-full-{}", std::process::id()));
+    let fmu = Fmu::ours();
+    assert_eq!(fmu.set_string("results_dir", dir.to_str().unwrap()), OK);
+    assert_eq!(fmu.set_integer("input_source", 2), OK);
+    assert_eq!(fmu.set_integer("mesh_resolution", 16), OK);
+    // 1,000 s of samples at the grid's interval: more than the record holds.
+    fmu.init(0.0, Some(1000.0));
+    assert_eq!(fmu.step(0.0, 1e-2), 1, "fmi2Warning: the samples cannot be kept");
+    unsafe { assert_eq!(fmi2Terminate(fmu.c), OK) };
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    let full = summary["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|w| w.as_str() == Some(hipwear::surface::peak_search::RECORD_FULL))
+        .count();
+    assert_eq!(full, 1, "{}", summary["warnings"]);
+}
+
 #[test]
 fn the_fmu_refuses_surface_updates_with_a_sentence() {
     let fmu = Fmu::ours();
