@@ -106,6 +106,12 @@ impl CupMesh {
         Vector3::new(st * cp, st * sp, ct)
     }
 
+    /// Cosine of the cup's opening angle (the last row's outer bound): a unit direction `u`
+    /// of the cup frame lies on the cup where `u.z` is above it, 1.
+    pub fn cos_opening(&self) -> f64 {
+        self.row_bounds.last().map_or(1.0, |b| b.1.cos_p())
+    }
+
     /// Exact area of the cap `2 pi R_c^2 (1 - cos opening)`, m^2.
     pub fn cap_area(&self) -> f64 {
         let opening = self.row_bounds.last().map_or(0.0, |b| b.1);

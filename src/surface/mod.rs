@@ -11,6 +11,7 @@ pub mod frame;
 pub mod mesh;
 pub mod patch;
 pub mod peak_search;
+pub(crate) mod point_sums;
 pub mod sliding_peak;
 pub mod sums;
 pub mod wear;

@@ -24,7 +24,6 @@
 
 use super::engine::batch::SampleTerms;
 use super::mesh::CupMesh;
-use crate::math::PortableMath;
 use nalgebra::Vector3;
 
 /// Most samples a model keeps for the search ([`PeakSample`]s of 128 bytes, 134 MB in all: some
@@ -168,7 +167,7 @@ pub(crate) fn largest_between_centres(
             (top[at], top_values[at]) = (j, d);
         }
     }
-    let cos_opening = mesh.row_bounds.last().map_or(1.0, |b| b.1.cos_p());
+    let cos_opening = mesh.cos_opening();
     let mut best = element_max;
     // Twice the least rise of the field over a search region found so far: a start whose value
     // stays below the best found by more is not searched.

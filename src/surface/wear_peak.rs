@@ -14,41 +14,17 @@
 use super::activity::Activity;
 use super::cross_shear::element_tensor;
 use super::damage::for_each_element_damage;
-use super::engine::kernel::InstructionSet;
 use super::mesh::CupMesh;
 use super::peak_search::{largest_between_centres, PeakSample, SurfaceField};
+use super::point_sums::{tangent_frame, Counted, SampleLanes};
 use super::wear::kang2009;
 use crate::contact::ContactLaw;
 use crate::params::CrossShearModel;
 use nalgebra::Vector3;
 
-/// Samples a block of [`Pressures`] holds: the lanes the field's sums run in.
-const LANES: usize = 8;
-
-/// A block of [`LANES`] samples, a lane each (a block's tail past the samples has zeros,
-/// which add nothing).
-#[derive(Debug, Clone, Copy, Default)]
-struct SampleBlock {
-    /// Contact normal, 1.
-    normal: [[f64; LANES]; 3],
-    /// Eccentricity `e`, m.
-    eccentricity: [f64; LANES],
-    /// Sample weight, s.
-    dt: [f64; LANES],
-    /// `w = R_c omega`, m/s.
-    w: [[f64; LANES]; 3],
-    /// `o = x' - omega x x`, m/s.
-    o: [[f64; LANES]; 3],
-    /// Contact-path mode: the path's slip speed `|v_c|` (m/s) and unit direction in (e1, e2).
-    path_speed: [f64; LANES],
-    path_direction: [[f64; LANES]; 2],
-}
-
-/// One run's samples in blocks of lanes, with what its year takes of them.
+/// One run's samples in lanes, with what its year takes of them.
 struct Pressures {
-    blocks: Vec<SampleBlock>,
-    /// Whether the slip is the contact path's.
-    contact_path: bool,
+    samples: SampleLanes,
     /// The run's year factor, 1.
     year_factor: f64,
     /// The run's global cross-shear ratio in the global mode, 1; `None` in the element mode.
@@ -56,29 +32,11 @@ struct Pressures {
 }
 
 impl Pressures {
-    /// The blocks of a run's kept samples, with its activity's year factor and cross-shear
+    /// The lanes of a run's kept samples, with its activity's year factor and cross-shear
     /// model.
     fn of(samples: &[PeakSample], activity: &Activity) -> Pressures {
-        let blocks = samples
-            .chunks(LANES)
-            .map(|chunk| {
-                let mut b = SampleBlock::default();
-                for (l, s) in chunk.iter().enumerate() {
-                    for i in 0..3 {
-                        (b.normal[i][l], b.w[i][l], b.o[i][l]) = (s.normal[i], s.w[i], s.o[i]);
-                    }
-                    (b.eccentricity[l], b.dt[l]) = (s.eccentricity, s.dt);
-                    if let Some(p) = s.path.filter(|_| s.dt > 0.0) {
-                        b.path_speed[l] = p.ds / s.dt;
-                        (b.path_direction[0][l], b.path_direction[1][l]) = p.direction;
-                    }
-                }
-                b
-            })
-            .collect();
         Pressures {
-            blocks,
-            contact_path: samples.first().is_some_and(|s| s.path.is_some()),
+            samples: SampleLanes::of(samples),
             year_factor: activity.settings.year_factor,
             global_cross_shear: match activity.settings.cross_shear_model {
                 CrossShearModel::Global => Some(activity.global_cross_shear),
@@ -90,113 +48,14 @@ impl Pressures {
     /// The run's linear wear under Eq. 33 at the unit direction `u` (tangent frame
     /// `(e_theta, e_phi)`), every sample taken as in contact there, m per cycle run.
     fn wear_at(&self, law: &ContactLaw, u: &Vector3<f64>, frame: (&Vector3<f64>, &Vector3<f64>)) -> f64 {
-        let [work, pressure_time, time, xx, xy] = if self.contact_path {
-            self.sums::<true>(law, u, frame)
-        } else {
-            self.sums::<false>(law, u, frame)
-        };
-        if time <= 0.0 {
+        let s = self.samples.sums(law, u, frame, Counted::Every);
+        if s.time <= 0.0 {
             return 0.0;
         }
         let cross_shear = self
             .global_cross_shear
-            .unwrap_or_else(|| element_tensor(work, xx, xy).cross_shear());
-        kang2009(cross_shear, pressure_time / time) * work
-    }
-
-    /// [`Pressures::sums_with`] compiled for the best instruction set of this CPU: the same
-    /// sums on each (element-wise arithmetic, neither fused nor reordered).
-    fn sums<const PATH: bool>(
-        &self,
-        law: &ContactLaw,
-        u: &Vector3<f64>,
-        frame: (&Vector3<f64>, &Vector3<f64>),
-    ) -> [f64; 5] {
-        match InstructionSet::detect() {
-            #[cfg(target_arch = "x86_64")]
-            #[allow(unsafe_code)]
-            // SAFETY: the CPU has AVX-512F (detected) and DQ (tested here), the requirement of
-            // `target_feature(enable = "avx512f,avx512dq")`.
-            InstructionSet::Avx512 if std::arch::is_x86_feature_detected!("avx512dq") => unsafe {
-                self.sums_avx512::<PATH>(law, u, frame)
-            },
-            #[cfg(target_arch = "x86_64")]
-            #[allow(unsafe_code)]
-            // SAFETY: the CPU has AVX2 (tested here), the requirement of
-            // `target_feature(enable = "avx2")`.
-            InstructionSet::Avx512 | InstructionSet::Avx2 if std::arch::is_x86_feature_detected!("avx2") => unsafe {
-                self.sums_avx2::<PATH>(law, u, frame)
-            },
-            _ => self.sums_with::<PATH>(law, u, frame),
-        }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f,avx512dq")]
-    fn sums_avx512<const PATH: bool>(
-        &self,
-        law: &ContactLaw,
-        u: &Vector3<f64>,
-        frame: (&Vector3<f64>, &Vector3<f64>),
-    ) -> [f64; 5] {
-        self.sums_with::<PATH>(law, u, frame)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn sums_avx2<const PATH: bool>(
-        &self,
-        law: &ContactLaw,
-        u: &Vector3<f64>,
-        frame: (&Vector3<f64>, &Vector3<f64>),
-    ) -> [f64; 5] {
-        self.sums_with::<PATH>(law, u, frame)
-    }
-
-    /// `sum P ds`, `sum P dt`, `sum dt`, `sum P ds dx^2` and `sum P ds dx dy` at `u` over the
-    /// run's samples, the slip the contact path's with `PATH`, else the head surface's.
-    #[inline(always)]
-    fn sums_with<const PATH: bool>(
-        &self,
-        law: &ContactLaw,
-        u: &Vector3<f64>,
-        (e_theta, e_phi): (&Vector3<f64>, &Vector3<f64>),
-    ) -> [f64; 5] {
-        let mut sums = [[0.0; LANES]; 5];
-        let (r, c, stiffness) = (law.head_radius, law.clearance, law.stiffness);
-        for b in &self.blocks {
-            for l in 0..LANES {
-                let dot = |v: &[[f64; LANES]; 3], a: &Vector3<f64>| v[0][l] * a.x + v[1][l] * a.y + v[2][l] * a.z;
-                // Eq. 11: S = e cos psi - c - r (1 - sqrt(1 - (e/r)^2 sin^2 psi)).
-                let cos_psi = dot(&b.normal, u);
-                let e = b.eccentricity[l];
-                let x = (e / r) * (e / r) * (1.0 - cos_psi * cos_psi).max(0.0);
-                let compression = e * cos_psi - c - r * x / (1.0 + (1.0 - x).sqrt());
-                let pressure_dt = stiffness * compression * b.dt[l];
-                let (work, dx, dy) = if PATH {
-                    let work = pressure_dt * b.path_speed[l];
-                    (work, b.path_direction[0][l], b.path_direction[1][l])
-                } else {
-                    // v = w x u + o along e_theta and e_phi (u x e_theta = e_phi, u x e_phi
-                    // = -e_theta); the smallest normal number keeps 1/|v| finite.
-                    let a = dot(&b.w, e_phi) + dot(&b.o, e_theta);
-                    let d = dot(&b.o, e_phi) - dot(&b.w, e_theta);
-                    let speed2 = a * a + d * d + f64::MIN_POSITIVE;
-                    let inverse_speed = 1.0 / speed2.sqrt();
-                    (
-                        pressure_dt * speed2 * inverse_speed,
-                        a * inverse_speed,
-                        d * inverse_speed,
-                    )
-                };
-                sums[0][l] += work;
-                sums[1][l] += pressure_dt;
-                sums[2][l] += b.dt[l];
-                sums[3][l] += work * dx * dx;
-                sums[4][l] += work * dx * dy;
-            }
-        }
-        sums.map(|s| s.iter().sum::<f64>())
+            .unwrap_or_else(|| element_tensor(s.work, s.tensor_xx, s.tensor_xy).cross_shear());
+        kang2009(cross_shear, s.pressure_time / s.time) * s.work
     }
 }
 
@@ -211,11 +70,8 @@ impl SurfaceField for Kang2009Field<'_> {
     /// The year's linear wear under Eq. 33 at `u` as if every sample were in contact there,
     /// m/yr.
     fn at(&self, u: &Vector3<f64>) -> f64 {
-        // Any tangent frame gives the same cross-shear ratio; at the pole, e_phi = e2.
-        let e_phi = Vector3::new(-u.y, u.x, 0.0)
-            .try_normalize(1e-300)
-            .unwrap_or_else(Vector3::y);
-        let e_theta = e_phi.cross(u);
+        // Any tangent frame gives the same cross-shear ratio.
+        let (e_theta, e_phi) = tangent_frame(u);
         self.runs
             .iter()
             .map(|p| p.year_factor * p.wear_at(self.law, u, (&e_theta, &e_phi)))
@@ -340,50 +196,6 @@ mod tests {
         kept.extend(batch.terms.iter().map(PeakSample::of));
         flush(&mut batch, &mut acc, mesh, &KernelThreads::single(), None);
         (kept, acc)
-    }
-
-    #[test]
-    fn every_instruction_set_gives_the_same_sums() {
-        let p = Params::default();
-        let law = ContactLaw::from_params(&p);
-        let mesh = CupMesh::new(60, p.cup_radius(), p.cup_opening_angle);
-        for sliding in [SlidingModel::Kinematic, SlidingModel::ContactPath] {
-            let (kept, acc) = kept_run(&p, &mesh, sliding);
-            let run = Pressures::of(&kept, &Activity::new(&acc, DamageSettings::new(&p, 1.0)));
-            let u = (kept[0].normal + Vector3::new(0.01, -0.02, 0.0)).normalize();
-            let e_phi = Vector3::new(-u.y, u.x, 0.0).normalize();
-            let frame = (&e_phi.cross(&u), &e_phi);
-            let portable = [
-                run.sums_with::<false>(&law, &u, frame),
-                run.sums_with::<true>(&law, &u, frame),
-            ];
-            #[cfg(target_arch = "x86_64")]
-            #[allow(unsafe_code)]
-            {
-                if std::arch::is_x86_feature_detected!("avx2") {
-                    // SAFETY: AVX2 is available (tested).
-                    let got = unsafe {
-                        [
-                            run.sums_avx2::<false>(&law, &u, frame),
-                            run.sums_avx2::<true>(&law, &u, frame),
-                        ]
-                    };
-                    assert_eq!(got, portable);
-                }
-                if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512dq") {
-                    // SAFETY: AVX-512F and DQ are available (tested).
-                    let got = unsafe {
-                        [
-                            run.sums_avx512::<false>(&law, &u, frame),
-                            run.sums_avx512::<true>(&law, &u, frame),
-                        ]
-                    };
-                    assert_eq!(got, portable);
-                }
-            }
-            let own = portable[usize::from(sliding == SlidingModel::ContactPath)];
-            assert!(own.iter().all(|v| v.is_finite()) && own[0] > 0.0, "{own:?}");
-        }
     }
 
     #[test]

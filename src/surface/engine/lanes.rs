@@ -5,7 +5,8 @@
 //! the portable type does not fuse multiply-adds (a fused one is a library call where the
 //! target lacks FMA), and the AVX-512 type refines the hardware's 14-bit reciprocal square
 //! root by one step of the third order instead of a square root and a division. Additions,
-//! products and `max`, all that the damage figures' sums and maxima use, agree to the bit.
+//! differences, products, quotients, square roots and `max`, all that the damage figures' sums
+//! and maxima and the point sums of `crate::surface::point_sums` use, agree to the bit.
 //!
 //! The AVX types call `std::arch` intrinsics. They are created only inside the entry points
 //! of [`super::kernel`] and [`super::damage`] compiled with the matching `target_feature` and
@@ -33,6 +34,10 @@ pub(crate) trait Lanes: Copy {
     fn add(self, other: Self) -> Self;
     /// Lane-wise product.
     fn mul(self, other: Self) -> Self;
+    /// Lane-wise difference `self - other`.
+    fn sub(self, other: Self) -> Self;
+    /// Lane-wise quotient `self / other`, correctly rounded (IEEE 754) on every instruction set.
+    fn div(self, other: Self) -> Self;
     /// `self * b + c`, fused where the instruction set fuses it.
     fn mul_add(self, b: Self, c: Self) -> Self;
     /// `c - self * b`, fused where the instruction set fuses it.
@@ -107,6 +112,16 @@ impl Lanes for Portable {
     #[inline(always)]
     fn mul(self, other: Portable) -> Portable {
         self.map2(other, |a, b| a * b)
+    }
+
+    #[inline(always)]
+    fn sub(self, other: Portable) -> Portable {
+        self.map2(other, |a, b| a - b)
+    }
+
+    #[inline(always)]
+    fn div(self, other: Portable) -> Portable {
+        self.map2(other, |a, b| a / b)
     }
 
     #[inline(always)]
@@ -208,6 +223,16 @@ mod x86 {
         #[inline(always)]
         fn mul(self, other: Avx512) -> Avx512 {
             unsafe { Avx512(_mm512_mul_pd(self.0, other.0)) }
+        }
+
+        #[inline(always)]
+        fn sub(self, other: Avx512) -> Avx512 {
+            unsafe { Avx512(_mm512_sub_pd(self.0, other.0)) }
+        }
+
+        #[inline(always)]
+        fn div(self, other: Avx512) -> Avx512 {
+            unsafe { Avx512(_mm512_div_pd(self.0, other.0)) }
         }
 
         #[inline(always)]
@@ -321,6 +346,16 @@ mod x86 {
         #[inline(always)]
         fn mul(self, other: Avx2) -> Avx2 {
             unsafe { Avx2(_mm256_mul_pd(self.0, other.0)) }
+        }
+
+        #[inline(always)]
+        fn sub(self, other: Avx2) -> Avx2 {
+            unsafe { Avx2(_mm256_sub_pd(self.0, other.0)) }
+        }
+
+        #[inline(always)]
+        fn div(self, other: Avx2) -> Avx2 {
+            unsafe { Avx2(_mm256_div_pd(self.0, other.0)) }
         }
 
         #[inline(always)]
