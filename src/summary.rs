@@ -199,7 +199,9 @@ pub struct YearSummary {
     /// Peak contact pressure of the simulated cycle, MPa.
     #[serde(rename = "peak_contact_pressure_MPa")]
     pub peak_contact_pressure_mpa: f64,
-    /// Largest in-contact mean element pressure of the simulated cycle, MPa.
+    /// Largest in-contact mean pressure of the year's simulated cycles, MPa: on an updated
+    /// surface the surface's, found between the element centres (docs/accuracy.md, "Maxima
+    /// between the element centres"), else the largest element's.
     #[serde(rename = "mean_pressure_max_MPa")]
     pub mean_pressure_max_mpa: f64,
     /// Largest gain of the year's surface updates, `(K/Gamma) k_j s_j N`, 1: above 1 they

@@ -36,6 +36,7 @@
 //! never decreasing (no recovery, docs/model.md section 6); [`CreepForm::TimeHardening`] is the
 //! alternative that integrates the law's rate at the current pressure.
 
+use super::worn_peak::{KeptBlock, PointRules, ServiceRecord, MAX_KEPT_YEAR_SAMPLES, YEARS_RECORD_FULL};
 use super::{HipModel, ModelError};
 use crate::contact::ContactLaw;
 use crate::dynamics::{slip_velocity, HeadBody};
@@ -46,7 +47,10 @@ use crate::params::Params;
 use crate::surface::accumulate::{accumulate, flush, flush_while, Batch};
 use crate::surface::damage::{element_damage, Activity, DamageSettings, YearFigures};
 use crate::surface::evolved::equilibrium;
+use crate::surface::peak_search::PeakSample;
+use crate::surface::point_sums::SampleLanes;
 use crate::surface::wear::creep_strain;
+use crate::surface::ElementDamage;
 use crate::surface::{Accumulators, ContactSample, CupFrame, CupMesh, KernelThreads};
 use nalgebra::Vector3;
 
@@ -167,22 +171,47 @@ pub struct PlacementFailure {
 /// while the one before it is applied to the sums (the kernel's helper thread taking the
 /// larger share of its rows); the sums are the same as applying each batch in turn.
 pub fn cycle_on_surface(s: &Setting, depth: &[f64]) -> Result<SurfaceCycle, PlacementFailure> {
+    cycle_on_surface_keeping(s, depth, None)
+}
+
+/// [`cycle_on_surface`], its samples appended to `kept` when given (which should have room
+/// for them: [`samples_per_cycle`]).
+pub(crate) fn cycle_on_surface_keeping(
+    s: &Setting,
+    depth: &[f64],
+    mut kept: Option<&mut SampleLanes>,
+) -> Result<SurfaceCycle, PlacementFailure> {
     let mut acc = Accumulators::new(s.mesh.len());
     let mut placer = Placer::new(s, depth);
     let (mut filling, mut applying) = (Batch::for_mesh(s.mesh), Batch::for_mesh(s.mesh));
+    let mut keep = |batch: &Batch| {
+        if let Some(k) = kept.as_deref_mut() {
+            for t in &batch.terms {
+                k.push(&PeakSample::of(t));
+            }
+        }
+    };
     let mut done = placer.fill(&mut filling)?;
     while !done {
         std::mem::swap(&mut filling, &mut applying);
+        keep(&applying);
         done = flush_while(&mut applying, &mut acc, s.mesh, s.threads, Some(depth), || {
             placer.fill(&mut filling)
         })?;
     }
+    keep(&filling);
     flush(&mut filling, &mut acc, s.mesh, s.threads, Some(depth));
     Ok(SurfaceCycle {
         accumulators: acc,
         peak_pressure: placer.peak,
         sampled_time: placer.sampled,
     })
+}
+
+/// Samples one cycle on the surface takes at most: one per wear sample interval of the
+/// cycle, and one more for a partial last interval, 1.
+pub(crate) fn samples_per_cycle(p: &Params) -> usize {
+    (p.cycle_period / p.wear_sample_interval).ceil() as usize + 1
 }
 
 /// The quasi-static placement of a cycle's samples on an evolved surface.
@@ -277,13 +306,89 @@ impl<'a> Placer<'a> {
     }
 }
 
-/// The state of the surface in service: per element, m, s and Pa s; and the in-contact mean
-/// pressure of the cycle added last, Pa (0 where it never loads the element).
+/// One element's service so far, or one point's between the element centres
+/// ([`super::worn_peak`]): what it has worn, crept and been loaded, m, m, s and Pa s.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct ServicePoint {
+    /// Wear, m.
+    pub(crate) wear: f64,
+    /// Creep, m.
+    pub(crate) creep: f64,
+    /// Loaded time, s.
+    pub(crate) loaded_time: f64,
+    /// `sum P dt` over the loaded time, Pa s.
+    pub(crate) pressure_time: f64,
+}
+
+/// What one cycle left on an element or a point: its damage, with the cycle's `sum dt` in
+/// contact (s) and `sum P dt` (Pa s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CycleLoad {
+    pub(crate) damage: ElementDamage,
+    pub(crate) contact_time: f64,
+    pub(crate) pressure_time: f64,
+}
+
+/// How a block of cycles is added: its cycles, the year factor of one cycle, the parameters
+/// and the creep form.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BlockRule<'a> {
+    pub(crate) cycles: f64,
+    pub(crate) per_cycle: f64,
+    pub(crate) params: &'a Params,
+    pub(crate) form: CreepForm,
+}
+
+impl ServicePoint {
+    /// How far the surface lies outside the original sphere here, wear plus creep, m.
+    pub(crate) fn depth(&self) -> f64 {
+        self.wear + self.creep
+    }
+
+    /// Adds a block of `rule.cycles` repetitions of a cycle that loaded the point with `load`
+    /// (`None` where it never touched it): Eq. 32 or 33 wear times the cycles, and creep by
+    /// Eq. 34 in the rule's form.
+    pub(crate) fn add(&mut self, load: Option<&CycleLoad>, rule: &BlockRule) {
+        let p = rule.params;
+        if let Some(l) = load {
+            let d = &l.damage;
+            self.wear += d.wear * rule.cycles;
+            let dt = l.contact_time * rule.per_cycle * rule.cycles;
+            if rule.form == CreepForm::TimeHardening {
+                let t = self.loaded_time;
+                let increase = creep_strain(t + dt, d.mean_pressure) - creep_strain(t, d.mean_pressure);
+                self.creep += increase.max(0.0) * p.liner_thickness;
+            }
+            self.loaded_time += dt;
+            self.pressure_time += l.pressure_time * rule.per_cycle * rule.cycles;
+        }
+        if rule.form == CreepForm::Totals && self.loaded_time > 0.0 {
+            // No recovery (docs/model.md section 6): as pressures fall on the conforming
+            // surface the log law's value may drop, the deformation does not.
+            let mean = self.pressure_time / self.loaded_time;
+            let c = creep_strain(self.loaded_time, mean) * p.liner_thickness;
+            self.creep = self.creep.max(c);
+        }
+    }
+}
+
+/// The per-cycle damage settings of a cycle that sampled `sampled_time` s: the year factor of
+/// one cycle.
+pub(crate) fn per_cycle_settings(p: &Params, sampled_time: f64) -> DamageSettings {
+    DamageSettings::new(
+        &Params {
+            cycles_per_year: 1.0,
+            ..p.clone()
+        },
+        sampled_time,
+    )
+}
+
+/// The state of the surface in service: per element, its [`ServicePoint`] and its depth
+/// (contiguous, for the kernel), m; and the in-contact mean pressure of the cycle added last,
+/// Pa (0 where it never loads the element).
 struct SurfaceState {
-    wear: Vec<f64>,
-    creep: Vec<f64>,
-    loaded_time: Vec<f64>,
-    pressure_time: Vec<f64>,
+    points: Vec<ServicePoint>,
     depth: Vec<f64>,
     cycle_mean_pressure: Vec<f64>,
 }
@@ -291,10 +396,7 @@ struct SurfaceState {
 impl SurfaceState {
     fn new(n: usize) -> SurfaceState {
         SurfaceState {
-            wear: vec![0.0; n],
-            creep: vec![0.0; n],
-            loaded_time: vec![0.0; n],
-            pressure_time: vec![0.0; n],
+            points: vec![ServicePoint::default(); n],
             depth: vec![0.0; n],
             cycle_mean_pressure: vec![0.0; n],
         }
@@ -303,45 +405,33 @@ impl SurfaceState {
     /// Adds `cycles` repetitions of `cycle`; returns its largest mean element pressure and its
     /// largest update gain per cycle.
     fn add(&mut self, cycle: &SurfaceCycle, cycles: f64, p: &Params, form: CreepForm) -> BlockAdded {
-        // Per-cycle damage: the year factor of one cycle.
-        let settings = DamageSettings::new(
-            &Params {
-                cycles_per_year: 1.0,
-                ..p.clone()
-            },
-            cycle.sampled_time,
-        );
+        let settings = per_cycle_settings(p, cycle.sampled_time);
         let acc = &cycle.accumulators;
         let activity = [Activity::new(acc, settings)];
-        let per_cycle = settings.year_factor;
+        let rule = BlockRule {
+            cycles,
+            per_cycle: settings.year_factor,
+            params: p,
+            form,
+        };
         let stiffness = ContactLaw::from_params(p).stiffness;
         let (mut mean_max, mut rate_max) = (0.0f64, 0.0f64);
-        for j in 0..self.depth.len() {
+        for (j, point) in self.points.iter_mut().enumerate() {
             self.cycle_mean_pressure[j] = 0.0;
-            if acc.contact_time[j] > 0.0 {
-                let d = element_damage(&activity, j);
+            let load = (acc.contact_time[j] > 0.0).then(|| CycleLoad {
+                damage: element_damage(&activity, j),
+                contact_time: acc.contact_time[j],
+                pressure_time: acc.pressure_time[j],
+            });
+            if let Some(l) = &load {
+                let d = &l.damage;
                 self.cycle_mean_pressure[j] = d.mean_pressure;
                 mean_max = mean_max.max(d.mean_pressure);
                 // The wear per cycle of a pascal more on the element, m/Pa, times K/Gamma.
                 rate_max = rate_max.max(stiffness * d.wear_factor * d.distance);
-                self.wear[j] += d.wear * cycles;
-                let dt = acc.contact_time[j] * per_cycle * cycles;
-                if form == CreepForm::TimeHardening {
-                    let t = self.loaded_time[j];
-                    let increase = creep_strain(t + dt, d.mean_pressure) - creep_strain(t, d.mean_pressure);
-                    self.creep[j] += increase.max(0.0) * p.liner_thickness;
-                }
-                self.loaded_time[j] += dt;
-                self.pressure_time[j] += acc.pressure_time[j] * per_cycle * cycles;
             }
-            if form == CreepForm::Totals && self.loaded_time[j] > 0.0 {
-                // No recovery (docs/model.md section 6): as pressures fall on the conforming
-                // surface the log law's value may drop, the deformation does not.
-                let mean = self.pressure_time[j] / self.loaded_time[j];
-                let c = creep_strain(self.loaded_time[j], mean) * p.liner_thickness;
-                self.creep[j] = self.creep[j].max(c);
-            }
-            self.depth[j] = self.wear[j] + self.creep[j];
+            point.add(load.as_ref(), &rule);
+            self.depth[j] = point.depth();
         }
         BlockAdded {
             mean_pressure_max: mean_max,
@@ -379,6 +469,9 @@ pub struct Service {
     pub years: Vec<YearFigures>,
     /// The cup surface at the end of the last year.
     pub surface: WornSurface,
+    /// Why the years' largest mean pressures are the largest elements' instead of the
+    /// surface's ([`YEARS_RECORD_FULL`]); `None` when the surface's were found.
+    pub mean_pressure_note: Option<&'static str>,
 }
 
 /// Where a multi-year run stands: the update just done, of all the run's updates.
@@ -394,7 +487,10 @@ pub struct UpdateDone {
 
 /// Year by year with the surface updated on `schedule`, creep in `form`; `service_years`,
 /// `cycles_per_year` and the gait from `s`. `report` hears of every update as it is done.
-/// Returns the years and the surface they leave.
+/// Returns the years and the surface they leave. Each year's largest mean pressure is the
+/// surface's, found between the element centres from the kept samples of every block
+/// ([`super::worn_peak`]), where they fit in [`MAX_KEPT_YEAR_SAMPLES`]; else the largest
+/// element's, and [`Service::mean_pressure_note`] says so.
 /// Stops with [`ModelError::UnstableUpdate`] at a block whose update gain reaches
 /// [`UNSTABLE_GAIN`] (module docs).
 pub fn evolve(
@@ -403,6 +499,17 @@ pub fn evolve(
     form: CreepForm,
     report: &mut dyn FnMut(UpdateDone),
 ) -> Result<Service, ModelError> {
+    evolve_keeping(s, schedule, form, report).map(|(service, _)| service)
+}
+
+/// [`evolve`], with the samples of every block it kept for the years' largest mean pressures
+/// (`None` where they were too many, [`MAX_KEPT_YEAR_SAMPLES`]).
+pub(crate) fn evolve_keeping(
+    s: &Setting,
+    schedule: &Schedule,
+    form: CreepForm,
+    report: &mut dyn FnMut(UpdateDone),
+) -> Result<(Service, Option<ServiceRecord>), ModelError> {
     let p = s.params;
     let mut state = SurfaceState::new(s.mesh.len());
     let mut last_year_wear = vec![0.0; s.mesh.len()];
@@ -418,16 +525,38 @@ pub fn evolve(
         plan.push(blocks);
     }
     let total = plan.iter().map(Vec::len).sum();
+    let per_cycle = samples_per_cycle(p);
+    // The samples of every block, for the years' largest mean pressures between the centres
+    // (`super::worn_peak`), where they fit.
+    let mut record = (total * per_cycle <= MAX_KEPT_YEAR_SAMPLES).then(ServiceRecord::default);
+    let rules = PointRules {
+        params: p,
+        law: ContactLaw::from_params(p),
+        form,
+        cos_opening: s.mesh.cos_opening(),
+    };
     let mut updates = 0;
     for (year, blocks) in (1..=p.service_years).zip(plan) {
-        let wear_at_start = state.wear.clone();
+        let wear_at_start: Vec<f64> = state.points.iter().map(|q| q.wear).collect();
         let (mut peak, mut mean_max, mut gain, mut year_rate) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
         for cycles in blocks {
-            let cycle = cycle_on_surface(s, &state.depth).map_err(|f| ModelError::NoEquilibrium {
-                year,
-                time: f.time,
-                residual: f.residual,
-            })?;
+            let mut kept = record.as_ref().map(|_| SampleLanes::with_capacity(per_cycle));
+            let cycle =
+                cycle_on_surface_keeping(s, &state.depth, kept.as_mut()).map_err(|f| ModelError::NoEquilibrium {
+                    year,
+                    time: f.time,
+                    residual: f.residual,
+                })?;
+            if let (Some(r), Some(k)) = (record.as_mut(), kept) {
+                debug_assert!(k.len() <= per_cycle, "the room kept for a cycle's samples holds them");
+                r.blocks.push(KeptBlock::new(
+                    k,
+                    cycles,
+                    p,
+                    cycle.sampled_time,
+                    cycle.accumulators.path_tensor,
+                ));
+            }
             let added = state.add(&cycle, cycles, p, form);
             let block_gain = added.gain_per_cycle * cycles;
             year_rate = year_rate.max(added.gain_per_cycle);
@@ -457,15 +586,27 @@ pub fn evolve(
                 total,
             });
         }
-        for (last, (a, b)) in last_year_wear.iter_mut().zip(state.wear.iter().zip(&wear_at_start)) {
-            *last = a - b;
+        for (last, (q, b)) in last_year_wear.iter_mut().zip(state.points.iter().zip(&wear_at_start)) {
+            *last = q.wear - b;
         }
+        let mean_max = match record.as_mut() {
+            Some(r) => {
+                r.year_ends.push(r.blocks.len());
+                let start = (0..year_mean_pressure.len())
+                    .max_by(|&a, &b| year_mean_pressure[a].total_cmp(&year_mean_pressure[b]))
+                    .unwrap_or(0);
+                r.largest_mean_pressure(&rules, s.mesh, year as usize, start, s.threads)
+                    .0
+                    .max(mean_max)
+            }
+            None => mean_max,
+        };
         let increments = last_year_wear.iter().copied();
         years.push(YearFigures {
             year,
             linear_wear: increments.clone().fold(0.0, f64::max),
             volumetric_wear: increments.enumerate().map(|(j, h)| h * s.mesh.area(j)).sum(),
-            creep: state.creep.iter().copied().fold(0.0, f64::max),
+            creep: state.points.iter().map(|q| q.creep).fold(0.0, f64::max),
             total_penetration: state.depth.iter().copied().fold(0.0, f64::max),
             peak_pressure: peak,
             mean_pressure_max: mean_max,
@@ -473,17 +614,20 @@ pub fn evolve(
             gain_per_cycle: year_rate,
         });
     }
-    Ok(Service {
+    let note = record.is_none().then_some(YEARS_RECORD_FULL);
+    let service = Service {
         years,
         surface: WornSurface {
-            wear: state.wear,
+            wear: state.points.iter().map(|q| q.wear).collect(),
             last_year_wear,
-            creep: state.creep,
+            creep: state.points.iter().map(|q| q.creep).collect(),
             depth: state.depth,
-            loaded_time: state.loaded_time,
+            loaded_time: state.points.iter().map(|q| q.loaded_time).collect(),
             mean_pressure: year_mean_pressure,
         },
-    })
+        mean_pressure_note: note,
+    };
+    Ok((service, record))
 }
 
 /// The most cycles a block may hold without its update overshooting (gain at most 1), at a
@@ -618,7 +762,8 @@ mod tests {
             let cycle = cycle_on_surface(&setting, depth).unwrap();
             let mut state = SurfaceState::new(n);
             let added = state.add(&cycle, 1.0, &p, CreepForm::Totals);
-            (state.wear, added, cycle)
+            let wear: Vec<f64> = state.points.iter().map(|q| q.wear).collect();
+            (wear, added, cycle)
         };
         let (before, added, cycle) = wear_of(&vec![0.0; n]);
         // The element of the largest gain: its wear per cycle of a pascal, times K/Gamma.
@@ -650,6 +795,129 @@ mod tests {
             "wear falls by {slope:e} per metre of depth, the gain per cycle is {:e}",
             added.gain_per_cycle
         );
+    }
+
+    /// Two years on the coarse grid with its samples kept: the service, the record, and
+    /// what a point's service is evaluated with.
+    fn two_kept_years() -> (Params, HipModel, Service, ServiceRecord) {
+        let p = Params {
+            service_years: 2,
+            geometry_update_cycles: 500_000,
+            ..walked_coarse().0
+        };
+        let mut model = HipModel::builtin_walking(p.clone(), 1.0).unwrap();
+        model.advance_to(1.1).unwrap();
+        let signal = builtin_signal(&p).unwrap();
+        let one = KernelThreads::single();
+        let setting = setting_of(&p, &model, signal.as_ref(), &one);
+        let (service, record) =
+            evolve_keeping(&setting, &Schedule::new(500_000.0), CreepForm::Totals, &mut |_| {}).unwrap();
+        (p, model, service, record.expect("two years' samples are kept"))
+    }
+
+    fn rules_of<'a>(p: &'a Params, mesh: &CupMesh) -> PointRules<'a> {
+        PointRules {
+            params: p,
+            law: ContactLaw::from_params(p),
+            form: CreepForm::Totals,
+            cos_opening: mesh.cos_opening(),
+        }
+    }
+
+    /// An element's service is its own: served from the kept samples, a point at an
+    /// element's centre wears, creeps and is loaded as the element did, whatever part of the
+    /// cycle loads it.
+    #[test]
+    fn a_point_at_an_element_centre_serves_as_the_element() {
+        let (p, model, service, record) = two_kept_years();
+        let mesh = model.mesh();
+        let rules = rules_of(&p, mesh);
+        let w = &service.surface;
+        let per_cycle = samples_per_cycle(&p);
+        assert!(record
+            .blocks
+            .iter()
+            .all(|b| b.samples.len() <= per_cycle && b.samples.len() > 0));
+        let argmax = |v: &[f64]| (0..v.len()).max_by(|&a, &b| v[a].total_cmp(&v[b])).unwrap();
+        let full = w.loaded_time.iter().copied().fold(0.0, f64::max);
+        // Loaded for part of the service: about half the longest loaded time.
+        let part = (0..mesh.len())
+            .min_by(|&a, &b| {
+                (w.loaded_time[a] - 0.5 * full)
+                    .abs()
+                    .total_cmp(&(w.loaded_time[b] - 0.5 * full).abs())
+            })
+            .unwrap();
+        let never = (0..mesh.len()).find(|&j| w.loaded_time[j] == 0.0).unwrap();
+        let mut scratch = Accumulators::new(1);
+        for j in [argmax(&w.mean_pressure), argmax(&w.depth), part, never] {
+            let u = mesh.direction(j / mesh.cols(), j % mesh.cols());
+            let (point, mean) = record.serve_point(&rules, &u, 2, &mut scratch);
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+            assert!(
+                close(point.depth(), w.depth[j]),
+                "element {j}: {} vs {}",
+                point.depth(),
+                w.depth[j]
+            );
+            assert!(close(point.creep, w.creep[j]), "element {j}");
+            assert!(close(point.loaded_time, w.loaded_time[j]), "element {j}");
+            assert!(
+                close(mean, w.mean_pressure[j]) || mean > w.mean_pressure[j],
+                "element {j}"
+            );
+        }
+        let j = argmax(&w.mean_pressure);
+        let u = mesh.direction(j / mesh.cols(), j % mesh.cols());
+        let mean = record.serve_point(&rules, &u, 2, &mut scratch).1;
+        assert!(
+            (mean - w.mean_pressure[j]).abs() <= 1e-9 * mean,
+            "{mean} vs {}",
+            w.mean_pressure[j]
+        );
+    }
+
+    /// The search's highest point is the year's: no point of a scan twenty times finer than
+    /// the mesh about the largest element lies higher, and it lies above that element.
+    #[test]
+    fn the_years_largest_mean_pressure_is_the_highest_point_near_the_largest_element() {
+        let (p, model, service, record) = two_kept_years();
+        let mesh = model.mesh();
+        let rules = rules_of(&p, mesh);
+        let w = &service.surface;
+        let j = (0..mesh.len())
+            .max_by(|&a, &b| w.mean_pressure[a].total_cmp(&w.mean_pressure[b]))
+            .unwrap();
+        let (found, at) = record.largest_mean_pressure(&rules, mesh, 2, j, &KernelThreads::new(2));
+        assert_eq!(found, service.years[1].mean_pressure_max);
+        assert_eq!(
+            record.largest_mean_pressure(&rules, mesh, 2, j, &KernelThreads::single()),
+            (found, at),
+            "one thread finds what two do"
+        );
+        let mut scratch = Accumulators::new(1);
+        assert_eq!(record.serve_point(&rules, &at, 2, &mut scratch).1, found);
+        let centre = mesh.direction(j / mesh.cols(), j % mesh.cols());
+        assert!(
+            (at - centre).norm() < 2.0 * mesh.polar_step,
+            "found {:.2} polar steps from the largest element",
+            (at - centre).norm() / mesh.polar_step
+        );
+        assert!(
+            found > w.mean_pressure[j] * (1.0 + 1e-6),
+            "{found} vs {}",
+            w.mean_pressure[j]
+        );
+        let (e_theta, e_phi) = crate::surface::point_sums::tangent_frame(&centre);
+        let spacing = mesh.polar_step / 20.0;
+        let mut scanned = 0.0f64;
+        for a in -30..=30 {
+            for b in -30..=30 {
+                let u = (centre + (e_theta * f64::from(a) + e_phi * f64::from(b)) * spacing).normalize();
+                scanned = scanned.max(record.serve_point(&rules, &u, 2, &mut scratch).1);
+            }
+        }
+        assert!(found >= scanned, "the scan found {scanned}, the search {found}");
     }
 
     #[test]

@@ -7,6 +7,7 @@ pub mod limits;
 pub mod outputs;
 pub mod stats;
 mod stepping;
+pub mod worn_peak;
 
 pub use clock::{Sample, SampleClock};
 pub use limits::{LimitMonitor, Violation};

@@ -398,7 +398,9 @@ pub struct YearFigures {
     pub total_penetration: f64,
     /// Peak contact pressure over the year's simulated cycles, Pa.
     pub peak_pressure: f64,
-    /// Largest in-contact mean element pressure over the year's simulated cycles, Pa.
+    /// Largest in-contact mean pressure over the year's simulated cycles, Pa: on an updated
+    /// surface the surface's, found between the element centres (`crate::model::worn_peak`),
+    /// else the largest element's.
     pub mean_pressure_max: f64,
     /// Largest update gain of the year's surface updates, `(K/Gamma) k_j s_j N` over the
     /// elements and blocks (`crate::model::evolution`), 1; 0 under the constant geometry.

@@ -73,7 +73,10 @@ def test_the_worn_surface_vtk_is_read_by_meshio(tmp_path):
     field = {name: np.concatenate(mesh.cell_data[name]) for name in
              ["wear_mm", "last_year_wear_mm", "creep_mm", "total_penetration_mm", "mean_pressure_MPa", "area_mm2"]}
     assert rel(field["total_penetration_mm"].max(), last["total_penetration_mm"]) < 1e-6
-    assert rel(field["mean_pressure_MPa"].max(), last["mean_pressure_max_MPa"]) < 1e-6
+    # The year's largest mean pressure is the surface's, between the element centres: at
+    # least the largest element's.
+    assert field["mean_pressure_MPa"].max() <= last["mean_pressure_max_MPa"] * (1 + 1e-6)
+    assert last["mean_pressure_max_MPa"] < 1.05 * field["mean_pressure_MPa"].max()
     volume = (field["last_year_wear_mm"] * field["area_mm2"]).sum()
     assert rel(volume, last["volumetric_wear_mm3"]) < 1e-5
     assert np.allclose(field["wear_mm"] + field["creep_mm"], field["total_penetration_mm"], rtol=1e-6, atol=1e-12)

@@ -800,12 +800,7 @@ fn the_summary_written_at_terminate_holds_the_warnings_the_run_logged() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     std::fs::remove_dir_all(&dir).ok();
-    let warnings: Vec<&str> = summary["warnings"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|w| w.as_str().unwrap())
-        .collect();
+    let warnings = crate::support::cli::warnings(&summary);
     // Each episode's sentence once, as logged (fmi2Terminate's own under its prefix).
     let flexion = warnings.iter().filter(|w| w.contains("hip_flexion = 30 rad")).count();
     assert_eq!(flexion, 2, "{warnings:?}");

@@ -2,7 +2,7 @@
 //! (`geometry_update_cycles` > 0): the rates fall as the surface conforms, the result converges
 //! in the update interval, and the settings that cannot take it say so.
 
-use crate::support::cli::{hipwear, json, rel, scratch};
+use crate::support::cli::{hipwear, json, rel, scratch, warnings};
 
 /// The multi-year settings of docs/multiyear.md, coarser than the defaults (measured there).
 const SETTINGS: [&str; 4] = ["--set", "mesh_resolution=90", "--set", "wear_sample_interval=7e-4"];
@@ -112,7 +112,6 @@ fn the_years_are_drawn_and_tabled_and_the_worn_surface_is_mapped() {
         ("last_year_wear[mm]", "linear_wear_mm"),
         ("creep[mm]", "creep_mm"),
         ("total[mm]", "total_penetration_mm"),
-        ("mean_pressure[MPa]", "mean_pressure_max_MPa"),
     ] {
         // The CSV's seven digits.
         assert!(
@@ -122,6 +121,14 @@ fn the_years_are_drawn_and_tabled_and_the_worn_surface_is_mapped() {
             f(last, key)
         );
     }
+    // The year's largest mean pressure is the surface's, found between the element centres:
+    // at least the largest element's, and within the few per cent that the pressure varies
+    // over an element there.
+    let (element, surface) = (largest("mean_pressure[MPa]"), f(last, "mean_pressure_max_MPa"));
+    assert!(
+        surface >= element * (1.0 - 1e-6) && surface < element * 1.05,
+        "{element} vs {surface}"
+    );
     let volume: f64 = maps["last_year_wear[mm]"]
         .iter()
         .zip(&maps["area[mm2]"])
@@ -154,6 +161,41 @@ fn the_years_are_drawn_and_tabled_and_the_worn_surface_is_mapped() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A run whose surface updates simulate more samples than the search keeps says so, and its
+/// years' largest mean pressures are the largest elements'.
+#[test]
+fn a_run_of_more_samples_than_the_years_record_holds_says_its_mean_pressures_are_elements() {
+    let dir = scratch("years_record_full");
+    let out = hipwear(&[
+        "simulate",
+        "--json",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+        "--set",
+        "mesh_resolution=24",
+        "--set",
+        "wear_sample_interval=1.5e-5",
+        "--set",
+        "service_years=1",
+        "--set",
+        "geometry_update_cycles=250000",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary = json(&out);
+    let said = warnings(&summary);
+    assert!(
+        said.iter()
+            .any(|w| w.contains("too many to keep, so each year's largest mean pressure")),
+        "{said:?}"
+    );
+    let last = summary["yearly"].as_array().unwrap().last().unwrap();
+    let maps = columns(&std::fs::read_to_string(dir.join("worn_surface.csv")).unwrap());
+    let element = maps["mean_pressure[MPa]"].iter().copied().fold(0.0, f64::max);
+    assert!(rel(element, f(last, "mean_pressure_max_MPa")) < 1e-6);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// One year without surface updates leaves no worn-surface maps: the surface is the original.
 #[test]
 fn a_run_without_updates_writes_no_worn_surface() {
@@ -165,21 +207,6 @@ fn a_run_without_updates_writes_no_worn_surface() {
     assert!(dir.join("maps.csv").exists());
     assert!(!dir.join("worn_surface.csv").exists());
     let _ = std::fs::remove_dir_all(&dir);
-}
-
-#[test]
-fn a_grid_chosen_from_accuracy_notes_that_a_years_largest_mean_pressure_is_outside_it() {
-    let note = "the accuracy target does not cover each year's largest mean pressure";
-    let years = ["--set", "service_years=1", "--set", "geometry_update_cycles=250000"];
-    let mut chosen = vec!["simulate", "--json", "--quiet", "--set", "accuracy=1e-2"];
-    chosen.extend_from_slice(&years);
-    let out = hipwear(&chosen);
-    assert!(out.status.success() && String::from_utf8_lossy(&out.stderr).contains(note));
-    let mut by_hand = vec!["simulate", "--json", "--quiet"];
-    by_hand.extend_from_slice(&SETTINGS);
-    by_hand.extend_from_slice(&years);
-    let out = hipwear(&by_hand);
-    assert!(out.status.success() && !String::from_utf8_lossy(&out.stderr).contains(note));
 }
 
 #[test]
@@ -319,12 +346,7 @@ fn updates_that_overshoot_are_warned_of_and_their_gain_is_the_closed_form() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(out.status.success(), "{stderr}");
         let summary = json(&out);
-        let warnings: Vec<&str> = summary["warnings"]
-            .as_array()
-            .expect("warnings")
-            .iter()
-            .filter_map(|w| w.as_str())
-            .collect();
+        let warnings = warnings(&summary);
         let in_summary = warnings.iter().any(|w| w.contains("overshoot"));
         let once: std::collections::HashSet<&&str> = warnings.iter().collect();
         assert_eq!(once.len(), warnings.len(), "a warning given twice: {warnings:?}");

@@ -35,6 +35,16 @@ pub fn figure(v: &serde_json::Value, path: &[&str]) -> f64 {
         .unwrap_or_else(|| panic!("{path:?}"))
 }
 
+/// The sentences of a summary's `warnings`.
+pub fn warnings(summary: &serde_json::Value) -> Vec<&str> {
+    summary["warnings"]
+        .as_array()
+        .expect("a summary has warnings")
+        .iter()
+        .map(|w| w.as_str().expect("a warning is a sentence"))
+        .collect()
+}
+
 /// Relative difference of `a` from `b`.
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()

@@ -137,7 +137,7 @@ pub fn prepare(o: &RunOptions) -> Result<Prepared, String> {
 /// [`prepare`] with the window given (an activity's own).
 pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, String> {
     let mut params: Params = o.params.clone();
-    let (signal, mut plan, label): (Box<dyn GaitSignal>, Plan, String) = match &o.gait {
+    let (signal, plan, label): (Box<dyn GaitSignal>, Plan, String) = match &o.gait {
         GaitChoice::Builtin => {
             params.input_source = InputSource::BuiltinWalking;
             let signal = hipwear::model::builtin_signal(&params).expect("builtin");
@@ -200,9 +200,6 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
         LoadConvention::Drive | LoadConvention::JointReaction
     ));
     debug_assert!(matches!(params.load_frame, LoadFrame::Pelvis | LoadFrame::Femur));
-    if params.geometry_update_cycles > 0 && params.grid_from_accuracy() {
-        plan.notes.push(YEARS_OUTSIDE_ACCURACY.to_string());
-    }
     let (start, end) = plan.run;
     let mut model = HipModel::new(params, signal, RunWindow { start, end: Some(end) }).map_err(|e| e.to_string())?;
     model.set_kernel_threads(o.kernel_threads);
@@ -217,11 +214,6 @@ pub fn prepare_window(o: &RunOptions, window: TimeWindow) -> Result<Prepared, St
         notes: plan.notes,
     })
 }
-
-/// The note of a run on an updated surface whose grid is chosen from `accuracy`: the target
-/// covers its year-by-year figures but each year's largest mean pressure (docs/accuracy.md,
-/// "Years on an updated surface" and the check's ten-year case).
-const YEARS_OUTSIDE_ACCURACY: &str = "the accuracy target does not cover each year's largest mean pressure on the updated surface: it is the largest value of one element, on a bend of the worn surface's depth narrower than the grid's rows that the pressure magnifies some 30 times (in the study's ten years at the default accuracy it is 1.1e-3 from the reference, and 3.2e-4 at --set accuracy=1e-4); the other year-by-year figures are covered, within 0.13 of the target there (docs/accuracy.md, \"Years on an updated surface\")";
 
 /// Adds the span keys of a run to its summary: `window_s`, `stride_count`, and `strides`
 /// when the run is one stride (its own figures).
@@ -413,7 +405,8 @@ pub fn summarize(
             let years = &service.years;
             let mut summary = summary.with_evolution(years);
             let overshoot = hipwear::model::evolution::overshoot_warning(years, model.params().geometry_update_cycles);
-            if let Some(w) = overshoot {
+            let unsearched = service.mean_pressure_note.map(str::to_string);
+            for w in overshoot.into_iter().chain(unsearched) {
                 eprintln!("hipwear: warning: {w}");
                 summary.warnings.push(w);
             }
