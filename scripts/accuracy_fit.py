@@ -10,7 +10,7 @@ weight, Eq. 15 and Eq. 26, computed here on its own from docs/model.md's formula
 
 Prints, per case, `a`, the largest `e (a/h)^2` over the meshes with `h/a` below 0.06 and the
 largest `e / dt_w^2` over the intervals the grid rule can choose (up to 3.9e-4 s) and over all
-of them, among the figures inside the error model and above the noise floor (1e-6), then the
+of them, among the figures above the noise floor (1e-6), then the
 largest of each over all cases: `C_MESH` and `C_TIME` of src/params/grid.rs.
 """
 import json
@@ -78,15 +78,15 @@ def patch_radius(p, force):
 
 
 def read_errors(path):
-    """Per case, the largest error inside the error model per mesh and per interval, from an
+    """Per case, the largest error of a figure per mesh and per interval, from an
     `errors` output (docs/accuracy/errors.json)."""
     with open(path) as f:
         errors = json.load(f)
-    missing = [name for name, e in errors.items() if "mesh_inside" not in e or "time_inside" not in e]
+    missing = [name for name, e in errors.items() if "mesh" not in e or "time" not in e]
     if missing:
-        sys.exit(f"accuracy_fit: {path} has no errors inside the error model for {', '.join(missing)}; "
+        sys.exit(f"accuracy_fit: {path} has no errors per mesh and interval for {', '.join(missing)}; "
                  "run `python3 scripts/accuracy_study.py errors` again")
-    return {name: ({int(r): v for r, v in e["mesh_inside"].items()}, {float(d): v for d, v in e["time_inside"].items()})
+    return {name: ({int(r): v for r, v in e["mesh"].items()}, {float(d): v for d, v in e["time"].items()})
             for name, e in errors.items()}
 
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The default accuracy on designs outside the study of docs/accuracy.md: each design at
 accuracy 1e-3 against the same design at rho 600 and dt_w 4e-5 s (whose own error the error
-model puts below 6e-5), every figure of the study: the largest error inside the error model, and
+model puts below 6e-5), every figure of the study: the largest error, and
 the Kang 2009 linear wear's on its own (its largest value lies on a jump of the element mean
 pressure, docs/accuracy.md, "Maxima between the element centres").
 
@@ -21,7 +21,7 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 sys.path.insert(0, os.path.join(ROOT, "examples"))
-from accuracy_study import FIGURES, HIPWEAR, label, outside_model, value  # noqa: E402
+from accuracy_study import FIGURES, HIPWEAR, label, value  # noqa: E402
 
 REFERENCE_GRID = ["--set", "mesh_resolution=600", "--set", "wear_sample_interval=4e-5"]
 
@@ -55,10 +55,10 @@ def check(name, sets):
     for fig in FIGURES:
         ref = value(reference, fig)
         errors[label(fig)] = abs(value(chosen, fig) - ref) / abs(ref) if ref else 0.0
-    inside = max((e, k) for k, e in errors.items() if not outside_model(k))
+    largest = max((e, k) for k, e in errors.items())
     kang2009 = errors["linear_wear_mm_per_year[kang2009]"]
     print(f"| {name} | {chosen['parameters']['mesh_resolution']} | {'yes' if chosen['edge_loading'] else 'no'} "
-          f"| {inside[0]:.1e} ({inside[1]}) | {kang2009:.1e} |", flush=True)
+          f"| {largest[0]:.1e} ({largest[1]}) | {kang2009:.1e} |", flush=True)
 
 
 def main():
@@ -66,7 +66,7 @@ def main():
     parser.add_argument("--patients", type=int, default=8, help="drawn patients besides the designs (default 8)")
     parser.add_argument("--seed", type=int, default=7, help="seed of the draws (default 7)")
     args = parser.parse_args()
-    print("| design | rho | edge loading | largest error inside the model | Kang 2009 linear wear |")
+    print("| design | rho | edge loading | largest error | Kang 2009 linear wear |")
     print("|---|---|---|---|---|")
     for name, text in DESIGNS.items():
         check(name, [x for kv in text.split() for x in ("--set", kv)])

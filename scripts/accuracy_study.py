@@ -50,12 +50,6 @@ FIGURES = [
     ("contact_radius_max_mm", None),
 ]
 
-def outside_model(figure):
-    """Whether a figure is outside the error model (docs/accuracy.md, "The study"), reported
-    apart: the largest mean pressure of a year on an updated surface."""
-    return figure.startswith("year") and figure.endswith(".mean_pressure_max_MPa")
-
-
 FINE_RHO, FINE_DT = 720, 2.5e-5
 REFERENCE_UNCERTAINTY = 1e-4  # the finest target `check` runs by default
 MESH_SEQUENCE = [30, 45, 60, 90, 120, 180, 360]  # at dt_w 5e-5 s, against rho 720
@@ -248,23 +242,14 @@ def errors(cache):
             continue  # its one-year figures are the default case's; its years are checked in `check`
         fine_m = run(cache, name, args, {"rho": FINE_RHO, "dt": 5e-5})
         fine_t = run(cache, name, args, {"rho": 360, "dt": 5e-5})
-        mesh, mesh_inside = {}, {}
+        mesh, tim = {}, {}
         for rho in MESH_SEQUENCE:
-            e = relative_to(run(cache, name, args, {"rho": rho, "dt": 5e-5}), fine_m)
-            mesh[rho], mesh_inside[rho] = max(e.values()), largest_inside(e)
-        tim, tim_inside = {}, {}
+            mesh[rho] = max(relative_to(run(cache, name, args, {"rho": rho, "dt": 5e-5}), fine_m).values())
         for dt in TIME_SEQUENCE:
-            e = relative_to(run(cache, name, args, {"rho": 360, "dt": dt}), fine_t)
-            tim[dt], tim_inside[dt] = max(e.values()), largest_inside(e)
-        # Every figure's largest error, and the largest of those inside the error model (which
-        # `accuracy_fit.py` fits the constants to).
-        out[name] = {"mesh": mesh, "time": tim, "mesh_inside": mesh_inside, "time_inside": tim_inside}
+            tim[dt] = max(relative_to(run(cache, name, args, {"rho": 360, "dt": dt}), fine_t).values())
+        # Every figure's largest error, which `accuracy_fit.py` fits the constants to.
+        out[name] = {"mesh": mesh, "time": tim}
     write_json(os.path.join(OUT, "errors.json"), out)
-
-
-def largest_inside(errors):
-    """The largest relative error among the figures inside the error model."""
-    return max(v for k, v in errors.items() if not outside_model(k))
 
 
 def relative_to(s, base):
@@ -279,7 +264,7 @@ def read_reference():
 
 def check(cache, targets=(1e-3, 1e-4)):
     ref = read_reference()
-    rows, worst, apart = [], {}, {}
+    rows, worst, years = [], {}, {}
     for name, args in cases().items():
         for target in targets:
             s = run(cache, name, args, {"accuracy": target})
@@ -289,25 +274,29 @@ def check(cache, targets=(1e-3, 1e-4)):
                          f"{s['parameters']['mesh_resolution']}, not below its reference's {finest}: run "
                          "`reference` again, whose grid follows the rule's")
             errs = relative_errors(s, ref["cases"][name])
-            inside = {k: v for k, v in errs.items() if not outside_model(k)}
-            k = max(inside, key=inside.get)
+            k = max(errs, key=errs.get)
             ratio = errs[k] / target
             worst[target] = max(worst.get(target, (0, "", "")), (ratio, name, k))
-            for o, e in errs.items():
-                if outside_model(o):
-                    group = (target, "a year's largest mean pressure" if o.startswith("year") else o)
-                    apart[group] = max(apart.get(group, (0, "", "")), (e / target, name, o))
             p = s["parameters"]
             rows.append((name, target, p["mesh_resolution"], p["wear_sample_interval"], s["run_time_s"],
                          errs[k], k, ratio))
+            if "yearly" in s:
+                years[(name, target, p["mesh_resolution"])] = {k: e for k, e in errs.items() if k.startswith("year")}
     print("| case | accuracy | rho | dt_w s | run_time_s | largest error | figure | error/target |")
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r[0]} | {r[1]:g} | {r[2]} | {r[3]:.3g} | {r[4]:.3f} | {r[5]:.1e} | {r[6]} | {r[7]:.2f} |")
     for t, w in worst.items():
         print(f"accuracy {t:g}: worst error/target {w[0]:.2f} ({w[1]}, {w[2]})")
-    for (t, group), w in apart.items():
-        print(f"accuracy {t:g}, outside the error model ({group}): worst error/target {w[0]:.2f} ({w[1]}, {w[2]})")
+    # The last year's figures of each multi-year case, each against its reference.
+    for case in dict.fromkeys(name for name, _, _ in years):
+        rows = [(target, rho, errs) for (name, target, rho), errs in years.items() if name == case]
+        labels = sorted(rows[0][2])
+        print(f"\n{case}, the last year's figures: relative error against the reference")
+        print("| accuracy | rho | " + " | ".join(l.split(".", 1)[1] for l in labels) + " |")
+        print("|---|---|" + "---|" * len(labels))
+        for target, rho, errs in rows:
+            print(f"| {target:g} | {rho} | " + " | ".join(f"{errs[l]:.1e}" for l in labels) + " |")
     return all(w[0] <= 1.0 for w in worst.values())
 
 
@@ -322,12 +311,12 @@ def plot(cache):
         for key, s in cache.items():
             if not key.startswith(name + "|") or "rho=" not in key:
                 continue
-            e = largest_inside(relative_errors(s, ref["cases"][name]))
+            e = max(relative_errors(s, ref["cases"][name]).values())
             if e > 0:
                 pts.append((s["run_time_s"], e))
         for key, s in cache.items():
             if key.startswith((f"{name}|accuracy=0.001|", f"{name}|accuracy=0.0001|")):
-                e = largest_inside(relative_errors(s, ref["cases"][name]))
+                e = max(relative_errors(s, ref["cases"][name]).values())
                 ax.scatter([s["run_time_s"]], [max(e, 1e-8)], marker="*", s=60, color="black", zorder=3)
         if pts:
             pts.sort()
@@ -337,7 +326,7 @@ def plot(cache):
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("run time of one simulate, s (run_time_s)")
-    ax.set_ylabel("largest relative error of a summary figure\n(inside the error model), 1")
+    ax.set_ylabel("largest relative error of a summary figure, 1")
     ax.set_title("Error against cost: every grid of the study (dots), accuracy 1e-3 and 1e-4 (stars)")
     ax.legend(fontsize=6, ncol=2)
     fig.tight_layout()

@@ -43,13 +43,11 @@ def test_the_fit_names_a_missing_errors_file(tmp_path):
 
 def test_the_committed_reference_can_judge_the_finest_target():
     """`check` compares runs at accuracy 1e-4 with docs/accuracy/reference.json: a reference
-    figure inside the error model must be known well inside that, here to a fifth of it."""
-    sys.path.insert(0, os.path.join(ROOT, "scripts"))
-    from accuracy_study import outside_model
+    figure must be known well inside that, here to a fifth of it."""
     with open(os.path.join(ROOT, "docs", "accuracy", "reference.json")) as f:
         cases = json.load(f)["cases"]
     assert len(cases) == 16
     worst = max((fig["uncertainty"] / abs(fig["value"]), case, label)
                 for case, c in cases.items() for label, fig in c["figures"].items()
-                if fig["value"] != 0 and not outside_model(label))
+                if fig["value"] != 0)
     assert worst[0] <= 2e-5, f"the reference of {worst[2]} of {worst[1]} is uncertain by {worst[0]:.1e}"
