@@ -152,17 +152,32 @@ impl SampleLanes {
         frame: (&Vector3<f64>, &Vector3<f64>),
         depth: f64,
     ) -> PointSums {
-        match InstructionSet::detect() {
+        self.sums_on::<PATH, WORN>(InstructionSet::detect(), law, u, frame, depth)
+    }
+
+    /// [`SampleLanes::sums_with`] in the lanes of `set`, or in the portable lanes where this
+    /// CPU lacks it.
+    fn sums_on<const PATH: bool, const WORN: bool>(
+        &self,
+        set: InstructionSet,
+        law: &ContactLaw,
+        u: &Vector3<f64>,
+        frame: (&Vector3<f64>, &Vector3<f64>),
+        depth: f64,
+    ) -> PointSums {
+        match set {
             #[cfg(target_arch = "x86_64")]
             #[allow(unsafe_code)]
-            // SAFETY: `detect` found AVX-512F, the requirement of
+            // SAFETY: the CPU has AVX-512F (tested here), the requirement of
             // `target_feature(enable = "avx512f")` and of the `Avx512` lanes.
-            InstructionSet::Avx512 => unsafe { self.sums_avx512::<PATH, WORN>(law, u, frame, depth) },
+            InstructionSet::Avx512 if set.available() => unsafe {
+                self.sums_avx512::<PATH, WORN>(law, u, frame, depth)
+            },
             #[cfg(target_arch = "x86_64")]
             #[allow(unsafe_code)]
-            // SAFETY: `detect` found AVX2 and FMA, the requirement of
+            // SAFETY: the CPU has AVX2 and FMA (tested here), the requirement of
             // `target_feature(enable = "avx2,fma")` and of the `Avx2` lanes.
-            InstructionSet::Avx2 => unsafe { self.sums_avx2::<PATH, WORN>(law, u, frame, depth) },
+            InstructionSet::Avx2 if set.available() => unsafe { self.sums_avx2::<PATH, WORN>(law, u, frame, depth) },
             _ => self.sums_with::<Portable, PATH, WORN>(law, u, frame, depth),
         }
     }
@@ -346,38 +361,18 @@ mod tests {
             let u = (kept[0].normal + Vector3::new(0.01, -0.02, 0.0)).normalize();
             let (e_theta, e_phi) = tangent_frame(&u);
             let frame = (&e_theta, &e_phi);
-            let portable = [
-                run.sums_with::<Portable, false, false>(&law, &u, frame, 0.0),
-                run.sums_with::<Portable, true, false>(&law, &u, frame, 0.0),
-                run.sums_with::<Portable, false, true>(&law, &u, frame, 3e-6),
-                run.sums_with::<Portable, true, true>(&law, &u, frame, 3e-6),
-            ];
-            #[cfg(target_arch = "x86_64")]
-            #[allow(unsafe_code)]
-            {
-                if InstructionSet::Avx2.available() {
-                    // SAFETY: AVX2 and FMA are available (tested).
-                    let got = unsafe {
-                        [
-                            run.sums_avx2::<false, false>(&law, &u, frame, 0.0),
-                            run.sums_avx2::<true, false>(&law, &u, frame, 0.0),
-                            run.sums_avx2::<false, true>(&law, &u, frame, 3e-6),
-                            run.sums_avx2::<true, true>(&law, &u, frame, 3e-6),
-                        ]
-                    };
-                    assert_eq!(got, portable);
-                }
-                if InstructionSet::Avx512.available() {
-                    // SAFETY: AVX-512F is available (tested).
-                    let got = unsafe {
-                        [
-                            run.sums_avx512::<false, false>(&law, &u, frame, 0.0),
-                            run.sums_avx512::<true, false>(&law, &u, frame, 0.0),
-                            run.sums_avx512::<false, true>(&law, &u, frame, 3e-6),
-                            run.sums_avx512::<true, true>(&law, &u, frame, 3e-6),
-                        ]
-                    };
-                    assert_eq!(got, portable);
+            let all = |set| {
+                [
+                    run.sums_on::<false, false>(set, &law, &u, frame, 0.0),
+                    run.sums_on::<true, false>(set, &law, &u, frame, 0.0),
+                    run.sums_on::<false, true>(set, &law, &u, frame, 3e-6),
+                    run.sums_on::<true, true>(set, &law, &u, frame, 3e-6),
+                ]
+            };
+            let portable = all(InstructionSet::Portable);
+            for set in [InstructionSet::Avx2, InstructionSet::Avx512] {
+                if set.available() {
+                    assert_eq!(all(set), portable, "{set:?}");
                 }
             }
             // The sums of the run's own slip (the other mode's have no slip to weigh).
