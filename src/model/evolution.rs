@@ -797,93 +797,112 @@ mod tests {
         );
     }
 
-    /// Two years on the coarse grid with its samples kept: the service, the record, and
-    /// what a point's service is evaluated with.
-    fn two_kept_years() -> (Params, HipModel, Service, ServiceRecord) {
-        let p = Params {
+    /// How a test varies the default parameters, and the creep form it takes.
+    type Variant = (fn(&mut Params), CreepForm);
+
+    /// Two years on the coarse grid with its samples kept, the parameters edited by `edit`
+    /// and creep in `form`: the parameters, the model, the service and the record.
+    fn two_kept_years(edit: fn(&mut Params), form: CreepForm) -> (Params, HipModel, Service, ServiceRecord) {
+        let mut p = Params {
             service_years: 2,
             geometry_update_cycles: 500_000,
             ..walked_coarse().0
         };
+        edit(&mut p);
         let mut model = HipModel::builtin_walking(p.clone(), 1.0).unwrap();
         model.advance_to(1.1).unwrap();
         let signal = builtin_signal(&p).unwrap();
         let one = KernelThreads::single();
         let setting = setting_of(&p, &model, signal.as_ref(), &one);
-        let (service, record) =
-            evolve_keeping(&setting, &Schedule::new(500_000.0), CreepForm::Totals, &mut |_| {}).unwrap();
+        let (service, record) = evolve_keeping(&setting, &Schedule::new(500_000.0), form, &mut |_| {}).unwrap();
         (p, model, service, record.expect("two years' samples are kept"))
     }
 
-    fn rules_of<'a>(p: &'a Params, mesh: &CupMesh) -> PointRules<'a> {
+    fn rules_of<'a>(p: &'a Params, mesh: &CupMesh, form: CreepForm) -> PointRules<'a> {
         PointRules {
             params: p,
             law: ContactLaw::from_params(p),
-            form: CreepForm::Totals,
+            form,
             cos_opening: mesh.cos_opening(),
         }
     }
 
     /// An element's service is its own: served from the kept samples, a point at an
     /// element's centre wears, creeps and is loaded as the element did, whatever part of the
-    /// cycle loads it.
+    /// cycle loads it, under either sliding model, cross-shear model and creep form.
     #[test]
     fn a_point_at_an_element_centre_serves_as_the_element() {
-        let (p, model, service, record) = two_kept_years();
-        let mesh = model.mesh();
-        let rules = rules_of(&p, mesh);
-        let w = &service.surface;
-        let per_cycle = samples_per_cycle(&p);
-        assert!(record
-            .blocks
-            .iter()
-            .all(|b| b.samples.len() <= per_cycle && b.samples.len() > 0));
-        let argmax = |v: &[f64]| (0..v.len()).max_by(|&a, &b| v[a].total_cmp(&v[b])).unwrap();
-        let full = w.loaded_time.iter().copied().fold(0.0, f64::max);
-        // Loaded for part of the service: about half the longest loaded time.
-        let part = (0..mesh.len())
-            .min_by(|&a, &b| {
-                (w.loaded_time[a] - 0.5 * full)
-                    .abs()
-                    .total_cmp(&(w.loaded_time[b] - 0.5 * full).abs())
-            })
-            .unwrap();
-        let never = (0..mesh.len()).find(|&j| w.loaded_time[j] == 0.0).unwrap();
-        let mut scratch = Accumulators::new(1);
-        for j in [argmax(&w.mean_pressure), argmax(&w.depth), part, never] {
+        use crate::params::{CrossShearModel, SlidingModel, WearLaw};
+        let variants: [Variant; 3] = [
+            (|_| {}, CreepForm::Totals),
+            (
+                |p| {
+                    (p.sliding_model, p.wear_law) = (SlidingModel::ContactPath, WearLaw::Kang2009);
+                },
+                CreepForm::TimeHardening,
+            ),
+            (
+                |p| {
+                    (p.cross_shear_model, p.wear_law) = (CrossShearModel::Global, WearLaw::Kang2009);
+                },
+                CreepForm::Totals,
+            ),
+        ];
+        for (edit, form) in variants {
+            let (p, model, service, record) = two_kept_years(edit, form);
+            let mesh = model.mesh();
+            let rules = rules_of(&p, mesh, form);
+            let w = &service.surface;
+            let per_cycle = samples_per_cycle(&p);
+            assert!(record
+                .blocks
+                .iter()
+                .all(|b| b.samples.len() <= per_cycle && b.samples.len() > 0));
+            let argmax = |v: &[f64]| (0..v.len()).max_by(|&a, &b| v[a].total_cmp(&v[b])).unwrap();
+            let full = w.loaded_time.iter().copied().fold(0.0, f64::max);
+            // Loaded for part of the service: about half the longest loaded time.
+            let part = (0..mesh.len())
+                .min_by(|&a, &b| {
+                    (w.loaded_time[a] - 0.5 * full)
+                        .abs()
+                        .total_cmp(&(w.loaded_time[b] - 0.5 * full).abs())
+                })
+                .unwrap();
+            let never = (0..mesh.len()).find(|&j| w.loaded_time[j] == 0.0).unwrap();
+            let mut scratch = Accumulators::new(1);
+            for j in [argmax(&w.mean_pressure), argmax(&w.depth), part, never] {
+                let u = mesh.direction(j / mesh.cols(), j % mesh.cols());
+                let (point, mean) = record.serve_point(&rules, &u, 2, &mut scratch);
+                let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+                let case = format!("{:?} {form:?}, element {j}", (p.sliding_model, p.cross_shear_model));
+                assert!(
+                    close(point.depth(), w.depth[j]),
+                    "{case}: {} vs {}",
+                    point.depth(),
+                    w.depth[j]
+                );
+                assert!(close(point.creep, w.creep[j]), "{case}");
+                assert!(close(point.loaded_time, w.loaded_time[j]), "{case}");
+                assert!(close(mean, w.mean_pressure[j]) || mean > w.mean_pressure[j], "{case}");
+            }
+            let j = argmax(&w.mean_pressure);
             let u = mesh.direction(j / mesh.cols(), j % mesh.cols());
-            let (point, mean) = record.serve_point(&rules, &u, 2, &mut scratch);
-            let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+            let mean = record.serve_point(&rules, &u, 2, &mut scratch).1;
             assert!(
-                close(point.depth(), w.depth[j]),
-                "element {j}: {} vs {}",
-                point.depth(),
-                w.depth[j]
-            );
-            assert!(close(point.creep, w.creep[j]), "element {j}");
-            assert!(close(point.loaded_time, w.loaded_time[j]), "element {j}");
-            assert!(
-                close(mean, w.mean_pressure[j]) || mean > w.mean_pressure[j],
-                "element {j}"
+                (mean - w.mean_pressure[j]).abs() <= 1e-9 * mean,
+                "{mean} vs {}",
+                w.mean_pressure[j]
             );
         }
-        let j = argmax(&w.mean_pressure);
-        let u = mesh.direction(j / mesh.cols(), j % mesh.cols());
-        let mean = record.serve_point(&rules, &u, 2, &mut scratch).1;
-        assert!(
-            (mean - w.mean_pressure[j]).abs() <= 1e-9 * mean,
-            "{mean} vs {}",
-            w.mean_pressure[j]
-        );
     }
 
     /// The search's highest point is the year's: no point of a scan twenty times finer than
     /// the mesh about the largest element lies higher, and it lies above that element.
     #[test]
     fn the_years_largest_mean_pressure_is_the_highest_point_near_the_largest_element() {
-        let (p, model, service, record) = two_kept_years();
+        let (p, model, service, record) = two_kept_years(|_| {}, CreepForm::Totals);
         let mesh = model.mesh();
-        let rules = rules_of(&p, mesh);
+        let rules = rules_of(&p, mesh, CreepForm::Totals);
         let w = &service.surface;
         let j = (0..mesh.len())
             .max_by(|&a, &b| w.mean_pressure[a].total_cmp(&w.mean_pressure[b]))
