@@ -402,10 +402,17 @@ impl SurfaceState {
         }
     }
 
-    /// Adds `cycles` repetitions of `cycle`; returns its largest mean element pressure and its
-    /// largest update gain per cycle.
-    fn add(&mut self, cycle: &SurfaceCycle, cycles: f64, p: &Params, form: CreepForm) -> BlockAdded {
-        let settings = per_cycle_settings(p, cycle.sampled_time);
+    /// Adds `cycles` repetitions of `cycle`, whose per-cycle damage settings are `settings`
+    /// ([`per_cycle_settings`]); returns its largest mean element pressure and its largest
+    /// update gain per cycle.
+    fn add(
+        &mut self,
+        cycle: &SurfaceCycle,
+        cycles: f64,
+        settings: DamageSettings,
+        p: &Params,
+        form: CreepForm,
+    ) -> BlockAdded {
         let acc = &cycle.accumulators;
         let activity = [Activity::new(acc, settings)];
         let rule = BlockRule {
@@ -525,10 +532,10 @@ pub(crate) fn evolve_keeping(
         plan.push(blocks);
     }
     let total = plan.iter().map(Vec::len).sum();
-    let per_cycle = samples_per_cycle(p);
+    let cycle_samples = samples_per_cycle(p);
     // The samples of every block, for the years' largest mean pressures between the centres
     // (`super::worn_peak`), where they fit.
-    let mut record = (total * per_cycle <= MAX_KEPT_YEAR_SAMPLES).then(ServiceRecord::default);
+    let mut record = (total * cycle_samples <= MAX_KEPT_YEAR_SAMPLES).then(ServiceRecord::default);
     let rules = PointRules {
         params: p,
         law: ContactLaw::from_params(p),
@@ -540,24 +547,27 @@ pub(crate) fn evolve_keeping(
         let wear_at_start: Vec<f64> = state.points.iter().map(|q| q.wear).collect();
         let (mut peak, mut mean_max, mut gain, mut year_rate) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
         for cycles in blocks {
-            let mut kept = record.as_ref().map(|_| SampleLanes::with_capacity(per_cycle));
+            let mut kept = record.as_ref().map(|_| SampleLanes::with_capacity(cycle_samples));
             let cycle =
                 cycle_on_surface_keeping(s, &state.depth, kept.as_mut()).map_err(|f| ModelError::NoEquilibrium {
                     year,
                     time: f.time,
                     residual: f.residual,
                 })?;
-            if let (Some(r), Some(k)) = (record.as_mut(), kept) {
-                debug_assert!(k.len() <= per_cycle, "the room kept for a cycle's samples holds them");
-                r.blocks.push(KeptBlock::new(
-                    k,
+            let settings = per_cycle_settings(p, cycle.sampled_time);
+            if let (Some(r), Some(samples)) = (record.as_mut(), kept) {
+                debug_assert!(
+                    samples.len() <= cycle_samples,
+                    "the room kept for a cycle's samples holds them"
+                );
+                r.blocks.push(KeptBlock {
+                    samples,
                     cycles,
-                    p,
-                    cycle.sampled_time,
-                    cycle.accumulators.path_tensor,
-                ));
+                    settings,
+                    path_tensor: cycle.accumulators.path_tensor,
+                });
             }
-            let added = state.add(&cycle, cycles, p, form);
+            let added = state.add(&cycle, cycles, settings, p, form);
             let block_gain = added.gain_per_cycle * cycles;
             year_rate = year_rate.max(added.gain_per_cycle);
             if block_gain >= UNSTABLE_GAIN {
@@ -761,20 +771,20 @@ mod tests {
         let wear_of = |depth: &[f64]| {
             let cycle = cycle_on_surface(&setting, depth).unwrap();
             let mut state = SurfaceState::new(n);
-            let added = state.add(&cycle, 1.0, &p, CreepForm::Totals);
+            let added = state.add(
+                &cycle,
+                1.0,
+                per_cycle_settings(&p, cycle.sampled_time),
+                &p,
+                CreepForm::Totals,
+            );
             let wear: Vec<f64> = state.points.iter().map(|q| q.wear).collect();
             (wear, added, cycle)
         };
         let (before, added, cycle) = wear_of(&vec![0.0; n]);
         // The element of the largest gain: its wear per cycle of a pascal, times K/Gamma.
         let stiffness = ContactLaw::from_params(&p).stiffness;
-        let settings = DamageSettings::new(
-            &Params {
-                cycles_per_year: 1.0,
-                ..p.clone()
-            },
-            cycle.sampled_time,
-        );
+        let settings = per_cycle_settings(&p, cycle.sampled_time);
         let activity = [Activity::new(&cycle.accumulators, settings)];
         let gain_of = |j: usize| {
             let d = element_damage(&activity, j);
@@ -853,11 +863,11 @@ mod tests {
             let mesh = model.mesh();
             let rules = rules_of(&p, mesh, form);
             let w = &service.surface;
-            let per_cycle = samples_per_cycle(&p);
+            let cycle_samples = samples_per_cycle(&p);
             assert!(record
                 .blocks
                 .iter()
-                .all(|b| b.samples.len() <= per_cycle && b.samples.len() > 0));
+                .all(|b| b.samples.len() <= cycle_samples && b.samples.len() > 0));
             let argmax = |v: &[f64]| (0..v.len()).max_by(|&a, &b| v[a].total_cmp(&v[b])).unwrap();
             let full = w.loaded_time.iter().copied().fold(0.0, f64::max);
             // Loaded for part of the service: about half the longest loaded time.

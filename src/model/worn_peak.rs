@@ -18,7 +18,7 @@
 //! polar step, the spacing halved whenever the centre is the highest, down to
 //! `SMALLEST_SPACING` of a polar step.
 
-use super::evolution::{per_cycle_settings, BlockRule, CreepForm, CycleLoad, ServicePoint};
+use super::evolution::{BlockRule, CreepForm, CycleLoad, ServicePoint};
 use crate::contact::ContactLaw;
 use crate::params::Params;
 use crate::surface::cross_shear::OrientationTensor;
@@ -42,32 +42,14 @@ const SMALLEST_SPACING: f64 = 1e-3;
 const MOVES: usize = 64;
 
 /// One block of a multi-year run as the search needs it: its cycle's samples, its cycles,
-/// its per-cycle damage settings and its contact path's tensor (the global cross-shear mode).
+/// its per-cycle damage settings (`super::evolution::per_cycle_settings`) and its contact
+/// path's tensor (the global cross-shear mode).
 #[derive(Debug, Clone)]
 pub(crate) struct KeptBlock {
     pub(crate) samples: SampleLanes,
     pub(crate) cycles: f64,
     pub(crate) settings: DamageSettings,
     pub(crate) path_tensor: OrientationTensor,
-}
-
-impl KeptBlock {
-    /// The block of `cycles` repetitions of a cycle that kept `samples`, sampled
-    /// `sampled_time` s and left the contact-path tensor `path_tensor`.
-    pub(crate) fn new(
-        samples: SampleLanes,
-        cycles: f64,
-        p: &Params,
-        sampled_time: f64,
-        path_tensor: OrientationTensor,
-    ) -> KeptBlock {
-        KeptBlock {
-            samples,
-            cycles,
-            settings: per_cycle_settings(p, sampled_time),
-            path_tensor,
-        }
-    }
 }
 
 /// The kept blocks of a multi-year run, in order, with the blocks each year ends at.
