@@ -3,7 +3,7 @@
 error against mesh resolution and wear sample interval, and the check of `accuracy`.
 
     python3 scripts/accuracy_study.py reference   # docs/accuracy/reference.json (about 15 min,
-                                                  # and 20 minutes for the ten-year case;
+                                                  # and 15 minutes for the ten-year case;
                                                   # --cases A,B: only those cases again)
     python3 scripts/accuracy_study.py errors      # docs/accuracy/errors.json: error against grid
     python3 scripts/accuracy_study.py check       # every case at accuracy 1e-3 and 1e-4

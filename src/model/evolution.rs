@@ -463,9 +463,8 @@ pub struct WornSurface {
     pub depth: Vec<f64>,
     /// Loaded time accumulated over the whole service, s.
     pub loaded_time: Vec<f64>,
-    /// In-contact mean element pressure `sum(P dt)/sum(dt)`, Pa, of the last year's cycle
-    /// with the largest such pressure (the one that gives that year's `mean_pressure_max`);
-    /// 0 where that cycle never loads the element.
+    /// The largest in-contact mean element pressure `sum(P dt)/sum(dt)` of the last year's
+    /// cycles, Pa (one cycle a surface update); 0 where none loads the element.
     pub mean_pressure: Vec<f64>,
 }
 
@@ -520,6 +519,7 @@ pub(crate) fn evolve_keeping(
     let p = s.params;
     let mut state = SurfaceState::new(s.mesh.len());
     let mut last_year_wear = vec![0.0; s.mesh.len()];
+    // Each element's largest mean pressure over the year's blocks.
     let mut year_mean_pressure = vec![0.0; s.mesh.len()];
     let mut years = Vec::new();
     let mut plan = Vec::new();
@@ -546,6 +546,7 @@ pub(crate) fn evolve_keeping(
     for (year, blocks) in (1..=p.service_years).zip(plan) {
         let wear_at_start: Vec<f64> = state.points.iter().map(|q| q.wear).collect();
         let (mut peak, mut mean_max, mut gain, mut year_rate) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        year_mean_pressure.fill(0.0);
         for cycles in blocks {
             let mut kept = record.as_ref().map(|_| SampleLanes::with_capacity(cycle_samples));
             let cycle =
@@ -583,10 +584,10 @@ pub(crate) fn evolve_keeping(
                     steady_cycles: largest_steady_block(rate),
                 });
             }
-            if added.mean_pressure_max > mean_max {
-                year_mean_pressure.copy_from_slice(&state.cycle_mean_pressure);
-                mean_max = added.mean_pressure_max;
+            for (m, q) in year_mean_pressure.iter_mut().zip(&state.cycle_mean_pressure) {
+                *m = q.max(*m);
             }
+            mean_max = mean_max.max(added.mean_pressure_max);
             gain = gain.max(block_gain);
             peak = peak.max(cycle.peak_pressure);
             updates += 1;
@@ -602,10 +603,7 @@ pub(crate) fn evolve_keeping(
         let mean_max = match record.as_mut() {
             Some(r) => {
                 r.year_ends.push(r.blocks.len());
-                let start = (0..year_mean_pressure.len())
-                    .max_by(|&a, &b| year_mean_pressure[a].total_cmp(&year_mean_pressure[b]))
-                    .unwrap_or(0);
-                r.largest_mean_pressure(&rules, s.mesh, year as usize, start, s.threads)
+                r.largest_mean_pressure(&rules, s.mesh, year as usize, &year_mean_pressure, s.threads)
                     .0
                     .max(mean_max)
             }
@@ -893,60 +891,70 @@ mod tests {
                 );
                 assert!(close(point.creep, w.creep[j]), "{case}");
                 assert!(close(point.loaded_time, w.loaded_time[j]), "{case}");
-                assert!(close(mean, w.mean_pressure[j]) || mean > w.mean_pressure[j], "{case}");
+                assert!(
+                    close(mean, w.mean_pressure[j]),
+                    "{case}: mean pressure {mean} vs {}",
+                    w.mean_pressure[j]
+                );
             }
-            let j = argmax(&w.mean_pressure);
-            let u = mesh.direction(j / mesh.cols(), j % mesh.cols());
-            let mean = record.serve_point(&rules, &u, 2, &mut scratch).1;
-            assert!(
-                (mean - w.mean_pressure[j]).abs() <= 1e-9 * mean,
-                "{mean} vs {}",
-                w.mean_pressure[j]
-            );
         }
     }
 
-    /// The search's highest point is the year's: no point of a scan twenty times finer than
-    /// the mesh about the largest element lies higher, and it lies above that element.
+    /// The search's highest point is the year's: it lies above the largest element, and no
+    /// point of a scan ten times finer than the mesh over every element within 2% of the
+    /// largest lies higher.
     #[test]
-    fn the_years_largest_mean_pressure_is_the_highest_point_near_the_largest_element() {
-        let (p, model, service, record) = two_kept_years(|_| {}, CreepForm::Totals);
+    fn the_years_largest_mean_pressure_is_the_highest_point_of_the_surface() {
+        let (p, model, service, record) = two_kept_years(|p| p.wear_sample_interval = 1e-3, CreepForm::Totals);
         let mesh = model.mesh();
         let rules = rules_of(&p, mesh, CreepForm::Totals);
-        let w = &service.surface;
-        let j = (0..mesh.len())
-            .max_by(|&a, &b| w.mean_pressure[a].total_cmp(&w.mean_pressure[b]))
-            .unwrap();
-        let (found, at) = record.largest_mean_pressure(&rules, mesh, 2, j, &KernelThreads::new(2));
+        let map = &service.surface.mean_pressure;
+        let (found, at) = record.largest_mean_pressure(&rules, mesh, 2, map, &KernelThreads::new(2));
         assert_eq!(found, service.years[1].mean_pressure_max);
         assert_eq!(
-            record.largest_mean_pressure(&rules, mesh, 2, j, &KernelThreads::single()),
+            record.largest_mean_pressure(&rules, mesh, 2, map, &KernelThreads::single()),
             (found, at),
             "one thread finds what two do"
         );
         let mut scratch = Accumulators::new(1);
         assert_eq!(record.serve_point(&rules, &at, 2, &mut scratch).1, found);
-        let centre = mesh.direction(j / mesh.cols(), j % mesh.cols());
-        assert!(
-            (at - centre).norm() < 2.0 * mesh.polar_step,
-            "found {:.2} polar steps from the largest element",
-            (at - centre).norm() / mesh.polar_step
-        );
-        assert!(
-            found > w.mean_pressure[j] * (1.0 + 1e-6),
-            "{found} vs {}",
-            w.mean_pressure[j]
-        );
-        let (e_theta, e_phi) = crate::surface::point_sums::tangent_frame(&centre);
-        let spacing = mesh.polar_step / 20.0;
+        let largest = map.iter().copied().fold(0.0, f64::max);
+        assert!(found > largest * (1.0 + 1e-6), "{found} vs {largest}");
+        let spacing = mesh.polar_step / 10.0;
         let mut scanned = 0.0f64;
-        for a in -30..=30 {
-            for b in -30..=30 {
-                let u = (centre + (e_theta * f64::from(a) + e_phi * f64::from(b)) * spacing).normalize();
-                scanned = scanned.max(record.serve_point(&rules, &u, 2, &mut scratch).1);
+        for j in (0..mesh.len()).filter(|&j| map[j] >= 0.98 * largest) {
+            let centre = mesh.direction(j / mesh.cols(), j % mesh.cols());
+            let (e_theta, e_phi) = crate::surface::point_sums::tangent_frame(&centre);
+            for a in -5..5 {
+                for b in -5..5 {
+                    let (a, b) = (f64::from(a) + 0.5, f64::from(b) + 0.5);
+                    let u = (centre + (e_theta * a + e_phi * b) * spacing).normalize();
+                    scanned = scanned.max(record.serve_point(&rules, &u, 2, &mut scratch).1);
+                }
             }
         }
         assert!(found >= scanned, "the scan found {scanned}, the search {found}");
+    }
+
+    /// The search starts from the local maxima of the elements near the largest, highest first.
+    #[test]
+    fn the_search_starts_from_each_local_maximum_near_the_largest() {
+        let mesh = CupMesh::new(24, 0.014, std::f64::consts::FRAC_PI_2);
+        let mut map = vec![0.0; mesh.len()];
+        let cols = mesh.cols();
+        // Two peaks across the azimuth's seam, one 0.5% lower, a third 2% lower; a plateau
+        // of two equal elements.
+        map[3 * cols] = 10.0;
+        map[3 * cols + cols - 1] = 9.0;
+        map[6 * cols + cols - 1] = 9.95;
+        map[8 * cols + 5] = 9.8;
+        map[10 * cols + 2] = 9.97;
+        map[10 * cols + 3] = 9.97;
+        assert_eq!(
+            super::super::worn_peak::search_starts(&mesh, &map),
+            vec![3 * cols, 10 * cols + 2, 10 * cols + 3, 6 * cols + cols - 1]
+        );
+        assert!(super::super::worn_peak::search_starts(&mesh, &vec![0.0; mesh.len()]).is_empty());
     }
 
     #[test]

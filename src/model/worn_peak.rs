@@ -17,6 +17,14 @@
 //! the highest point of the year's mean pressure: the eight neighbours at a spacing of one
 //! polar step, the spacing halved whenever the centre is the highest, down to
 //! `SMALLEST_SPACING` of a polar step.
+//!
+//! A point's mean pressure in a year is the largest of the year's blocks' at that point, and a
+//! block's falls steeply where the point leaves the patch for part of its cycle, so the field
+//! has creases, and on a crease that none of the pattern's directions follows the search stops
+//! short of the crease's highest point. So the search goes on from where it stopped with the
+//! pattern turned by 22.5 deg, and again unturned, while that gains; and it starts again from
+//! each other local maximum of the elements' values within 1% of the largest
+//! (`search_starts`). The year's value is the highest any start reaches.
 
 use super::evolution::{BlockRule, CreepForm, CycleLoad, ServicePoint};
 use crate::contact::ContactLaw;
@@ -38,6 +46,17 @@ pub const YEARS_RECORD_FULL: &str = "the run's surface updates simulate more tha
 
 /// The search's last spacing, in polar steps.
 const SMALLEST_SPACING: f64 = 1e-3;
+/// The search starts from each local maximum of the year's element map at least this share
+/// of the largest element value, 1: an element below the surface's highest point by more
+/// than 1% of it would need a bend of the depth a few times sharper than any the accuracy
+/// study meets (there the largest element falls short by at most 1.5e-3, docs/accuracy.md).
+const START_SHARE: f64 = 0.99;
+/// Most rounds of a climb ([`ServiceRecord::climb`]).
+const ROUNDS: usize = 6;
+/// `(cos, sin)` of 22.5 deg, the turned pattern's angle.
+const TURNED: (f64, f64) = (0.923_879_532_511_286_7, 0.382_683_432_365_089_8);
+/// Most starts of the search in a year.
+const MAX_STARTS: usize = 8;
 /// Most moves of the search at one spacing.
 const MOVES: usize = 64;
 
@@ -130,34 +149,98 @@ impl ServiceRecord {
     }
 
     /// The largest in-contact mean pressure of year `year` (from 1) on the cup surface, Pa,
-    /// and where it lies (a unit direction of the cup frame): the pattern search of the module
-    /// docs from the centre of element `start`, each step's neighbours served half on the
-    /// helper of `threads` (the same result on one thread or two).
+    /// and where it lies (a unit direction of the cup frame): the highest of the pattern
+    /// searches ([`ServiceRecord::climb`]) from the local maxima of `map`, the year's largest
+    /// mean pressure at each element centre, Pa, that [`search_starts`] picks; a start within
+    /// a polar step of an earlier search's end is left out. 0 where `map` holds no load.
     pub(crate) fn largest_mean_pressure(
         &self,
         rules: &PointRules,
         mesh: &CupMesh,
         year: usize,
-        start: usize,
+        map: &[f64],
         threads: &KernelThreads,
     ) -> (f64, Vector3<f64>) {
-        let (mut mine, mut theirs) = (Accumulators::new(1), Accumulators::new(1));
-        let mut centre = mesh.direction(start / mesh.cols(), start % mesh.cols());
-        let mut best = self.serve_point(rules, &centre, year, &mut mine).1;
+        let mut best = (0.0, Vector3::z());
+        let mut ends: Vec<Vector3<f64>> = Vec::new();
+        for j in search_starts(mesh, map) {
+            let u = mesh.direction(j / mesh.cols(), j % mesh.cols());
+            if ends.iter().any(|e| (e - u).norm() < mesh.polar_step) {
+                continue;
+            }
+            let found = self.climb(rules, mesh, year, u, threads);
+            ends.push(found.1);
+            if found.0 > best.0 {
+                best = found;
+            }
+        }
+        best
+    }
+
+    /// The highest point of year `year`'s mean pressure that the pattern search of the
+    /// module docs reaches from the unit direction `start`, Pa, and where it lies: rounds of
+    /// [`ServiceRecord::pattern_pass`], each from where the last ended, the pattern turned
+    /// by 22.5 deg every other round (on a crease that no direction of the pattern follows,
+    /// the turned pattern's may), until a round after the first gains nothing or
+    /// [`ROUNDS`] are done.
+    pub(crate) fn climb(
+        &self,
+        rules: &PointRules,
+        mesh: &CupMesh,
+        year: usize,
+        start: Vector3<f64>,
+        threads: &KernelThreads,
+    ) -> (f64, Vector3<f64>) {
+        let mut scratch = [Accumulators::new(1), Accumulators::new(1)];
+        let mut best = (self.serve_point(rules, &start, year, &mut scratch[0]).1, start);
+        for round in 0..ROUNDS {
+            let turn = if round % 2 == 0 { (1.0, 0.0) } else { TURNED };
+            let reached = self.pattern_pass(rules, mesh, year, best, turn, threads, &mut scratch);
+            let gained = reached.0 > best.0;
+            best = reached;
+            if round > 0 && !gained {
+                break;
+            }
+        }
+        best
+    }
+
+    /// One pass of the pattern search from `from` (its value, Pa, and its unit direction):
+    /// the eight neighbours of [`NEIGHBOURS`] turned by `turn` (`(cos, sin)` of the angle)
+    /// at a spacing of one polar step, the search moving to the highest while it lies above
+    /// the centre and the spacing halved when none does, down to [`SMALLEST_SPACING`]. Each
+    /// step's neighbours are served half on the helper of `threads`, with the second of
+    /// `scratch`: the same result on one thread or two.
+    #[allow(clippy::too_many_arguments)]
+    fn pattern_pass(
+        &self,
+        rules: &PointRules,
+        mesh: &CupMesh,
+        year: usize,
+        from: (f64, Vector3<f64>),
+        turn: (f64, f64),
+        threads: &KernelThreads,
+        scratch: &mut [Accumulators; 2],
+    ) -> (f64, Vector3<f64>) {
+        let ((mut best, mut centre), (cos, sin)) = (from, turn);
+        let [mine, theirs] = scratch;
+        let serve = |values: &mut [f64], points: &[Vector3<f64>], scratch: &mut Accumulators| {
+            for (v, u) in values.iter_mut().zip(points) {
+                *v = self.serve_point(rules, u, year, scratch).1;
+            }
+        };
         let mut spacing = mesh.polar_step;
         while spacing >= SMALLEST_SPACING * mesh.polar_step {
             for _ in 0..MOVES {
                 let (e_theta, e_phi) = tangent_frame(&centre);
-                let points = NEIGHBOURS.map(|(a, b)| (centre + (e_theta * a + e_phi * b) * spacing).normalize());
+                let points = NEIGHBOURS.map(|(a, b)| {
+                    let (a, b) = (a * cos - b * sin, a * sin + b * cos);
+                    (centre + (e_theta * a + e_phi * b) * spacing).normalize()
+                });
                 let mut values = [0.0; NEIGHBOURS.len()];
                 let (first, second) = values.split_at_mut(NEIGHBOURS.len() / 2);
                 let (near, far) = points.split_at(NEIGHBOURS.len() / 2);
-                let serve = |values: &mut [f64], points: &[Vector3<f64>], scratch: &mut Accumulators| {
-                    for (v, u) in values.iter_mut().zip(points) {
-                        *v = self.serve_point(rules, u, year, scratch).1;
-                    }
-                };
-                threads.join(|| serve(second, far, &mut theirs), || serve(first, near, &mut mine));
+                threads.join(|| serve(second, far, theirs), || serve(first, near, mine));
                 let mut moved = None;
                 for (v, u) in values.into_iter().zip(points) {
                     if v > best {
@@ -173,6 +256,28 @@ impl ServiceRecord {
         }
         (best, centre)
     }
+}
+
+/// The elements the yearly search starts from: those of `map` (a value per element of `mesh`)
+/// above zero, at least as high as each of their eight neighbours (the azimuth wraps round)
+/// and at least [`START_SHARE`] of the largest, highest first, at most [`MAX_STARTS`].
+pub(crate) fn search_starts(mesh: &CupMesh, map: &[f64]) -> Vec<usize> {
+    let (rows, cols) = (mesh.rows(), mesh.cols());
+    debug_assert_eq!(map.len(), rows * cols);
+    let largest = map.iter().copied().fold(0.0, f64::max);
+    let peak = |j: usize| {
+        let (row, col) = (j / cols, j % cols);
+        let neighbours = (row.saturating_sub(1)..(row + 2).min(rows))
+            .flat_map(|r| [cols - 1, 0, 1].map(|c| r * cols + (col + c) % cols))
+            .filter(|&k| k != j);
+        neighbours.into_iter().all(|k| map[j] >= map[k])
+    };
+    let mut starts: Vec<usize> = (0..map.len())
+        .filter(|&j| map[j] > 0.0 && map[j] >= START_SHARE * largest && peak(j))
+        .collect();
+    starts.sort_by(|&a, &b| map[b].total_cmp(&map[a]).then(a.cmp(&b)));
+    starts.truncate(MAX_STARTS);
+    starts
 }
 
 /// The eight neighbours of a point of the search, in its tangent frame's axes.

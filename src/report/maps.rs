@@ -102,7 +102,7 @@ pub struct WornFields {
     pub creep: Vec<f64>,
     /// Total penetration (wear plus creep) at the end of service, mm.
     pub total: Vec<f64>,
-    /// In-contact mean pressure of the last year's cycle with the largest, MPa.
+    /// Largest in-contact mean pressure of the last year's cycles, MPa.
     pub mean_pressure: Vec<f64>,
     /// Loaded time over the whole service, s.
     pub loaded_time: Vec<f64>,
