@@ -74,8 +74,6 @@ pub const OVERSHOOT_GAIN: f64 = 1.1;
 /// What adding one block of cycles to the surface found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BlockAdded {
-    /// Largest in-contact mean element pressure of the block's cycle, Pa.
-    pub mean_pressure_max: f64,
     /// Largest gain of an element per cycle, `(K/Gamma) k_j s_j`, 1/cycle: the block's update
     /// gain over its `N` cycles is `N` times it (module docs).
     pub gain_per_cycle: f64,
@@ -385,12 +383,12 @@ pub(crate) fn per_cycle_settings(p: &Params, sampled_time: f64) -> DamageSetting
 }
 
 /// The state of the surface in service: per element, its [`ServicePoint`] and its depth
-/// (contiguous, for the kernel), m; and the in-contact mean pressure of the cycle added last,
-/// Pa (0 where it never loads the element).
+/// (contiguous, for the kernel), m; and the largest in-contact mean pressure of the cycles
+/// added since [`SurfaceState::start_year`], Pa (0 where none loads the element).
 struct SurfaceState {
     points: Vec<ServicePoint>,
     depth: Vec<f64>,
-    cycle_mean_pressure: Vec<f64>,
+    year_mean_pressure: Vec<f64>,
 }
 
 impl SurfaceState {
@@ -398,13 +396,17 @@ impl SurfaceState {
         SurfaceState {
             points: vec![ServicePoint::default(); n],
             depth: vec![0.0; n],
-            cycle_mean_pressure: vec![0.0; n],
+            year_mean_pressure: vec![0.0; n],
         }
     }
 
+    /// Starts a year: no cycle of it has loaded an element yet.
+    fn start_year(&mut self) {
+        self.year_mean_pressure.fill(0.0);
+    }
+
     /// Adds `cycles` repetitions of `cycle`, whose per-cycle damage settings are `settings`
-    /// ([`per_cycle_settings`]); returns its largest mean element pressure and its largest
-    /// update gain per cycle.
+    /// ([`per_cycle_settings`]); returns its largest update gain per cycle.
     fn add(
         &mut self,
         cycle: &SurfaceCycle,
@@ -422,9 +424,8 @@ impl SurfaceState {
             form,
         };
         let stiffness = ContactLaw::from_params(p).stiffness;
-        let (mut mean_max, mut rate_max) = (0.0f64, 0.0f64);
+        let mut rate_max = 0.0f64;
         for (j, point) in self.points.iter_mut().enumerate() {
-            self.cycle_mean_pressure[j] = 0.0;
             let load = (acc.contact_time[j] > 0.0).then(|| CycleLoad {
                 damage: element_damage(&activity, j),
                 contact_time: acc.contact_time[j],
@@ -432,8 +433,7 @@ impl SurfaceState {
             });
             if let Some(l) = &load {
                 let d = &l.damage;
-                self.cycle_mean_pressure[j] = d.mean_pressure;
-                mean_max = mean_max.max(d.mean_pressure);
+                self.year_mean_pressure[j] = self.year_mean_pressure[j].max(d.mean_pressure);
                 // The wear per cycle of a pascal more on the element, m/Pa, times K/Gamma.
                 rate_max = rate_max.max(stiffness * d.wear_factor * d.distance);
             }
@@ -441,7 +441,6 @@ impl SurfaceState {
             self.depth[j] = point.depth();
         }
         BlockAdded {
-            mean_pressure_max: mean_max,
             gain_per_cycle: rate_max,
         }
     }
@@ -519,8 +518,6 @@ pub(crate) fn evolve_keeping(
     let p = s.params;
     let mut state = SurfaceState::new(s.mesh.len());
     let mut last_year_wear = vec![0.0; s.mesh.len()];
-    // Each element's largest mean pressure over the year's blocks.
-    let mut year_mean_pressure = vec![0.0; s.mesh.len()];
     let mut years = Vec::new();
     let mut plan = Vec::new();
     let mut planned = 0.0;
@@ -545,8 +542,8 @@ pub(crate) fn evolve_keeping(
     let mut updates = 0;
     for (year, blocks) in (1..=p.service_years).zip(plan) {
         let wear_at_start: Vec<f64> = state.points.iter().map(|q| q.wear).collect();
-        let (mut peak, mut mean_max, mut gain, mut year_rate) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-        year_mean_pressure.fill(0.0);
+        let (mut peak, mut gain, mut year_rate) = (0.0f64, 0.0f64, 0.0f64);
+        state.start_year();
         for cycles in blocks {
             let mut kept = record.as_ref().map(|_| SampleLanes::with_capacity(cycle_samples));
             let cycle =
@@ -584,10 +581,6 @@ pub(crate) fn evolve_keeping(
                     steady_cycles: largest_steady_block(rate),
                 });
             }
-            for (m, q) in year_mean_pressure.iter_mut().zip(&state.cycle_mean_pressure) {
-                *m = q.max(*m);
-            }
-            mean_max = mean_max.max(added.mean_pressure_max);
             gain = gain.max(block_gain);
             peak = peak.max(cycle.peak_pressure);
             updates += 1;
@@ -600,14 +593,15 @@ pub(crate) fn evolve_keeping(
         for (last, (q, b)) in last_year_wear.iter_mut().zip(state.points.iter().zip(&wear_at_start)) {
             *last = q.wear - b;
         }
+        let element_max = state.year_mean_pressure.iter().copied().fold(0.0, f64::max);
         let mean_max = match record.as_mut() {
             Some(r) => {
                 r.year_ends.push(r.blocks.len());
-                r.largest_mean_pressure(&rules, s.mesh, year as usize, &year_mean_pressure, s.threads)
+                r.largest_mean_pressure(&rules, s.mesh, year as usize, &state.year_mean_pressure, s.threads)
                     .0
-                    .max(mean_max)
+                    .max(element_max)
             }
-            None => mean_max,
+            None => element_max,
         };
         let increments = last_year_wear.iter().copied();
         years.push(YearFigures {
@@ -631,7 +625,7 @@ pub(crate) fn evolve_keeping(
             creep: state.points.iter().map(|q| q.creep).collect(),
             depth: state.depth,
             loaded_time: state.points.iter().map(|q| q.loaded_time).collect(),
-            mean_pressure: year_mean_pressure,
+            mean_pressure: state.year_mean_pressure,
         },
         mean_pressure_note: note,
     };

@@ -267,10 +267,10 @@ pub(crate) fn search_starts(mesh: &CupMesh, map: &[f64]) -> Vec<usize> {
     let largest = map.iter().copied().fold(0.0, f64::max);
     let peak = |j: usize| {
         let (row, col) = (j / cols, j % cols);
-        let neighbours = (row.saturating_sub(1)..(row + 2).min(rows))
+        let mut neighbours = (row.saturating_sub(1)..(row + 2).min(rows))
             .flat_map(|r| [cols - 1, 0, 1].map(|c| r * cols + (col + c) % cols))
             .filter(|&k| k != j);
-        neighbours.into_iter().all(|k| map[j] >= map[k])
+        neighbours.all(|k| map[j] >= map[k])
     };
     let mut starts: Vec<usize> = (0..map.len())
         .filter(|&j| map[j] > 0.0 && map[j] >= START_SHARE * largest && peak(j))
