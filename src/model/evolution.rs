@@ -936,8 +936,9 @@ mod tests {
         let mesh = CupMesh::new(24, 0.014, std::f64::consts::FRAC_PI_2);
         let mut map = vec![0.0; mesh.len()];
         let cols = mesh.cols();
-        // Two peaks across the azimuth's seam, one 0.5% lower, a third 2% lower; a plateau
-        // of two equal elements.
+        // The largest, with a lower neighbour across the azimuth's seam (no peak); a peak
+        // 0.5% lower on the seam, one 2% lower (below the share) and a plateau of two equal
+        // elements 0.3% lower.
         map[3 * cols] = 10.0;
         map[3 * cols + cols - 1] = 9.0;
         map[6 * cols + cols - 1] = 9.95;
