@@ -9,7 +9,8 @@ use super::engine::vecmath::{exp, ln, log10};
 pub const MM3_PER_NM: f64 = 1e-9;
 
 /// Eq. 32 (Kang et al. 2008): `k = 3.28e-7 ln(CS) + 1.62e-6` mm^3/(N m), clamped at 0;
-/// returned in m^3/(N m).
+/// returned in m^3/(N m). Inlined, so that a caller's loop over elements vectorises.
+#[inline]
 pub fn kang2008(cross_shear: f64) -> f64 {
     kang2008_of_ln(ln(cross_shear))
 }
