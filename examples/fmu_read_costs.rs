@@ -186,12 +186,24 @@ impl LeastArithmetic {
             #[allow(unsafe_code)]
             return unsafe { self.evaluate_avx512(acc, starts) };
         }
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, which is all `evaluate_avx2` is compiled for.
+            #[allow(unsafe_code)]
+            return unsafe { self.evaluate_avx2(acc, starts) };
+        }
         self.evaluate_portable(acc, starts)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
     fn evaluate_avx512(&mut self, acc: &Accumulators, starts: &[usize]) -> f64 {
+        self.evaluate_portable(acc, starts)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn evaluate_avx2(&mut self, acc: &Accumulators, starts: &[usize]) -> f64 {
         self.evaluate_portable(acc, starts)
     }
 
