@@ -126,6 +126,14 @@ fn fmu_steps(c: &mut Criterion) {
         b.iter(|| cycle(Some(2)))
     });
     group.finish();
+    // One `fmi2GetReal` of the instantaneous real outputs half way through the cycle: the
+    // contact at the instant, computed once for the call.
+    let mut instance = common::FmuInstance::new();
+    instance.step_through(0..common::CYCLE_STEPS / 2, None);
+    let now = instance.instantaneous_outputs();
+    c.bench_function("fmu/get_real_of_the_instantaneous_outputs", |b| {
+        b.iter(|| instance.read(black_box(&now)))
+    });
 }
 
 /// Three FMU instances on one host thread, every real output read after every 1 ms step:

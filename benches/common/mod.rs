@@ -76,6 +76,33 @@ impl FmuInstance {
         }
     }
 
+    /// The value references of the real outputs that are not damage outputs (those of the
+    /// instant: force, penetration, eccentricity, patch, sliding, friction moment).
+    pub fn instantaneous_outputs(&self) -> Vec<u32> {
+        const DAMAGE: [&str; 10] = [
+            "wear_depth_max",
+            "wear_volume",
+            "annual_wear_depth",
+            "annual_wear_volume",
+            "annual_creep_depth",
+            "annual_total_penetration",
+            "cross_shear_ratio",
+            "pmo_angle",
+            "wear_factor",
+            "mean_pressure_max",
+        ];
+        let damage: Vec<u32> = DAMAGE.iter().map(|name| reference(name)).collect();
+        self.outputs.iter().copied().filter(|vr| !damage.contains(vr)).collect()
+    }
+
+    /// One `fmi2GetReal` of `refs` (at most every real output); returns their sum.
+    pub fn read(&mut self, refs: &[u32]) -> f64 {
+        let values = &mut self.values[..refs.len()];
+        // SAFETY: a live instance, and buffers of the length given.
+        unsafe { fmi2GetReal(self.component, refs.as_ptr(), refs.len(), values.as_mut_ptr()) };
+        values.iter().sum()
+    }
+
     /// The instance, for the calls the benches make themselves.
     pub fn component(&self) -> *mut c_void {
         self.component

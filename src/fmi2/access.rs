@@ -5,7 +5,7 @@ use super::instance::Instance;
 use super::state::{allowed, FmiState, Status};
 use super::variables::{by_reference, DamageOutput, NowOutput, Output, Role, VarType, Variable};
 use crate::gait::host::MAX_INPUT_ORDER;
-use crate::model::HipModel;
+use crate::model::{HipModel, Outputs};
 use crate::params::{ParamValue, WearLaw};
 use crate::surface::damage::law_index;
 use crate::surface::DamageFigures;
@@ -132,33 +132,37 @@ impl Instance {
         }
     }
 
-    fn output(&mut self, function: &str, output: Output) -> Result<Value, Status> {
+    /// The value of `output`; `now` holds the instantaneous outputs once one is read, so that
+    /// one get call computes them once (a contact evaluation each).
+    fn output(&mut self, function: &str, output: Output, now: &mut Option<Outputs>) -> Result<Value, Status> {
         let model = self.ensure_model(function)?;
-        let o = model.outputs();
-        let law = law_index(model.params().wear_law);
-        let year_factor = model.damage_settings().year_factor;
         match output {
-            Output::Now(now) => Ok(match now {
-                NowOutput::ContactForceX => Value::Real(o.contact_force.x),
-                NowOutput::ContactForceY => Value::Real(o.contact_force.y),
-                NowOutput::ContactForceZ => Value::Real(o.contact_force.z),
-                NowOutput::ContactForce => Value::Real(o.contact_force_magnitude),
-                NowOutput::Penetration => Value::Real(o.penetration),
-                NowOutput::EccentricityX => Value::Real(o.eccentricity.x),
-                NowOutput::EccentricityY => Value::Real(o.eccentricity.y),
-                NowOutput::EccentricityZ => Value::Real(o.eccentricity.z),
-                NowOutput::ContactPressureMax => Value::Real(o.contact_pressure_max),
-                NowOutput::ContactRadius => Value::Real(o.contact_radius),
-                NowOutput::ContactHalfAngle => Value::Real(o.contact_half_angle),
-                NowOutput::SlidingSpeed => Value::Real(o.sliding_speed),
-                NowOutput::FrictionMomentX => Value::Real(o.friction_moment.x),
-                NowOutput::FrictionMomentY => Value::Real(o.friction_moment.y),
-                NowOutput::FrictionMomentZ => Value::Real(o.friction_moment.z),
-                NowOutput::SlidingDistance => Value::Real(o.sliding_distance),
-                NowOutput::InContact => Value::Boolean(o.in_contact),
-                NowOutput::EdgeLoading => Value::Boolean(o.edge_loading),
+            Output::Now(which) => Ok({
+                let o = now.get_or_insert_with(|| model.outputs());
+                match which {
+                    NowOutput::ContactForceX => Value::Real(o.contact_force.x),
+                    NowOutput::ContactForceY => Value::Real(o.contact_force.y),
+                    NowOutput::ContactForceZ => Value::Real(o.contact_force.z),
+                    NowOutput::ContactForce => Value::Real(o.contact_force_magnitude),
+                    NowOutput::Penetration => Value::Real(o.penetration),
+                    NowOutput::EccentricityX => Value::Real(o.eccentricity.x),
+                    NowOutput::EccentricityY => Value::Real(o.eccentricity.y),
+                    NowOutput::EccentricityZ => Value::Real(o.eccentricity.z),
+                    NowOutput::ContactPressureMax => Value::Real(o.contact_pressure_max),
+                    NowOutput::ContactRadius => Value::Real(o.contact_radius),
+                    NowOutput::ContactHalfAngle => Value::Real(o.contact_half_angle),
+                    NowOutput::SlidingSpeed => Value::Real(o.sliding_speed),
+                    NowOutput::FrictionMomentX => Value::Real(o.friction_moment.x),
+                    NowOutput::FrictionMomentY => Value::Real(o.friction_moment.y),
+                    NowOutput::FrictionMomentZ => Value::Real(o.friction_moment.z),
+                    NowOutput::SlidingDistance => Value::Real(o.sliding_distance),
+                    NowOutput::InContact => Value::Boolean(o.in_contact),
+                    NowOutput::EdgeLoading => Value::Boolean(o.edge_loading),
+                }
             }),
             Output::Damage(damage) => {
+                let law = law_index(model.params().wear_law);
+                let year_factor = model.damage_settings().year_factor;
                 let d = self.damage();
                 let per_run = |annual: f64| if year_factor > 0.0 { annual / year_factor } else { 0.0 };
                 Ok(Value::Real(match damage {
@@ -177,11 +181,12 @@ impl Instance {
         }
     }
 
-    fn read(&mut self, function: &str, access: Access, vr: u32) -> Result<Value, Status> {
+    /// The value of the variable `vr` (see [`Instance::output`] for `now`).
+    fn read(&mut self, function: &str, access: Access, vr: u32, now: &mut Option<Outputs>) -> Result<Value, Status> {
         let var = self.lookup(function, access, vr)?;
         match var.role {
             Role::Input(k) => Ok(Value::Real(self.current.inputs[k])),
-            Role::Output(o) => self.output(function, o),
+            Role::Output(o) => self.output(function, o, now),
             // Once the model exists, its parameters: the values it uses (a grid chosen from
             // `accuracy` written in, a host's tolerance in relative_tolerance).
             Role::Parameter(spec) => Ok(
@@ -202,8 +207,9 @@ impl Instance {
         }
         #[cfg(feature = "test-hooks")]
         self.maybe_panic();
+        let mut now = None;
         for (k, vr) in vrs.iter().enumerate() {
-            match self.read(function, access, *vr) {
+            match self.read(function, access, *vr, &mut now) {
                 Ok(v) => store(k, v),
                 Err(s) => return s,
             }

@@ -410,6 +410,76 @@ fn implausible_host_inputs_warn_once_per_episode() {
     assert!(w[1].contains("15000 N") && w[1].contains("body weights"), "{w:?}");
 }
 
+/// One `fmi2GetReal` of every real output gives, bit for bit, what each read alone gives (a
+/// call computes the instantaneous outputs once and the damage once), on the builtin cycle
+/// and under host inputs; on the builtin cycle the call's instantaneous outputs and wear
+/// volume are those of the library's model stepped alike, at each instant read.
+#[test]
+fn one_read_of_every_output_equals_each_read_alone() {
+    use hipwear::fmi2::variables::{variables, Causality, VarType};
+    let outputs: Vec<(u32, &str)> = variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+        .map(|v| (v.value_reference, v.name))
+        .collect();
+    assert!(outputs.len() > 20, "{} real outputs", outputs.len());
+    let position = |name: &str| outputs.iter().position(|o| o.1 == name).expect(name);
+    let check = |fmu: &Fmu, at: &str| {
+        let refs: Vec<u32> = outputs.iter().map(|o| o.0).collect();
+        let mut together = vec![f64::NAN; refs.len()];
+        assert_eq!(
+            unsafe { fmi2GetReal(fmu.c, refs.as_ptr(), refs.len(), together.as_mut_ptr()) },
+            OK
+        );
+        for ((_, name), value) in outputs.iter().zip(&together) {
+            assert_eq!(value.to_bits(), fmu.real(name).to_bits(), "{name} at {at}");
+        }
+        together
+    };
+    let fmu = Fmu::ours();
+    assert_eq!(fmu.set_integer("input_source", 2), OK);
+    assert_eq!(fmu.set_integer("mesh_resolution", 30), OK);
+    fmu.init(0.0, Some(1.1));
+    let params = Params {
+        mesh_resolution: 30,
+        ..Params::default()
+    };
+    let mut model = HipModel::builtin_walking(params, 1.0).unwrap();
+    let mut forces = Vec::new();
+    for k in 0..300 {
+        assert_eq!(fmu.step(k as f64 * 1e-3, 1e-3), OK);
+        // The FMU steps to its own time plus the step, as here.
+        model.advance_to_deferred(model.time() + 1e-3).unwrap();
+        if k % 50 == 7 {
+            let at = format!("{} ms", k + 1);
+            let read = check(&fmu, &at);
+            model.apply_pending_samples();
+            let (o, year_factor) = (model.outputs(), model.damage_settings().year_factor);
+            let volume = model.selected_law_damage().volumetric_wear[0] / year_factor;
+            for (name, value) in [
+                ("contact_force", o.contact_force_magnitude),
+                ("contact_force_y", o.contact_force.y),
+                ("penetration", o.penetration),
+                ("sliding_speed", o.sliding_speed),
+                ("contact_radius", o.contact_radius),
+                ("wear_volume", volume),
+            ] {
+                assert_eq!(read[position(name)].to_bits(), value.to_bits(), "{name} at {at}");
+            }
+            forces.push(read[position("contact_force")]);
+        }
+    }
+    assert!(
+        forces.windows(2).all(|w| w[0] != w[1]),
+        "the force changes between reads: {forces:?}"
+    );
+    let host = host_driven_under_2000_n();
+    for k in 0..20 {
+        assert_eq!(host.step(k as f64 * 1e-3, 1e-3), OK);
+    }
+    check(&host, "20 ms of host input");
+}
+
 #[test]
 fn the_builtin_cycle_gives_the_clis_annual_wear() {
     let fmu = builtin_cycle(90);
