@@ -9,8 +9,8 @@
 //! holding them), today's evaluation over those blocks alone, and the least arithmetic any
 //! exact read must do for each of their elements: the tensor's smaller eigenvalue (a square
 //! root, which the global cross-shear ratio sums), the element's cross-shear ratio (a division)
-//! and Eq. 32's logarithm of it (which the volume sums). The maxima need no more than these of
-//! most elements, as bounds can leave them out; a sum needs each element's exact term.
+//! and Eq. 32's logarithm of it (which the volume sums). The maxima could pass over most
+//! elements with bounds; a sum needs each element's exact term.
 //!     cargo run --release --example fmu_read_costs [THREADS]    (default 2)
 
 use hipwear::model::HipModel;
