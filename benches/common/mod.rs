@@ -4,7 +4,7 @@
 #![allow(dead_code, unsafe_code)]
 
 use hipwear::fmi2::exports::*;
-use hipwear::fmi2::variables::{variables, Causality, VarType};
+use hipwear::fmi2::variables::{variables, Causality, Output, Role, VarType};
 use std::ffi::{c_void, CString};
 
 /// Communication steps of a walking cycle at 1 ms (the builtin cycle is 1.1 s long).
@@ -76,23 +76,15 @@ impl FmuInstance {
         }
     }
 
-    /// The value references of the real outputs that are not damage outputs (those of the
-    /// instant: force, penetration, eccentricity, patch, sliding, friction moment).
+    /// The value references of the real outputs of the instant (force, penetration,
+    /// eccentricity, patch, sliding, friction moment): those the variable table gives the
+    /// role [`Output::Now`].
     pub fn instantaneous_outputs(&self) -> Vec<u32> {
-        const DAMAGE: [&str; 10] = [
-            "wear_depth_max",
-            "wear_volume",
-            "annual_wear_depth",
-            "annual_wear_volume",
-            "annual_creep_depth",
-            "annual_total_penetration",
-            "cross_shear_ratio",
-            "pmo_angle",
-            "wear_factor",
-            "mean_pressure_max",
-        ];
-        let damage: Vec<u32> = DAMAGE.iter().map(|name| reference(name)).collect();
-        self.outputs.iter().copied().filter(|vr| !damage.contains(vr)).collect()
+        variables()
+            .iter()
+            .filter(|v| v.ty == VarType::Real && matches!(v.role, Role::Output(Output::Now(_))))
+            .map(|v| v.value_reference)
+            .collect()
     }
 
     /// One `fmi2GetReal` of `refs` (at most every real output); returns their sum.
